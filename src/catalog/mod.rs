@@ -1,0 +1,230 @@
+//! The catalogue: every map the program knows, by name, with its presentation over a, b, c.
+//!
+//! Names: Conder's `Rg.i` for the reflexible maps of genus 2–101, `C<tgq>` for the chiral entries
+//! of his list (their full group collapses), and for genus 0 and 1 `tetrahedron`, `octahedron`,
+//! `cube`, `icosahedron`, `dodecahedron`, `hosohedron-n` {2,n}, `dihedron-n` {n,2} and
+//! `T<p><q>-<b>-<c>` for the torus map {p,q}_(b,c). A trailing prime (`R3.1'`) asks for the dual.
+
+pub mod conder;
+pub mod small;
+
+use crate::group::{Gen, Word};
+use serde::Serialize;
+use std::sync::OnceLock;
+use thiserror::Error;
+
+#[derive(Debug, Error, Clone, PartialEq, Eq)]
+pub enum CatalogueError {
+    #[error("{file}:{line}: {message}")]
+    Line {
+        file: String,
+        line: usize,
+        message: String,
+    },
+    #[error("no map is named {name:?}{}", suggestion_text(.suggestions))]
+    UnknownName {
+        name: String,
+        suggestions: Vec<String>,
+    },
+}
+
+fn suggestion_text(suggestions: &[String]) -> String {
+    if suggestions.is_empty() {
+        "; `regmap list` shows every name".to_string()
+    } else {
+        format!("; did you mean {}?", suggestions.join(", "))
+    }
+}
+
+/// Where an entry comes from.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Source {
+    /// A line of Conder's list: its triangle-group-quotient index and relators as written there.
+    Conder { tgq: String, relators: String },
+    Spherical,
+    Toroidal,
+}
+
+/// One entry of the catalogue, as listed (the group is computed from it, not stored).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MapEntry {
+    pub name: String,
+    pub genus: u32,
+    pub p: u32,
+    pub q: u32,
+    /// Listed order of the rotation group G⁺ (darts); a reflexible map has twice as many flags.
+    pub rotation_order: u64,
+    pub listed_reflexible: bool,
+    /// Conder's `n` flag (or p = q for the small maps): the list's claim, checked by the group.
+    pub listed_self_dual: bool,
+    /// Relators over the reflections a, b, c, the Coxeter relators (ab)^p, (bc)^q, (ca)² first.
+    pub relators: Vec<Word>,
+    pub source: Source,
+}
+
+/// A map as the user names it: an entry, or its dual.
+#[derive(Clone, Copy, Debug)]
+pub struct MapRef<'a> {
+    pub entry: &'a MapEntry,
+    pub dual: bool,
+}
+
+/// Swapping a and c turns a map into its dual.
+pub const DUALITY: [Gen; 3] = [2, 1, 0];
+
+impl MapRef<'_> {
+    pub fn name(&self) -> String {
+        if self.dual {
+            format!("{}'", self.entry.name)
+        } else {
+            self.entry.name.clone()
+        }
+    }
+
+    /// Face size p and vertex degree q of this map (swapped for a dual).
+    pub fn pq(&self) -> (u32, u32) {
+        if self.dual {
+            (self.entry.q, self.entry.p)
+        } else {
+            (self.entry.p, self.entry.q)
+        }
+    }
+
+    pub fn genus(&self) -> u32 {
+        self.entry.genus
+    }
+
+    /// The relators over a, b, c of this map (a ↔ c for a dual).
+    pub fn relators(&self) -> Vec<Word> {
+        if self.dual {
+            self.entry
+                .relators
+                .iter()
+                .map(|r| r.substitute(&DUALITY))
+                .collect()
+        } else {
+            self.entry.relators.clone()
+        }
+    }
+}
+
+/// All entries: the small maps first, then Conder's list in its order.
+pub struct Catalogue {
+    pub entries: Vec<MapEntry>,
+}
+
+impl Catalogue {
+    /// Parses the shipped list (once per process) and adds the small maps.
+    pub fn shipped() -> &'static Catalogue {
+        static CATALOGUE: OnceLock<Catalogue> = OnceLock::new();
+        CATALOGUE.get_or_init(|| {
+            let conder = conder::parse_list(conder::CONDER_TSV, "data/conder-2pq-genus2-101.tsv")
+                .expect("the shipped list parses (checked by the tests)");
+            let mut entries = small::small_maps();
+            entries.extend(conder);
+            Catalogue { entries }
+        })
+    }
+
+    /// Looks a name up; a trailing `'` asks for the dual.
+    pub fn find(&self, name: &str) -> Result<MapRef<'_>, CatalogueError> {
+        let trimmed = name.trim();
+        let (base, dual) = match trimmed.strip_suffix('\'') {
+            Some(b) => (b, true),
+            None => (trimmed, false),
+        };
+        self.entries
+            .iter()
+            .find(|e| e.name.eq_ignore_ascii_case(base))
+            .map(|entry| MapRef { entry, dual })
+            .ok_or_else(|| CatalogueError::UnknownName {
+                name: name.to_string(),
+                suggestions: self.nearest_names(base, 5),
+            })
+    }
+
+    /// The names closest to a mistyped one (edit distance, then catalogue order).
+    pub fn nearest_names(&self, name: &str, count: usize) -> Vec<String> {
+        let wanted = name.to_ascii_lowercase();
+        let mut scored: Vec<(usize, usize, &str)> = self
+            .entries
+            .iter()
+            .enumerate()
+            .map(|(i, e)| (edit_distance(&wanted, &e.name.to_ascii_lowercase()), i, e.name.as_str()))
+            .collect();
+        scored.sort();
+        let best = scored.first().map_or(0, |s| s.0);
+        scored
+            .into_iter()
+            .take_while(|s| s.0 <= best + 1 && s.0 <= wanted.len().max(2))
+            .take(count)
+            .map(|s| s.2.to_string())
+            .collect()
+    }
+
+    /// The reflexible entries of Conder's list.
+    pub fn conder_reflexible(&self) -> impl Iterator<Item = &MapEntry> {
+        self.entries
+            .iter()
+            .filter(|e| matches!(e.source, Source::Conder { .. }) && e.listed_reflexible)
+    }
+}
+
+/// Levenshtein distance.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_list_parses_with_the_expected_counts() {
+        let cat = Catalogue::shipped();
+        let conder: Vec<&MapEntry> = cat
+            .entries
+            .iter()
+            .filter(|e| matches!(e.source, Source::Conder { .. }))
+            .collect();
+        assert_eq!(conder.len(), 3972);
+        assert_eq!(cat.conder_reflexible().count(), 3378);
+    }
+
+    #[test]
+    fn names_resolve_with_duals_and_suggestions() {
+        let cat = Catalogue::shipped();
+        let r = cat.find("R3.1'").unwrap();
+        assert!(r.dual);
+        assert_eq!(r.pq(), (7, 3));
+        assert_eq!(cat.find("r3.1").unwrap().pq(), (3, 7));
+        match cat.find("R3.100").unwrap_err() {
+            CatalogueError::UnknownName { suggestions, .. } => {
+                assert!(suggestions.iter().any(|s| s.starts_with("R3.1")), "{suggestions:?}")
+            }
+            e => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn every_name_is_unique() {
+        let cat = Catalogue::shipped();
+        let mut names: Vec<String> = cat.entries.iter().map(|e| e.name.to_lowercase()).collect();
+        names.sort();
+        let before = names.len();
+        names.dedup();
+        assert_eq!(before, names.len());
+    }
+}

@@ -1,0 +1,11 @@
+//! regmap: regular maps from Conder's catalogue, turned into space models and printable solids.
+//!
+//! The pipeline (DESIGN.md §1), one module per stage, each a pure function of the previous one:
+//! - [`catalog`]: every map by name, with its presentation over the reflections a, b, c;
+//! - [`group`]: coset enumeration into the permutation group on flags, subgroups, cosets,
+//!   fingerprints;
+//! - [`regular`]: the facts a map's group gives (V, E, F, genus, Petrie length, duality).
+
+pub mod catalog;
+pub mod group;
+pub mod regular;

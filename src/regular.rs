@@ -1,0 +1,95 @@
+//! A catalogue map with its flag group, and the facts read off the group: V, E, F, genus, Petrie
+//! length, reflexibility, self-duality and the fingerprint of the rotation group.
+
+use crate::catalog::{DUALITY, MapRef};
+use crate::group::{EnumerationError, EnumerationLimits, Fingerprint, Group, Subgroup, Word};
+use serde::Serialize;
+
+pub const A: u8 = 0;
+pub const B: u8 = 1;
+pub const C: u8 = 2;
+
+/// A map together with the permutation group on its flags.
+pub struct RegularMap<'a> {
+    pub map: MapRef<'a>,
+    pub group: Group,
+}
+
+/// What the group says about a map.
+#[derive(Clone, Debug, Serialize, PartialEq, Eq)]
+pub struct MapFacts {
+    pub name: String,
+    pub genus: i64,
+    pub p: u32,
+    pub q: u32,
+    /// Order of the full group <a, b, c> as enumerated.
+    pub flags: usize,
+    pub vertices: usize,
+    pub edges: usize,
+    pub faces: usize,
+    /// Order of abc.
+    pub petrie: u32,
+    /// The full group has twice the listed order of the rotation group.
+    pub reflexible: bool,
+    /// a ↔ c extends to an automorphism of the group (p = q needed).
+    pub self_dual: bool,
+}
+
+impl<'a> RegularMap<'a> {
+    /// Enumerates the flag group of a map.
+    pub fn build(map: MapRef<'a>) -> Result<RegularMap<'a>, EnumerationError> {
+        let group = Group::from_presentation(3, &map.relators(), EnumerationLimits::default())?;
+        Ok(RegularMap { map, group })
+    }
+
+    /// The rotation group G⁺ = <ab, bc>.
+    pub fn rotation_group(&self) -> Subgroup {
+        self.group
+            .subgroup_of_words(&[Word(vec![A, B]), Word(vec![B, C])])
+    }
+
+    pub fn is_reflexible(&self) -> bool {
+        self.group.order() as u64 == 2 * self.map.entry.rotation_order
+    }
+
+    /// Self-dual when the duality a ↔ c maps every relator to the identity (then it defines an
+    /// automorphism, as the group is finite and the map is onto).
+    pub fn is_self_dual(&self) -> bool {
+        let (p, q) = self.map.pq();
+        p == q
+            && self
+                .map
+                .relators()
+                .iter()
+                .all(|r| self.group.eval(&r.substitute(&DUALITY)) == 0)
+    }
+
+    pub fn petrie_length(&self) -> u32 {
+        self.group.element_order(self.group.eval(&Word(vec![A, B, C])))
+    }
+
+    pub fn facts(&self) -> MapFacts {
+        let (p, q) = self.map.pq();
+        let vertices = self.group.generator_cosets(&[B, C]).classes;
+        let edges = self.group.generator_cosets(&[C, A]).classes;
+        let faces = self.group.generator_cosets(&[A, B]).classes;
+        let chi = vertices as i64 - edges as i64 + faces as i64;
+        MapFacts {
+            name: self.map.name(),
+            genus: (2 - chi) / 2,
+            p,
+            q,
+            flags: self.group.order(),
+            vertices,
+            edges,
+            faces,
+            petrie: self.petrie_length(),
+            reflexible: self.is_reflexible(),
+            self_dual: self.is_self_dual(),
+        }
+    }
+
+    pub fn fingerprint(&self) -> Fingerprint {
+        Fingerprint::of(&self.group, &self.rotation_group())
+    }
+}
