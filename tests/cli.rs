@@ -1,0 +1,163 @@
+//! End-to-end tests of the `regmap` binary: list, info, errors.
+
+use std::process::{Command, Output};
+
+fn regmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_regmap"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = regmap(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn list_json_has_the_promised_fields_and_respects_filters() {
+    let rows = json(&["list", "--genus", "3", "--json"]);
+    let rows = rows.as_array().unwrap();
+    assert!(!rows.is_empty());
+    for row in rows {
+        for key in [
+            "name",
+            "genus",
+            "p",
+            "q",
+            "reflexible",
+            "self_dual",
+            "petrie",
+            "vertices",
+        ] {
+            assert!(row.get(key).is_some(), "missing {key} in {row}");
+        }
+        assert_eq!(row["genus"], 3);
+        assert!(row["name"].as_str().unwrap().starts_with("R3."));
+    }
+    let typed = json(&["list", "--type", "3,7", "--json"]);
+    for row in typed.as_array().unwrap() {
+        assert_eq!((row["p"].as_u64(), row["q"].as_u64()), (Some(3), Some(7)));
+    }
+    assert!(
+        typed
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|r| r["name"] == "R7.1")
+    );
+}
+
+#[test]
+fn list_with_duals_adds_exactly_the_non_self_dual_maps() {
+    let plain = json(&["list", "--genus", "4", "--json"]);
+    let with_duals = json(&["list", "--genus", "4", "--duals", "--json"]);
+    let non_self_dual = plain
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["self_dual"] == false)
+        .count();
+    assert_eq!(
+        with_duals.as_array().unwrap().len(),
+        plain.as_array().unwrap().len() + non_self_dual
+    );
+}
+
+#[test]
+fn info_json_reports_counts_that_agree_with_each_other() {
+    for name in ["R7.1", "R3.1'", "cube", "T44-2-0", "R5.6"] {
+        let info = json(&["info", name, "--json"]);
+        for key in [
+            "name",
+            "genus",
+            "p",
+            "q",
+            "petrie",
+            "flags",
+            "vertices",
+            "edges",
+            "faces",
+            "reflexible",
+            "self_dual",
+            "fingerprint",
+        ] {
+            assert!(info.get(key).is_some(), "{name}: missing {key}");
+        }
+        let n = |k: &str| info[k].as_i64().unwrap();
+        assert_eq!(
+            n("vertices") - n("edges") + n("faces"),
+            2 - 2 * n("genus"),
+            "{name}"
+        );
+        assert_eq!(n("flags"), 4 * n("edges"), "{name}");
+        assert_eq!(
+            info["fingerprint"]["order"].as_i64().unwrap() * 2,
+            n("flags"),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn info_text_names_the_map() {
+    let out = regmap(&["info", "R3.1"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("R3.1  {3,7}  genus 3"), "{text}");
+}
+
+#[test]
+fn unknown_name_exits_2_and_suggests_near_names() {
+    let out = regmap(&["info", "R7.100"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("no map is named \"R7.100\""), "{err}");
+    assert!(
+        err.contains("did you mean") && err.contains("R7.1"),
+        "{err}"
+    );
+    let out = regmap(&["info", "octahedrn"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .contains("octahedron")
+    );
+}
+
+#[test]
+fn bad_type_filter_is_a_clear_error() {
+    let out = regmap(&["list", "--type", "3-7"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .contains("expected P,Q")
+    );
+}
+
+#[test]
+fn every_command_has_help() {
+    for cmd in [
+        vec!["--help"],
+        vec!["list", "--help"],
+        vec!["info", "--help"],
+        vec!["bench", "--help"],
+    ] {
+        let out = regmap(&cmd);
+        assert!(out.status.success(), "{cmd:?}");
+        assert!(!out.stdout.is_empty());
+    }
+    let out = regmap(&["list", "--help"]);
+    assert!(
+        String::from_utf8(out.stdout)
+            .unwrap()
+            .contains("hosohedron-n")
+    );
+}
