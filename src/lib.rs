@@ -4,8 +4,10 @@
 //! - [`catalog`]: every map by name, with its presentation over the reflections a, b, c;
 //! - [`group`]: coset enumeration into the permutation group on flags, subgroups, cosets,
 //!   fingerprints;
-//! - [`regular`]: the facts a map's group gives (V, E, F, genus, Petrie length, duality).
+//! - [`regular`]: the facts a map's group gives (V, E, F, genus, Petrie length, duality);
+//! - [`verify`]: proof from a space-model file alone that it carries the named map.
 
 pub mod catalog;
 pub mod group;
 pub mod regular;
+pub mod verify;

@@ -5,6 +5,7 @@ mod bench;
 mod bench_peers;
 mod info;
 mod list;
+mod verify;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -29,6 +30,7 @@ struct Cli {
 enum Command {
     List(list::ListArgs),
     Info(info::InfoArgs),
+    Verify(verify::VerifyArgs),
     Bench(bench::BenchArgs),
 }
 
@@ -73,6 +75,7 @@ pub fn run() -> ExitCode {
     let result = match cli.command {
         Command::List(args) => list::run(args),
         Command::Info(args) => info::run(args),
+        Command::Verify(args) => verify::run(args),
         Command::Bench(args) => bench::run(args),
     };
     match result {

@@ -1,0 +1,224 @@
+//! Proof from a file alone that a decorated surface carries a given map (DESIGN.md §9).
+//!
+//! Input: a closed triangle mesh and the map's edges as polylines of mesh vertices. Faces are
+//! rebuilt by cutting the surface along the polylines, vertices are the polylines' ends, and a flag
+//! is (edge, end, side). The three involutions — a: other end, b: next edge around the vertex in
+//! the same face corner, c: other side — must satisfy every relator of the map, in one orbit of
+//! 2 × order flags. Face labels in the file are not trusted; they are only compared at the end.
+
+pub mod obj;
+pub mod reference;
+pub mod topology;
+
+use crate::group::Word;
+use serde::Serialize;
+use topology::{FanError, Fans};
+
+/// The combinatorial content of a decorated surface file.
+#[derive(Clone, Debug, Default)]
+pub struct SurfaceCells {
+    pub vertex_count: usize,
+    pub triangles: Vec<[u32; 3]>,
+    /// The file's face label of each triangle, if it has them.
+    pub triangle_face: Vec<Option<u32>>,
+    /// Map edges as polylines of mesh vertices, from map vertex to map vertex.
+    pub edges: Vec<Vec<u32>>,
+}
+
+/// What the map should be: its relators over a, b, c and its counts.
+#[derive(Clone, Debug)]
+pub struct ExpectedMap {
+    pub relators: Vec<Word>,
+    pub flags: usize,
+    pub vertices: usize,
+    pub edges: usize,
+    pub faces: usize,
+}
+
+/// The outcome: the counts rebuilt from the file and every check, each with its own verdict.
+#[derive(Clone, Debug, Serialize)]
+pub struct Verification {
+    pub vertices: usize,
+    pub edges: usize,
+    pub faces: usize,
+    pub flags: usize,
+    pub faces_are_disks: bool,
+    pub relators_hold: bool,
+    pub one_orbit: bool,
+    pub labels_agree: Option<bool>,
+    pub problems: Vec<String>,
+}
+
+impl Verification {
+    pub fn is_proof(&self) -> bool {
+        self.problems.is_empty()
+    }
+}
+
+/// A flag: (edge, end 0 or 1, side 0 = left of the edge's direction or 1 = right).
+type FlagIndex = usize;
+
+fn flag(edge: usize, end: usize, side: usize) -> FlagIndex {
+    4 * edge + 2 * end + side
+}
+
+/// Rebuilds the map from the cells and checks it against the expected one.
+pub fn verify(cells: &SurfaceCells, expected: &ExpectedMap) -> Verification {
+    let mut problems = Vec::new();
+    if let Some(j) = cells.edges.iter().position(|p| p.len() < 2) {
+        return failed(cells, format!("edge {j} has fewer than two mesh vertices"));
+    }
+    let fans = match Fans::new(cells.vertex_count, &cells.triangles, &cells.edges)
+        .and_then(|f| f.check_ends().map(|()| f))
+    {
+        Ok(f) => f,
+        Err(e) => return failed(cells, fan_problem(e)),
+    };
+    let involutions = match involutions(cells, &fans) {
+        Ok(inv) => inv,
+        Err(message) => return failed(cells, message),
+    };
+    let map_vertices = {
+        let mut ends: Vec<u32> = cells
+            .edges
+            .iter()
+            .flat_map(|p| [p[0], p[p.len() - 1]])
+            .collect();
+        ends.sort_unstable();
+        ends.dedup();
+        ends.len()
+    };
+    let faces = fans.cut_faces();
+    let faces_are_disks = faces.euler_characteristics.iter().all(|&chi| chi == 1);
+    if !faces_are_disks {
+        let bad = faces
+            .euler_characteristics
+            .iter()
+            .filter(|&&c| c != 1)
+            .count();
+        problems.push(format!(
+            "{bad} faces are not disks (Euler characteristic ≠ 1)"
+        ));
+    }
+    let flags = 4 * cells.edges.len();
+    let relators_hold = expected
+        .relators
+        .iter()
+        .all(|r| (0..flags).all(|f| r.0.iter().fold(f, |x, &s| involutions[s as usize][x]) == f));
+    if !relators_hold {
+        problems.push("a relator of the map does not act trivially on the flags".to_string());
+    }
+    let one_orbit = orbit_size(&involutions) == flags;
+    if !one_orbit {
+        problems.push("the flags fall into more than one orbit".to_string());
+    }
+    for (what, found, wanted) in [
+        ("flags", flags, expected.flags),
+        ("vertices", map_vertices, expected.vertices),
+        ("edges", cells.edges.len(), expected.edges),
+        ("faces", faces.count, expected.faces),
+    ] {
+        if found != wanted {
+            problems.push(format!("{found} {what}, the map has {wanted}"));
+        }
+    }
+    let labels_agree = faces.labels_agree(&cells.triangle_face);
+    if labels_agree == Some(false) {
+        problems.push("the file's face labels disagree with the faces cut out by the edges".into());
+    }
+    Verification {
+        vertices: map_vertices,
+        edges: cells.edges.len(),
+        faces: faces.count,
+        flags,
+        faces_are_disks,
+        relators_hold,
+        one_orbit,
+        labels_agree,
+        problems,
+    }
+}
+
+fn fan_problem(e: FanError) -> String {
+    e.to_string()
+}
+
+fn failed(cells: &SurfaceCells, problem: String) -> Verification {
+    Verification {
+        vertices: 0,
+        edges: cells.edges.len(),
+        faces: 0,
+        flags: 4 * cells.edges.len(),
+        faces_are_disks: false,
+        relators_hold: false,
+        one_orbit: false,
+        labels_agree: None,
+        problems: vec![problem],
+    }
+}
+
+/// The permutations a, b, c of the flags.
+fn involutions(cells: &SurfaceCells, fans: &Fans) -> Result<[Vec<usize>; 3], String> {
+    let n = 4 * cells.edges.len();
+    let mut a = vec![0; n];
+    let mut b = vec![0; n];
+    let mut c = vec![0; n];
+    for j in 0..cells.edges.len() {
+        for end in 0..2 {
+            for side in 0..2 {
+                a[flag(j, end, side)] = flag(j, 1 - end, side);
+                c[flag(j, end, side)] = flag(j, end, 1 - side);
+            }
+        }
+    }
+    // b: around the map vertex at this end, to the next edge end bounding the same sector.
+    for (j, polyline) in cells.edges.iter().enumerate() {
+        for end in 0..2 {
+            let (v, w) = if end == 0 {
+                (polyline[0], polyline[1])
+            } else {
+                (polyline[polyline.len() - 1], polyline[polyline.len() - 2])
+            };
+            for side in 0..2 {
+                // Sides are named along the edge's direction; at end 1 the outgoing segment
+                // runs against it, so left and right swap.
+                let left_of_outgoing = (side == 0) == (end == 0);
+                let (k, k_end, k_left_of_outgoing) = fans
+                    .neighbour_end(v, w, left_of_outgoing)
+                    .ok_or_else(|| format!("edge {j} leaves vertex {v} along no mesh edge"))?;
+                let k_side = if k_left_of_outgoing == (k_end == 0) {
+                    0
+                } else {
+                    1
+                };
+                b[flag(j, end, side)] = flag(k, k_end, k_side);
+            }
+        }
+    }
+    Ok([a, b, c])
+}
+
+fn orbit_size(involutions: &[Vec<usize>; 3]) -> usize {
+    let n = involutions[0].len();
+    if n == 0 {
+        return 0;
+    }
+    let mut seen = vec![false; n];
+    let mut stack = vec![0];
+    seen[0] = true;
+    let mut count = 1;
+    while let Some(x) = stack.pop() {
+        for inv in involutions {
+            let y = inv[x];
+            if !seen[y] {
+                seen[y] = true;
+                count += 1;
+                stack.push(y);
+            }
+        }
+    }
+    count
+}
+
+#[cfg(test)]
+mod tests;
