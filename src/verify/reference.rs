@@ -38,15 +38,14 @@ pub fn reference_surface(group: &Group) -> SurfaceCells {
         vertex_count: centre_base + n,
         ..Default::default()
     };
-    for g in 0..n {
+    for (g, &[ma, mb, mc]) in side_id.iter().enumerate() {
         let m = (face_base + faces.class_of[g] as usize) as u32;
         let v = (vertex_base + vertices.class_of[g] as usize) as u32;
         let o = (edge_base + edges.class_of[g] as usize) as u32;
-        let [ma, mb, mc] = side_id[g];
         let x = (centre_base + g) as u32;
         // The flag's boundary M → (side b) → N → (side c) → O → (side a) → M.
         let ring = [m, mb, v, mc, o, ma];
-        let even = group.length(g as u32) % 2 == 0;
+        let even = group.length(g as u32).is_multiple_of(2);
         for i in 0..6 {
             let (p, q) = (ring[i], ring[(i + 1) % 6]);
             cells

@@ -224,13 +224,13 @@ impl<'a> Fans<'a> {
         let mut number = vec![u32::MAX; n];
         let mut face_of_triangle = vec![0u32; n];
         let mut count = 0u32;
-        for t in 0..n {
+        for (t, face) in face_of_triangle.iter_mut().enumerate() {
             let root = find(&mut parent, t);
             if number[root] == u32::MAX {
                 number[root] = count;
                 count += 1;
             }
-            face_of_triangle[t] = number[root];
+            *face = number[root];
         }
         // Twice the Euler characteristic: +2 per triangle, −1 per half-edge (an uncut edge has
         // two in the face, a cut edge one per side), +2 per arc of a vertex fan between cuts.
