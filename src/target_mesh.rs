@@ -1,0 +1,570 @@
+//! 3D meshes of target surfaces (DESIGN.md §6): a genus-0 or genus-1 base map doubled into an outer
+//! and an inner wall, with disks cut around the chopped corners so the walls meet on their rims
+//! (the tunnels).
+//!
+//! A tile is (flag g of the base map, wall). Its polygon is the base triangle with each chopped
+//! corner replaced by a rim arc (the new side d). Every k-gon tile is meshed the same way in every
+//! geometry — k quads around its centre, each an n×n grid — and every mesh vertex is named by a key
+//! that the tiles sharing it compute alike, so the assembled mesh is watertight by construction and
+//! the same graph can later be laid out in the hyperbolic plane.
+
+use crate::embed::Embedding;
+use crate::group::Group;
+use glam::DVec3;
+use std::collections::HashMap;
+
+/// Corner kinds of the base triangle: M (face centre), N (vertex), O (edge midpoint).
+pub const CORNER_GENERATORS: [[u8; 2]; 3] = [[0, 1], [1, 2], [2, 0]];
+
+/// User-settable shape of a target mesh.
+#[derive(Clone, Copy, Debug)]
+pub struct MeshParams {
+    /// Grid cells along each half side of a tile.
+    pub resolution: usize,
+    /// Distance of each wall from the base surface (base units: unit sphere, torus of major
+    /// radius 1); capped at 0.6 × the smallest chop radius so tunnels stay round.
+    pub wall_offset: f64,
+    /// Chop radius as a fraction of the largest radius that keeps the disks apart.
+    pub chop_fraction: f64,
+    /// Taubin smoothing steps (λ/μ pairs, which smooth without shrinking).
+    pub smoothing: usize,
+}
+
+impl Default for MeshParams {
+    fn default() -> Self {
+        MeshParams {
+            resolution: 3,
+            wall_offset: 0.12,
+            chop_fraction: 0.6,
+            smoothing: 10,
+        }
+    }
+}
+
+/// The assembled surface.
+#[derive(Clone, Debug)]
+pub struct TargetMesh {
+    pub positions: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+    /// Tile of each triangle: 2 × flag + wall (0 outer, 1 inner).
+    pub tile_of_triangle: Vec<u32>,
+    /// Per tile, the global vertex of every grid point, quad by quad ((n+1)² per quad).
+    pub tile_grids: Vec<Vec<u32>>,
+}
+
+/// A corner of a tile polygon: a base corner, or where a chopped corner's rim meets side `side`.
+#[derive(Clone, Copy, Debug)]
+enum PolyCorner {
+    Base(u8),
+    Rim { kind: u8, side: u8 },
+}
+
+/// A side of a tile polygon: a base side (a, b, c) or the rim arc around a chopped corner.
+#[derive(Clone, Copy, Debug)]
+enum PolySide {
+    Base(u8),
+    Arc(u8),
+}
+
+/// What names a mesh vertex, so that every tile holding it finds the same one.
+#[derive(Clone, Copy, Debug, Hash, PartialEq, Eq)]
+enum Key {
+    Corner {
+        kind: u8,
+        coset: u32,
+        wall: u8,
+    },
+    Rim {
+        kind: u8,
+        side: u8,
+        pair: u32,
+    },
+    Side {
+        side: u8,
+        pair: u32,
+        wall: u8,
+        index: u32,
+    },
+    Arc {
+        kind: u8,
+        flag: u32,
+        index: u32,
+    },
+    Inner {
+        tile: u32,
+        index: u32,
+    },
+}
+
+/// Side s of the base triangle runs from corner (s + 2) mod 3 to corner s (a: O→M, b: M→N,
+/// c: N→O), so the local order M, b, N, c, O, a goes once around.
+fn side_ends(s: u8) -> (u8, u8) {
+    ((s + 2) % 3, s)
+}
+
+/// The polygon of a tile with the given chops, as corners and the sides after each.
+fn tile_polygon(chopped: [bool; 3]) -> (Vec<PolyCorner>, Vec<PolySide>) {
+    let mut corners = Vec::new();
+    let mut sides = Vec::new();
+    for x in 0..3u8 {
+        let (before, after) = (x, (x + 1) % 3);
+        if chopped[x as usize] {
+            corners.push(PolyCorner::Rim {
+                kind: x,
+                side: before,
+            });
+            sides.push(PolySide::Arc(x));
+            corners.push(PolyCorner::Rim {
+                kind: x,
+                side: after,
+            });
+        } else {
+            corners.push(PolyCorner::Base(x));
+        }
+        sides.push(PolySide::Base(after));
+    }
+    (corners, sides)
+}
+
+/// Chop radius of each corner kind: a fraction of the distance to the opposite side, and of half
+/// the distance to an adjacent chopped corner.
+fn chop_radii(e: &Embedding, chopped: [bool; 3], fraction: f64) -> [f64; 3] {
+    let t = e.corners[0];
+    let mut radii = [0.0; 3];
+    for x in 0..3 {
+        if !chopped[x] {
+            continue;
+        }
+        let (y, z) = ((x + 1) % 3, (x + 2) % 3);
+        let opposite = (0..=64)
+            .map(|i| {
+                let w = i as f64 / 64.0;
+                e.surface
+                    .distance(t[x], e.surface.blend(&[t[y], t[z]], &[1.0 - w, w]))
+            })
+            .fold(f64::INFINITY, f64::min);
+        let mut limit = opposite;
+        for other in [y, z] {
+            if chopped[other] {
+                limit = limit.min(e.surface.distance(t[x], t[other]) / 2.0);
+            }
+        }
+        radii[x] = fraction * limit;
+    }
+    radii
+}
+
+struct Builder<'a> {
+    group: &'a Group,
+    e: &'a Embedding,
+    chopped: [bool; 3],
+    radii: [f64; 3],
+    n: usize,
+    cosets: [Vec<u32>; 3],
+    ids: HashMap<Key, u32>,
+    /// Base-surface point of each vertex, and its flag (for the nearest chopped corners).
+    base: Vec<(DVec3, u32)>,
+}
+
+impl Builder<'_> {
+    fn vertex(&mut self, key: Key, point: impl FnOnce() -> DVec3, flag: u32) -> u32 {
+        if let Some(&id) = self.ids.get(&key) {
+            return id;
+        }
+        let id = self.base.len() as u32;
+        self.base.push((point(), flag));
+        self.ids.insert(key, id);
+        id
+    }
+
+    fn corner_point(&self, g: u32, c: PolyCorner) -> DVec3 {
+        let t = &self.e.corners[g as usize];
+        match c {
+            PolyCorner::Base(x) => t[x as usize],
+            PolyCorner::Rim { kind, side } => {
+                let (from, to) = side_ends(side);
+                let other = if from == kind { to } else { from };
+                let (centre, toward) = (t[kind as usize], t[other as usize]);
+                self.e
+                    .surface
+                    .around(centre, toward, toward, 0.0, self.radii[kind as usize])
+            }
+        }
+    }
+
+    fn corner_key(&self, g: u32, wall: u8, c: PolyCorner) -> Key {
+        match c {
+            PolyCorner::Base(x) => Key::Corner {
+                kind: x,
+                coset: self.cosets[x as usize][g as usize],
+                wall,
+            },
+            PolyCorner::Rim { kind, side } => Key::Rim {
+                kind,
+                side,
+                pair: g.min(self.group.right(g, side)),
+            },
+        }
+    }
+
+    /// Point `j` of 2n along a polygon side from `start` to `end`.
+    fn side_point(&self, g: u32, side: PolySide, start: DVec3, end: DVec3, j: usize) -> DVec3 {
+        let t = j as f64 / (2 * self.n) as f64;
+        match side {
+            PolySide::Base(_) => self.e.surface.blend(&[start, end], &[1.0 - t, t]),
+            PolySide::Arc(x) => {
+                let centre = self.e.corners[g as usize][x as usize];
+                self.e
+                    .surface
+                    .around(centre, start, end, t, self.radii[x as usize])
+            }
+        }
+    }
+
+    fn side_key(&self, g: u32, wall: u8, side: PolySide, j: usize) -> Key {
+        match side {
+            PolySide::Base(s) => Key::Side {
+                side: s,
+                pair: g.min(self.group.right(g, s)),
+                wall,
+                index: j as u32,
+            },
+            PolySide::Arc(x) => Key::Arc {
+                kind: x,
+                flag: g,
+                index: j as u32,
+            },
+        }
+    }
+
+    /// Meshes one tile: returns its grid (global ids, quad by quad) and appends triangles.
+    fn tile(&mut self, g: u32, wall: u8, triangles: &mut Vec<[u32; 3]>) -> Vec<u32> {
+        let n = self.n;
+        let tile = 2 * g + wall as u32;
+        let (corners, sides) = tile_polygon(self.chopped);
+        let k = corners.len();
+        let corner_pts: Vec<DVec3> = corners.iter().map(|&c| self.corner_point(g, c)).collect();
+        // Base points along every side, 0..=2n from corner i to corner i+1.
+        let side_pts: Vec<Vec<DVec3>> = (0..k)
+            .map(|i| {
+                let (a, b) = (corner_pts[i], corner_pts[(i + 1) % k]);
+                (0..=2 * n)
+                    .map(|j| self.side_point(g, sides[i], a, b, j))
+                    .collect()
+            })
+            .collect();
+        let weights = vec![1.0 / k as f64; k];
+        let centre = self.e.surface.blend(&corner_pts, &weights);
+        let spoke = |i: usize, t: usize| -> DVec3 {
+            let w = t as f64 / n as f64;
+            self.e
+                .surface
+                .blend(&[side_pts[i][n], centre], &[1.0 - w, w])
+        };
+        let spoke_pts: Vec<Vec<DVec3>> = (0..k)
+            .map(|i| (0..=n).map(|t| spoke(i, t)).collect())
+            .collect();
+        let inner = |index: usize| Key::Inner {
+            tile,
+            index: index as u32,
+        };
+        let spoke_index = |i: usize, t: usize| 1 + i * (n - 1) + (t - 1);
+        let quad_index = |i: usize, u: usize, v: usize| {
+            1 + k * (n - 1) + i * (n - 1) * (n - 1) + (u - 1) * (n - 1) + (v - 1)
+        };
+        let mut grid = Vec::with_capacity(k * (n + 1) * (n + 1));
+        for i in 0..k {
+            let prev = (i + k - 1) % k;
+            for u in 0..=n {
+                for v in 0..=n {
+                    // Corner C_i at (0,0); u along side i to S_i, v back along side i−1 to
+                    // S_{i−1}; the opposite corner is the centre.
+                    let id = if u == 0 && v == 0 {
+                        let key = self.corner_key(g, wall, corners[i]);
+                        self.vertex(key, || corner_pts[i], g)
+                    } else if v == 0 {
+                        let key = self.side_key(g, wall, sides[i], u);
+                        self.vertex(key, || side_pts[i][u], g)
+                    } else if u == 0 {
+                        let key = self.side_key(g, wall, sides[prev], 2 * n - v);
+                        self.vertex(key, || side_pts[prev][2 * n - v], g)
+                    } else if u == n && v == n {
+                        self.vertex(inner(0), || centre, g)
+                    } else if u == n {
+                        self.vertex(inner(spoke_index(i, v)), || spoke_pts[i][v], g)
+                    } else if v == n {
+                        self.vertex(inner(spoke_index(prev, u)), || spoke_pts[prev][u], g)
+                    } else {
+                        let (su, sv) = (u as f64 / n as f64, v as f64 / n as f64);
+                        let coons = side_pts[i][u] * (1.0 - sv)
+                            + spoke_pts[prev][u] * sv
+                            + side_pts[prev][2 * n - v] * (1.0 - su)
+                            + spoke_pts[i][v] * su
+                            - (corner_pts[i] * (1.0 - su) * (1.0 - sv)
+                                + side_pts[i][n] * su * (1.0 - sv)
+                                + side_pts[prev][n] * (1.0 - su) * sv
+                                + centre * su * sv);
+                        let p = self.e.surface.blend(&[coons], &[1.0]);
+                        self.vertex(inner(quad_index(i, u, v)), || p, g)
+                    };
+                    grid.push(id);
+                }
+            }
+        }
+        // Outward for an even flag's outer tile; a reflection or the inner wall reverses it.
+        let reversed = (self.group.length(g) % 2 == 1) != (wall == 1);
+        let at = |i: usize, u: usize, v: usize| grid[i * (n + 1) * (n + 1) + u * (n + 1) + v];
+        for i in 0..k {
+            for u in 0..n {
+                for v in 0..n {
+                    let (p00, p10, p11, p01) = (
+                        at(i, u, v),
+                        at(i, u + 1, v),
+                        at(i, u + 1, v + 1),
+                        at(i, u, v + 1),
+                    );
+                    for tri in [[p00, p10, p11], [p00, p11, p01]] {
+                        triangles.push(if reversed {
+                            [tri[0], tri[2], tri[1]]
+                        } else {
+                            tri
+                        });
+                    }
+                }
+            }
+        }
+        grid
+    }
+}
+
+/// Builds the 3D mesh of the doubled base map with the given corner kinds chopped.
+pub fn target_mesh(
+    group: &Group,
+    e: &Embedding,
+    chopped: [bool; 3],
+    params: &MeshParams,
+) -> TargetMesh {
+    let radii = chop_radii(e, chopped, params.chop_fraction);
+    let cosets = CORNER_GENERATORS.map(|gens| group.generator_cosets(&gens).class_of);
+    let mut b = Builder {
+        group,
+        e,
+        chopped,
+        radii,
+        n: params.resolution.max(1),
+        cosets,
+        ids: HashMap::new(),
+        base: Vec::new(),
+    };
+    let mut triangles = Vec::new();
+    let mut tile_of_triangle = Vec::new();
+    let mut tile_grids = Vec::new();
+    for g in 0..group.order() as u32 {
+        for wall in 0..2u8 {
+            let before = triangles.len();
+            tile_grids.push(b.tile(g, wall, &mut triangles));
+            tile_of_triangle.extend(std::iter::repeat_n(
+                2 * g + wall as u32,
+                triangles.len() - before,
+            ));
+        }
+    }
+    let smallest = radii
+        .iter()
+        .copied()
+        .filter(|&r| r > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let offset = params.wall_offset.min(0.6 * smallest);
+    let wall_of_vertex = wall_sides(b.base.len(), &triangles, &tile_of_triangle);
+    let positions = b
+        .base
+        .iter()
+        .zip(&wall_of_vertex)
+        .map(|(&(x, flag), &sign)| {
+            let rim = nearest_rim(group, e, chopped, &radii, flag, x);
+            let (p, normal) = e.surface.to_space(x);
+            p + normal * (sign * offset * rim_profile(rim, 1.5 * offset))
+        })
+        .collect();
+    let mut mesh = TargetMesh {
+        positions,
+        triangles,
+        tile_of_triangle,
+        tile_grids,
+    };
+    smooth(&mut mesh, params.smoothing);
+    mesh
+}
+
+/// +1 for vertices of outer tiles, −1 for inner ones (rim vertices, on both, get offset 0 anyway).
+fn wall_sides(count: usize, triangles: &[[u32; 3]], tile_of_triangle: &[u32]) -> Vec<f64> {
+    let mut sign = vec![1.0; count];
+    for (tri, &tile) in triangles.iter().zip(tile_of_triangle) {
+        if tile % 2 == 1 {
+            for &v in tri {
+                sign[v as usize] = -1.0;
+            }
+        }
+    }
+    sign
+}
+
+/// Distance past the nearest rim among the chopped corners of the flag and its neighbours.
+fn nearest_rim(
+    group: &Group,
+    e: &Embedding,
+    chopped: [bool; 3],
+    radii: &[f64; 3],
+    flag: u32,
+    x: DVec3,
+) -> f64 {
+    let mut best = f64::INFINITY;
+    for h in [
+        flag,
+        group.right(flag, 0),
+        group.right(flag, 1),
+        group.right(flag, 2),
+    ] {
+        for kind in 0..3 {
+            if chopped[kind] {
+                let d = e.surface.distance(x, e.corners[h as usize][kind]) - radii[kind];
+                best = best.min(d);
+            }
+        }
+    }
+    best.max(0.0)
+}
+
+/// Height of a wall over the base surface at distance s past the rim: 0 on the rim, rising along
+/// a quarter circle of width `bend` to 1, so the tunnel's lip is round.
+fn rim_profile(s: f64, bend: f64) -> f64 {
+    let t = 1.0 - (s / bend).clamp(0.0, 1.0);
+    (1.0 - t * t).sqrt()
+}
+
+/// Taubin λ/μ smoothing over the mesh's vertex neighbours.
+fn smooth(mesh: &mut TargetMesh, steps: usize) {
+    let n = mesh.positions.len();
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for t in &mesh.triangles {
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            if !neighbours[a as usize].contains(&b) {
+                neighbours[a as usize].push(b);
+                neighbours[b as usize].push(a);
+            }
+        }
+    }
+    for _ in 0..steps {
+        for factor in [0.5, -0.53] {
+            let moved: Vec<DVec3> = (0..n)
+                .map(|v| {
+                    let nb = &neighbours[v];
+                    let mean = nb
+                        .iter()
+                        .map(|&w| mesh.positions[w as usize])
+                        .sum::<DVec3>()
+                        / nb.len() as f64;
+                    mesh.positions[v] + (mean - mesh.positions[v]) * factor
+                })
+                .collect();
+            mesh.positions = moved;
+        }
+    }
+}
+
+/// Genus of the doubled base of genus `base_genus` with `chopped_points` disks cut: 2g + k − 1.
+pub fn expected_genus(base_genus: u32, chopped_points: usize) -> i64 {
+    2 * base_genus as i64 + chopped_points as i64 - 1
+}
+
+/// Number of chopped points: one per coset of each chopped corner's stabiliser.
+pub fn chopped_points(group: &Group, chopped: [bool; 3]) -> usize {
+    (0..3)
+        .filter(|&x| chopped[x])
+        .map(|x| group.generator_cosets(&CORNER_GENERATORS[x]).classes)
+        .sum()
+}
+
+impl TargetMesh {
+    /// V − E + F of the mesh.
+    pub fn euler_characteristic(&self) -> i64 {
+        let mut edges = std::collections::HashSet::new();
+        for t in &self.triangles {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                edges.insert((a.min(b), a.max(b)));
+            }
+        }
+        self.positions.len() as i64 - edges.len() as i64 + self.triangles.len() as i64
+    }
+
+    /// Signed volume enclosed (positive when triangles face outward).
+    pub fn signed_volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.positions[i as usize]);
+                a.dot(b.cross(c)) / 6.0
+            })
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalog::Catalogue;
+    use crate::embed::embed;
+    use crate::regular::RegularMap;
+    use crate::verify::topology::Fans;
+
+    fn check(name: &str, chopped: [bool; 3], params: &MeshParams) {
+        let map = Catalogue::shipped().find(name).unwrap();
+        let r = RegularMap::build(map).unwrap();
+        let (p, q) = map.pq();
+        let e = embed(&r.group, p, q, &map.relators()).unwrap();
+        let mesh = target_mesh(&r.group, &e, chopped, params);
+        let label = format!("{name} chopped {chopped:?}");
+        Fans::new(mesh.positions.len(), &mesh.triangles, &[])
+            .unwrap_or_else(|err| panic!("{label}: {err}"));
+        let genus = expected_genus(map.genus(), chopped_points(&r.group, chopped));
+        assert_eq!(mesh.euler_characteristic(), 2 - 2 * genus, "{label}");
+        assert!(mesh.signed_volume() > 0.0, "{label}: faces point inward");
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+            assert!(
+                (b - a).cross(c - a).length() > 1e-12,
+                "{label}: degenerate triangle"
+            );
+        }
+        assert_eq!(mesh.tile_grids.len(), 2 * r.group.order());
+    }
+
+    #[test]
+    fn every_small_base_and_chop_set_gives_a_closed_surface_of_the_right_genus() {
+        let params = MeshParams {
+            resolution: 2,
+            smoothing: 2,
+            ..Default::default()
+        };
+        let names: Vec<&str> = Catalogue::shipped()
+            .entries
+            .iter()
+            .filter(|e| e.genus == 0 || (e.genus == 1 && e.rotation_order <= 96))
+            .map(|e| e.name.as_str())
+            .collect();
+        for name in names {
+            for mask in 1..8u8 {
+                let chopped = [mask & 1 != 0, mask & 2 != 0, mask & 4 != 0];
+                check(name, chopped, &params);
+            }
+        }
+    }
+
+    #[test]
+    fn default_resolution_on_the_tetrus_and_the_eight_hole_ring() {
+        check("tetrahedron", [true, false, false], &MeshParams::default());
+        check("hosohedron-8", [true, false, false], &MeshParams::default());
+    }
+}
