@@ -9,6 +9,7 @@
 //! - [`target_mesh`]: doubled, chopped base maps as closed 3D meshes (the target surfaces);
 //! - [`verify`]: proof from a space-model file alone that it carries the named map.
 
+pub mod align;
 pub mod catalog;
 pub mod embed;
 pub mod group;
