@@ -1,0 +1,117 @@
+//! `regmap plane NAME`: the plane model of a map as an SVG picture (and optionally a PNG).
+
+use super::CliError;
+use regmap::catalog::Catalogue;
+use regmap::colouring::face_colourings;
+use regmap::plane::png::render_png;
+use regmap::plane::svg::{SvgOptions, plane_svg};
+use regmap::plane::{PlaneError, PlaneModel};
+use regmap::regular::RegularMap;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Draw a map's plane model: one triangle per flag in the Poincaré disk, on the sphere
+/// (stereographic picture) or in the plane, faces coloured by cosets of a subgroup.
+#[derive(clap::Args)]
+pub struct PlaneArgs {
+    /// Map name, e.g. R7.1, R3.1' (dual), cube, T44-2-0.
+    name: String,
+    /// SVG file to write [default: output/NAME/plane.svg, a dual's NAME ending in -dual].
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Also render the picture to this PNG file.
+    #[arg(long)]
+    png: Option<PathBuf>,
+    /// Width and height of the picture in pixels.
+    #[arg(long, default_value_t = 1024)]
+    size: u32,
+    /// Use a colouring with exactly this many face colours (default: the fewest found).
+    #[arg(long, value_name = "K")]
+    colours: Option<usize>,
+    /// Draw numbered arrows on the paired boundary sides.
+    #[arg(long)]
+    pairings: bool,
+}
+
+impl From<PlaneError> for CliError {
+    fn from(e: PlaneError) -> Self {
+        CliError::input(e.to_string())
+    }
+}
+
+pub fn run(args: PlaneArgs) -> Result<(), CliError> {
+    if !(16..=16384).contains(&args.size) {
+        return Err(CliError::input(
+            "--size must be between 16 and 16384 pixels",
+        ));
+    }
+    let map = Catalogue::shipped().find(&args.name)?;
+    let regular = RegularMap::build(map)?;
+    let group = &regular.group;
+    let model = PlaneModel::build(group)?;
+    let candidates = face_colourings(group);
+    let colouring = match args.colours {
+        None => &candidates[0],
+        Some(k) => candidates.iter().find(|c| c.colours == k).ok_or_else(|| {
+            let counts: Vec<String> = candidates.iter().map(|c| c.colours.to_string()).collect();
+            CliError::input(format!(
+                "no colouring of {} by cosets with {k} colours was found; available: {}",
+                map.name(),
+                counts.join(", ")
+            ))
+        })?,
+    };
+    let (p, q) = map.pq();
+    let options = SvgOptions {
+        size: args.size as f64,
+        pairings: args.pairings,
+        title: format!("{} {{{p},{q}}} plane model", map.name()),
+    };
+    let svg = plane_svg(&model, colouring, group, &options);
+    let svg_path = args.output.clone().unwrap_or_else(|| {
+        Path::new("output")
+            .join(map.name().replace('\'', "-dual"))
+            .join("plane.svg")
+    });
+    write_atomically(&svg_path, svg.as_bytes())?;
+    println!(
+        "{} {{{p},{q}}} {:?}: {} triangles, {} boundary sides, {} colours → {}",
+        map.name(),
+        model.geometry,
+        model.tiles.len(),
+        model.pairings.len(),
+        colouring.colours,
+        svg_path.display()
+    );
+    if let Some(png_path) = &args.png {
+        let png = render_png(&svg, args.size).map_err(CliError::failure)?;
+        write_atomically(png_path, &png)?;
+        println!("  PNG {}×{} → {}", args.size, args.size, png_path.display());
+    }
+    Ok(())
+}
+
+/// Writes to a temporary file beside the target, then renames it over the target, so a reader
+/// never sees half a file.
+fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let fail =
+        |e: std::io::Error| CliError::failure(format!("cannot write {}: {e}", path.display()));
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    fs::create_dir_all(dir).map_err(fail)?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let temporary = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = fs::File::create(&temporary)
+        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
+        .and_then(|()| fs::rename(&temporary, path));
+    if result.is_err() {
+        let _ = fs::remove_file(&temporary);
+    }
+    result.map_err(fail)
+}

@@ -1,0 +1,252 @@
+//! Properties of plane models over many maps: areas, pairings, no overlaps, point location.
+
+use super::*;
+use crate::catalog::{Catalogue, MapRef, Source};
+use crate::geometry::locate;
+use crate::regular::RegularMap;
+use std::f64::consts::PI;
+
+/// A small deterministic generator (xorshift64*), so samples are the same on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// The genus-0 and genus-1 maps, every reflexible map of genus ≤ 10 with its dual, and a seeded
+/// sample of the larger ones.
+fn sample_maps() -> Vec<MapRef<'static>> {
+    let cat = Catalogue::shipped();
+    let mut maps: Vec<MapRef> = Vec::new();
+    for entry in &cat.entries {
+        let wanted = match entry.source {
+            Source::Spherical | Source::Toroidal => true,
+            Source::Conder { .. } => entry.listed_reflexible && entry.genus <= 10,
+        };
+        if wanted {
+            maps.push(MapRef { entry, dual: false });
+            maps.push(MapRef { entry, dual: true });
+        }
+    }
+    let rest: Vec<_> = cat.conder_reflexible().filter(|e| e.genus > 10).collect();
+    let mut rng = Rng(0x5eed_0003);
+    for _ in 0..16 {
+        let entry = rest[rng.below(rest.len())];
+        maps.push(MapRef {
+            entry,
+            dual: rng.next() % 2 == 1,
+        });
+    }
+    maps
+}
+
+fn model_of(map: MapRef<'_>) -> (RegularMap<'_>, PlaneModel) {
+    let regular = RegularMap::build(map).unwrap();
+    let model = PlaneModel::build(&regular.group).unwrap();
+    (regular, model)
+}
+
+#[test]
+fn every_flag_has_one_tile_and_the_areas_add_up() {
+    for map in sample_maps() {
+        let (regular, model) = model_of(map);
+        let name = map.name();
+        let n = regular.group.order();
+        assert_eq!(model.tiles.len(), n, "{name}");
+        assert_eq!((model.p(), model.q()), map.pq(), "{name}");
+        for (i, tile) in model.tiles.iter().enumerate() {
+            assert_eq!(model.tile_of_flag[tile.flag as usize] as usize, i);
+        }
+        let facts = regular.facts();
+        let chi = facts.vertices as f64 - facts.edges as f64 + facts.faces as f64;
+        let expected = match model.geometry {
+            Geometry::Hyperbolic => -2.0 * PI * chi,
+            Geometry::Spherical => 4.0 * PI,
+            Geometry::Euclidean => n as f64 * model.triangle.area(),
+        };
+        let area = model.area();
+        assert!(
+            (area - expected).abs() < 1e-8 * expected.max(1.0),
+            "{name}: area {area} expected {expected}"
+        );
+    }
+}
+
+#[test]
+fn pairings_take_each_boundary_side_onto_its_partner() {
+    for map in sample_maps() {
+        let (regular, model) = model_of(map);
+        let name = map.name();
+        let g = model.geometry;
+        if g == Geometry::Spherical {
+            // The whole sphere is one region: no side is on a boundary.
+            assert!(model.pairings.is_empty(), "{name}");
+        } else {
+            assert!(!model.pairings.is_empty(), "{name}");
+        }
+        for pairing in &model.pairings {
+            let p = &pairing.isometry;
+            assert!(!p.is_reflection(), "{name}");
+            assert_eq!(
+                pairing.partner,
+                regular.group.right(pairing.flag, pairing.side)
+            );
+            let from = model.side_ends(pairing.flag, pairing.side);
+            let to = model.side_ends(pairing.partner, pairing.side);
+            for (u, v) in from.iter().zip(&to) {
+                assert!((p.apply(*u) - *v).abs() < 1e-9, "{name}: {u:?} ↦ {v:?}");
+            }
+            let back = model
+                .pairing(pairing.partner, pairing.side)
+                .expect("partner on the boundary");
+            // Inverse pairings (compared on points: the matrices of long translations are large).
+            for z in model.tile(pairing.partner).corners {
+                assert!((p.apply(back.isometry.apply(z)) - z).abs() < 1e-9, "{name}");
+            }
+            // An isometry: distances between the tile's corners and centre are kept.
+            let tile = model.tile(pairing.flag);
+            let points = [
+                tile.corners[0],
+                tile.corners[1],
+                tile.corners[2],
+                tile.centre,
+            ];
+            for i in 0..4 {
+                for j in 0..i {
+                    let d = g.distance(points[i], points[j]);
+                    let e = g.distance(p.apply(points[i]), p.apply(points[j]));
+                    assert!((d - e).abs() < 1e-7 * d.max(1.0), "{name}: {d} vs {e}");
+                }
+            }
+        }
+    }
+}
+
+/// The Klein model of the disk (geodesics straight) or the plane itself: where a tile's corners'
+/// bounding box holds the tile.
+fn flat(g: Geometry, z: Complex) -> Complex {
+    match g {
+        Geometry::Hyperbolic => z.scale(2.0 / (1.0 + z.norm_sqr())),
+        _ => z,
+    }
+}
+
+/// Tiles whose interior holds the centre of another tile, found through a grid of bounding
+/// boxes (all pairs on the sphere, whose tilings are small).
+fn overlapping_tiles(model: &PlaneModel) -> Vec<(Element, Element)> {
+    let g = model.geometry;
+    let strictly_inside = |tile: &Tile, z: Complex| {
+        let w = tile.transform.inverse().apply(z);
+        model.triangle.mirrors.iter().all(|m| m.side(w) > 1e-9)
+    };
+    let mut found = Vec::new();
+    if g == Geometry::Spherical {
+        for a in &model.tiles {
+            for b in &model.tiles {
+                if a.flag != b.flag && strictly_inside(b, a.centre) {
+                    found.push((a.flag, b.flag));
+                }
+            }
+        }
+        return found;
+    }
+    let boxes: Vec<(Complex, Complex)> = model
+        .tiles
+        .iter()
+        .map(|t| {
+            let f = t.corners.map(|z| flat(g, z));
+            let lo = Complex::new(
+                f.iter().map(|z| z.re).fold(f64::MAX, f64::min),
+                f.iter().map(|z| z.im).fold(f64::MAX, f64::min),
+            );
+            let hi = Complex::new(
+                f.iter().map(|z| z.re).fold(f64::MIN, f64::max),
+                f.iter().map(|z| z.im).fold(f64::MIN, f64::max),
+            );
+            (lo, hi)
+        })
+        .collect();
+    let lo = boxes.iter().fold(Complex::new(f64::MAX, f64::MAX), |a, b| {
+        Complex::new(a.re.min(b.0.re), a.im.min(b.0.im))
+    });
+    let hi = boxes.iter().fold(Complex::new(f64::MIN, f64::MIN), |a, b| {
+        Complex::new(a.re.max(b.1.re), a.im.max(b.1.im))
+    });
+    let cells = ((model.tiles.len() as f64).sqrt().ceil() as usize).max(1);
+    let cell_of = |x: f64, lo: f64, hi: f64| {
+        (((x - lo) / (hi - lo + 1e-12)) * cells as f64)
+            .floor()
+            .clamp(0.0, cells as f64 - 1.0) as usize
+    };
+    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cells * cells];
+    for (i, (a, b)) in boxes.iter().enumerate() {
+        for x in cell_of(a.re, lo.re, hi.re)..=cell_of(b.re, lo.re, hi.re) {
+            for y in cell_of(a.im, lo.im, hi.im)..=cell_of(b.im, lo.im, hi.im) {
+                grid[x * cells + y].push(i);
+            }
+        }
+    }
+    for (i, tile) in model.tiles.iter().enumerate() {
+        let c = flat(g, tile.centre);
+        let cell = cell_of(c.re, lo.re, hi.re) * cells + cell_of(c.im, lo.im, hi.im);
+        for &j in &grid[cell] {
+            if j != i && strictly_inside(&model.tiles[j], tile.centre) {
+                found.push((tile.flag, model.tiles[j].flag));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn no_two_tiles_overlap() {
+    for map in sample_maps() {
+        let (_, model) = model_of(map);
+        for tile in &model.tiles {
+            let w = tile.transform.inverse().apply(tile.centre);
+            assert!(model.triangle.contains(w, 1e-9));
+        }
+        let overlaps = overlapping_tiles(&model);
+        assert!(
+            overlaps.is_empty(),
+            "{}: {:?}",
+            map.name(),
+            &overlaps[..overlaps.len().min(5)]
+        );
+    }
+}
+
+#[test]
+fn point_location_finds_the_flag_of_random_points() {
+    let mut rng = Rng(0x10ca7e);
+    let mut geometries = std::collections::HashSet::new();
+    for map in sample_maps() {
+        let (regular, model) = model_of(map);
+        let g = model.geometry;
+        geometries.insert(g);
+        let corners = model.triangle.corners().map(|z| g.lift(z));
+        for _ in 0..40 {
+            let tile = &model.tiles[rng.below(model.tiles.len())];
+            // A random point strictly inside the fundamental triangle (a positive combination of
+            // the lifted corners), moved into the tile.
+            let w = [rng.unit() + 0.02, rng.unit() + 0.02, rng.unit() + 0.02];
+            let v = [0, 1, 2].map(|i| (0..3).map(|k| w[k] * corners[k][i]).sum::<f64>());
+            let z = tile.transform.apply(g.project(v));
+            let location = locate(&model.triangle, z).expect("located");
+            assert_eq!(location.flag(&regular.group), tile.flag, "{}", map.name());
+            assert!((location.transform.apply(location.base_point) - z).abs() < 1e-9);
+        }
+    }
+    assert_eq!(geometries.len(), 3);
+}
