@@ -5,14 +5,22 @@
 //! - [`group`]: coset enumeration into the permutation group on flags, subgroups, cosets,
 //!   fingerprints;
 //! - [`regular`]: the facts a map's group gives (V, E, F, genus, Petrie length, duality);
+//! - [`geometry`]: isometries of the disk, sphere and plane, the fundamental triangle, point
+//!   location;
+//! - [`plane`]: plane models (one triangle per flag, side pairings) and their pictures;
+//! - [`colouring`]: face colourings by cosets of a subgroup over the face stabiliser;
 //! - [`embed`]: genus-0 and genus-1 maps on the sphere and a torus of revolution;
 //! - [`target_mesh`]: doubled, chopped base maps as closed 3D meshes (the target surfaces);
+//! - [`align`]: target regions placed in a map's hyperbolic plane, proven by an isomorphism;
 //! - [`verify`]: proof from a space-model file alone that it carries the named map.
 
 pub mod align;
 pub mod catalog;
+pub mod colouring;
 pub mod embed;
+pub mod geometry;
 pub mod group;
+pub mod plane;
 pub mod regular;
 pub mod target_mesh;
 pub mod verify;

@@ -5,6 +5,7 @@ mod bench;
 mod bench_peers;
 mod info;
 mod list;
+mod plane;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -32,6 +33,7 @@ enum Command {
     Info(info::InfoArgs),
     Verify(verify::VerifyArgs),
     Bench(bench::BenchArgs),
+    Plane(plane::PlaneArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -77,6 +79,7 @@ pub fn run() -> ExitCode {
         Command::Info(args) => info::run(args),
         Command::Verify(args) => verify::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Plane(args) => plane::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
