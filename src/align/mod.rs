@@ -2,3 +2,9 @@
 //! map, proven by an explicit isomorphism of the subgroups.
 
 pub mod isomorphism;
+pub mod search;
+
+pub use search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,508 @@
+//! The alignment search (DESIGN.md §8): choose cone points B₁ … B_n of a map's tiling with
+//! rotations y_k (by 2π/m_k, counter-clockwise) such that y₁⋯y_n = 1 as isometries and
+//! h_k ↦ π(y_k) is an isomorphism from the target's H_T onto a subgroup of the map's G⁺.
+//!
+//! B₁ sits at a corner of the base triangle (the group is transitive on corners of each kind);
+//! B₂ … B_{n−1} are chosen depth first among tiling corners near the origin, nearest first, with the
+//! partial images checked to extend to an isomorphism as soon as they are chosen; B_n is forced
+//! (y_n = (y₁⋯y_{n−1})⁻¹ must be a rotation about a corner). The region is the chain polygon
+//! B₁ B₂ … B_n B′_{n−1} … B′₂ with B′_k = (y₁⋯y_{k−1})(B_k), required convex in the Klein model.
+
+use super::isomorphism::{Isomorphism, extend};
+use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
+use crate::group::{Element, Group, Word};
+use serde::Serialize;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// What the target asks for: rotations h_k of orders m_k about its cone points, in the order of
+/// its region's chain, with h₁⋯h_n = 1; they generate H_T.
+#[derive(Clone, Debug)]
+pub struct ConeVector<'a> {
+    pub group: &'a Group,
+    pub rotations: Vec<Element>,
+    pub orders: Vec<u32>,
+}
+
+/// How far and how long to search.
+#[derive(Clone, Copy, Debug)]
+pub struct SearchLimits {
+    /// Hyperbolic distance from the origin within which cone points are sought.
+    pub radius: f64,
+    /// Most search nodes before giving up.
+    pub max_nodes: u64,
+}
+
+impl Default for SearchLimits {
+    fn default() -> Self {
+        SearchLimits {
+            radius: 3.5,
+            max_nodes: 20_000_000,
+        }
+    }
+}
+
+/// A corner of the tiling where a cone point may sit.
+#[derive(Clone, Debug)]
+pub struct CornerPoint {
+    pub point: Complex,
+    /// 0 = face centre M, 1 = vertex N, 2 = edge midpoint O.
+    pub kind: usize,
+    /// Order of the corner's rotation (p, q or 2).
+    pub order: u32,
+    /// A flag whose triangle has this corner, and that triangle's transform.
+    pub flag: Element,
+    pub transform: Isometry,
+    pub distance: f64,
+}
+
+/// One placed cone point.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlacedCone {
+    pub position: [f64; 2],
+    pub distance: f64,
+    pub order: u32,
+    /// The corner kind it sits on: M, N or O.
+    pub corner: char,
+    /// π(y_k) in the map's group, as a word over a, b, c.
+    pub image: String,
+    #[serde(skip)]
+    pub element: Element,
+    #[serde(skip)]
+    pub rotation: Isometry,
+}
+
+/// Search statistics, reported with success and failure alike.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct SearchStats {
+    pub candidates: usize,
+    pub nodes: u64,
+    pub backtracks: u64,
+    pub closed: u64,
+    pub not_convex: u64,
+    pub isomorphism_failures: u64,
+    pub seconds: f64,
+}
+
+/// A found alignment: the cone points, the region polygon and the proof.
+#[derive(Clone, Debug, Serialize)]
+pub struct Alignment {
+    pub cones: Vec<PlacedCone>,
+    /// The chain polygon B₁ … B_n B′_{n−1} … B′₂ (Poincaré disk).
+    pub polygon: Vec<[f64; 2]>,
+    pub isomorphism: Isomorphism,
+    pub stats: SearchStats,
+}
+
+/// Why no alignment was found, with how far the search got.
+#[derive(Clone, Debug, Serialize)]
+pub struct AlignFailure {
+    pub reason: FailureReason,
+    pub stats: SearchStats,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureReason {
+    NotHyperbolic,
+    NoCandidatePoint,
+    RelationsNeverClosed,
+    NotConvex,
+    NoIsomorphism,
+    NodeLimit,
+}
+
+impl std::fmt::Display for FailureReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            FailureReason::NotHyperbolic => "the map is not hyperbolic",
+            FailureReason::NoCandidatePoint => "no corner of the tiling has a suitable order",
+            FailureReason::RelationsNeverClosed => {
+                "the rotations never closed (no product was a rotation about a corner)"
+            }
+            FailureReason::NotConvex => "every closed polygon was non-convex",
+            FailureReason::NoIsomorphism => "no closed convex polygon gave an isomorphism",
+            FailureReason::NodeLimit => "the node limit was reached",
+        })
+    }
+}
+
+const KIND_LETTERS: [char; 3] = ['M', 'N', 'O'];
+
+/// Rotation about a base corner: M by ab, N by bc, O by ca.
+const CORNER_ROTATION: [[u8; 2]; 3] = [[0, 1], [1, 2], [2, 0]];
+
+/// Corners of the tiling within `radius` of the origin, nearest first.
+pub fn corner_candidates(group: &Group, triangle: &Triangle, radius: f64) -> Vec<CornerPoint> {
+    let geometry = triangle.geometry;
+    let orders = [triangle.p, triangle.q, 2];
+    let key = |z: Complex| ((z.re * 1e9).round() as i64, (z.im * 1e9).round() as i64);
+    let mut seen_triangles = std::collections::HashSet::new();
+    let mut corners: HashMap<(i64, i64), CornerPoint> = HashMap::new();
+    let mut queue = std::collections::VecDeque::new();
+    let identity = Isometry::identity(geometry);
+    seen_triangles.insert(key(triangle.centre));
+    queue.push_back((identity, 0 as Element));
+    // Expand triangles a little beyond the radius so every corner within it is reached.
+    let reach = radius + 2.0 * geometry.distance(triangle.m, triangle.n);
+    while let Some((t, g)) = queue.pop_front() {
+        for (kind, &c) in triangle.corners().iter().enumerate() {
+            let point = t.apply(c);
+            let distance = geometry.distance(Complex::ZERO, point);
+            if distance <= radius {
+                corners.entry(key(point)).or_insert(CornerPoint {
+                    point,
+                    kind,
+                    order: orders[kind],
+                    flag: g,
+                    transform: t,
+                    distance,
+                });
+            }
+        }
+        for s in 0..3u8 {
+            let next = t.compose(&triangle.reflection(s));
+            let centre = next.apply(triangle.centre);
+            if geometry.distance(Complex::ZERO, centre) <= reach
+                && seen_triangles.insert(key(centre))
+            {
+                queue.push_back((next, group.right(g, s)));
+            }
+        }
+    }
+    let mut list: Vec<CornerPoint> = corners.into_values().collect();
+    list.sort_by(|a, b| a.distance.total_cmp(&b.distance).then(a.kind.cmp(&b.kind)));
+    list
+}
+
+/// The counter-clockwise rotation by 2π/m about a corner, as an isometry and as π of it.
+fn corner_rotation(
+    group: &Group,
+    geometry: Geometry,
+    c: &CornerPoint,
+    m: u32,
+) -> (Isometry, Element) {
+    let to = geometry.to_origin(c.point);
+    let rotation = to
+        .inverse()
+        .compose(&Isometry::rotation(geometry, 2.0 * PI / m as f64))
+        .compose(&to);
+    // T ∘ ρ^j ∘ T⁻¹ turns counter-clockwise when T preserves orientation, clockwise otherwise.
+    let j = (c.order / m) as usize;
+    let [u, v] = CORNER_ROTATION[c.kind];
+    let turn = if c.transform.is_reflection() {
+        Word::dihedral(v, u, j)
+    } else {
+        Word::dihedral(u, v, j)
+    };
+    let g = group.word(c.flag);
+    let element = group.eval(&g.then(&turn).then(&g.inverse()));
+    (rotation, element)
+}
+
+/// The fixed point inside the disk of an elliptic orientation-preserving isometry, if it is one.
+fn elliptic_fixed_point(y: &Isometry) -> Option<Complex> {
+    if y.is_reflection() || y.geometry != Geometry::Hyperbolic {
+        return None;
+    }
+    let (a, b) = (y.alpha, y.beta);
+    if a.re.abs() >= 1.0 - 1e-12 {
+        return None;
+    }
+    if b.abs() < 1e-14 {
+        return Some(Complex::ZERO);
+    }
+    // β̄z² + (ᾱ − α)z − β = 0 has the roots i(Im α ± √(Im²α − |β|²))/β̄; take the one inside.
+    let root = (a.im * a.im - b.norm_sqr()).max(0.0).sqrt();
+    let s = a.im - a.im.signum() * root;
+    let z = Complex::new(0.0, s) / b.conj();
+    (z.abs() < 1.0).then_some(z)
+}
+
+/// Whether the polygon (Poincaré disk) is convex and simple, as its Klein image is.
+fn is_convex(polygon: &[Complex]) -> bool {
+    let klein: Vec<(f64, f64)> = polygon
+        .iter()
+        .map(|z| {
+            let d = 1.0 + z.norm_sqr();
+            (2.0 * z.re / d, 2.0 * z.im / d)
+        })
+        .collect();
+    let n = klein.len();
+    if n < 3 {
+        return false;
+    }
+    let mut turning = 0.0;
+    let mut area = 0.0;
+    let mut sign = 0.0f64;
+    for i in 0..n {
+        let (p, q, r) = (klein[i], klein[(i + 1) % n], klein[(i + 2) % n]);
+        let (ux, uy, vx, vy) = (q.0 - p.0, q.1 - p.1, r.0 - q.0, r.1 - q.1);
+        let cross = ux * vy - uy * vx;
+        let scale = (ux.hypot(uy) * vx.hypot(vy)).max(1e-300);
+        if cross.abs() > 1e-9 * scale {
+            if sign == 0.0 {
+                sign = cross.signum();
+            } else if cross.signum() != sign {
+                return false;
+            }
+        }
+        turning += cross.atan2(ux * vx + uy * vy);
+        area += p.0 * q.1 - p.1 * q.0;
+    }
+    area.abs() > 1e-12 && (turning.abs() - 2.0 * PI).abs() < 1e-6
+}
+
+struct Search<'a> {
+    target: &'a ConeVector<'a>,
+    group: &'a Group,
+    triangle: &'a Triangle,
+    candidates: Vec<CornerPoint>,
+    limits: SearchLimits,
+    stats: SearchStats,
+    chosen: Vec<(usize, Isometry, Element)>,
+    found: Option<(Vec<PlacedCone>, Vec<Complex>, Isomorphism)>,
+    saw_closed_convex: bool,
+}
+
+/// Searches for an alignment of the target's cone vector in a hyperbolic map's tiling.
+pub fn align(
+    group: &Group,
+    p: u32,
+    q: u32,
+    target: &ConeVector,
+    limits: SearchLimits,
+) -> Result<Alignment, AlignFailure> {
+    let start = Instant::now();
+    let triangle = Triangle::new(p, q);
+    let fail = |reason, mut stats: SearchStats| {
+        stats.seconds = start.elapsed().as_secs_f64();
+        AlignFailure { reason, stats }
+    };
+    if triangle.geometry != Geometry::Hyperbolic {
+        return Err(fail(FailureReason::NotHyperbolic, SearchStats::default()));
+    }
+    let candidates = corner_candidates(group, &triangle, limits.radius);
+    let mut search = Search {
+        target,
+        group,
+        triangle: &triangle,
+        stats: SearchStats {
+            candidates: candidates.len(),
+            ..Default::default()
+        },
+        candidates,
+        limits,
+        chosen: Vec::new(),
+        found: None,
+        saw_closed_convex: false,
+    };
+    let n = target.orders.len();
+    let usable = |c: &CornerPoint, m: u32| c.order.is_multiple_of(m);
+    if (0..n).any(|k| {
+        !search
+            .candidates
+            .iter()
+            .any(|c| usable(c, target.orders[k]))
+    }) {
+        return Err(fail(FailureReason::NoCandidatePoint, search.stats));
+    }
+    // B₁ at a base corner of each suitable kind in turn.
+    let firsts: Vec<usize> = (0..search.candidates.len())
+        .filter(|&i| is_base_corner(&search, i))
+        .filter(|&i| usable(&search.candidates[i], target.orders[0]))
+        .collect();
+    for first in firsts {
+        if search.found.is_some() || search.stats.nodes >= limits.max_nodes {
+            break;
+        }
+        let c = search.candidates[first].clone();
+        let (rotation, element) = corner_rotation(group, triangle.geometry, &c, target.orders[0]);
+        search.chosen.push((first, rotation, element));
+        search.descend(rotation);
+        search.chosen.pop();
+    }
+    let mut stats = search.stats.clone();
+    stats.seconds = start.elapsed().as_secs_f64();
+    match search.found {
+        Some((cones, polygon, isomorphism)) => Ok(Alignment {
+            cones,
+            polygon: polygon.iter().map(|z| [z.re, z.im]).collect(),
+            isomorphism,
+            stats,
+        }),
+        None => {
+            let reason = if stats.nodes >= limits.max_nodes {
+                FailureReason::NodeLimit
+            } else if stats.closed == 0 {
+                FailureReason::RelationsNeverClosed
+            } else if !search.saw_closed_convex {
+                FailureReason::NotConvex
+            } else {
+                FailureReason::NoIsomorphism
+            };
+            Err(fail(reason, stats))
+        }
+    }
+}
+
+/// The corners M, N, O of the fundamental triangle itself.
+fn is_base_corner(search: &Search, i: usize) -> bool {
+    let c = &search.candidates[i];
+    let base = search.triangle.corners()[c.kind];
+    (c.point - base).abs() < 1e-9
+}
+
+impl Search<'_> {
+    /// Chooses the next cone point after the partial product `product` = y₁⋯y_k.
+    fn descend(&mut self, product: Isometry) {
+        if self.found.is_some() || self.stats.nodes >= self.limits.max_nodes {
+            return;
+        }
+        self.stats.nodes += 1;
+        let k = self.chosen.len();
+        let n = self.target.orders.len();
+        if k == n - 1 {
+            self.close(product);
+            return;
+        }
+        let m = self.target.orders[k];
+        for i in 0..self.candidates.len() {
+            if !self.candidates[i].order.is_multiple_of(m) || self.chosen.iter().any(|c| c.0 == i) {
+                continue;
+            }
+            let c = self.candidates[i].clone();
+            let (rotation, element) = corner_rotation(self.group, self.triangle.geometry, &c, m);
+            self.chosen.push((i, rotation, element));
+            if self.partial_isomorphism().is_some() {
+                self.descend(product.compose(&rotation));
+            } else {
+                self.stats.backtracks += 1;
+            }
+            self.chosen.pop();
+            if self.found.is_some() || self.stats.nodes >= self.limits.max_nodes {
+                return;
+            }
+        }
+    }
+
+    /// h_1 … h_k ↦ π(y_1) … π(y_k) extends to an isomorphism of the generated subgroups.
+    fn partial_isomorphism(&self) -> Option<Isomorphism> {
+        let k = self.chosen.len();
+        let images: Vec<Element> = self.chosen.iter().map(|c| c.2).collect();
+        extend(
+            self.target.group,
+            &self.target.rotations[..k],
+            self.group,
+            &images,
+        )
+        .ok()
+    }
+
+    /// y_n is forced: it must be a counter-clockwise rotation by 2π/m_n about a corner.
+    fn close(&mut self, product: Isometry) {
+        let n = self.target.orders.len();
+        let m = self.target.orders[n - 1];
+        let y = product.inverse();
+        let Some(fixed) = elliptic_fixed_point(&y) else {
+            return;
+        };
+        let geometry = self.triangle.geometry;
+        let to = geometry.to_origin(fixed);
+        let expected = to
+            .inverse()
+            .compose(&Isometry::rotation(geometry, 2.0 * PI / m as f64))
+            .compose(&to);
+        if !expected.approx_eq(&y, 1e-7) {
+            return;
+        }
+        let Some(corner) = self.corner_at(fixed) else {
+            return;
+        };
+        if !corner.order.is_multiple_of(m) {
+            return;
+        }
+        self.stats.closed += 1;
+        let (_, element) = corner_rotation(self.group, geometry, &corner, m);
+        // The chain polygon B₁ … B_n B′_{n−1} … B′₂.
+        let points: Vec<Complex> = self
+            .chosen
+            .iter()
+            .map(|c| self.candidates[c.0].point)
+            .chain(std::iter::once(fixed))
+            .collect();
+        let mut prefix = Isometry::identity(geometry);
+        let mut primed = Vec::new();
+        for (chosen, &point) in self.chosen.iter().zip(&points[1..n - 1]) {
+            prefix = prefix.compose(&chosen.1);
+            primed.push(prefix.apply(point));
+        }
+        let mut polygon = points.clone();
+        polygon.extend(primed.iter().rev());
+        if !is_convex(&polygon) {
+            self.stats.not_convex += 1;
+            return;
+        }
+        self.saw_closed_convex = true;
+        let mut images: Vec<Element> = self.chosen.iter().map(|c| c.2).collect();
+        images.push(element);
+        match extend(
+            self.target.group,
+            &self.target.rotations,
+            self.group,
+            &images,
+        ) {
+            Ok(iso) => {
+                let mut cones: Vec<PlacedCone> = self
+                    .chosen
+                    .iter()
+                    .zip(&self.target.orders)
+                    .map(|(c, &m)| {
+                        let corner = &self.candidates[c.0];
+                        self.placed(corner.point, m, corner.kind, c.2, c.1)
+                    })
+                    .collect();
+                cones.push(self.placed(fixed, m, corner.kind, element, y));
+                self.found = Some((cones, polygon, iso));
+            }
+            Err(_) => self.stats.isomorphism_failures += 1,
+        }
+    }
+
+    fn placed(
+        &self,
+        z: Complex,
+        m: u32,
+        kind: usize,
+        e: Element,
+        rotation: Isometry,
+    ) -> PlacedCone {
+        PlacedCone {
+            position: [z.re, z.im],
+            distance: self.triangle.geometry.distance(Complex::ZERO, z),
+            order: m,
+            corner: KIND_LETTERS[kind],
+            image: self.group.word(e).to_string(),
+            element: e,
+            rotation,
+        }
+    }
+
+    /// The tiling corner at a point (by point location), if the point is one.
+    fn corner_at(&self, z: Complex) -> Option<CornerPoint> {
+        let location = locate(self.triangle, z)?;
+        let orders = [self.triangle.p, self.triangle.q, 2];
+        let corners = self.triangle.corners();
+        let geometry = self.triangle.geometry;
+        let kind = (0..3).find(|&k| geometry.distance(location.base_point, corners[k]) < 1e-6)?;
+        Some(CornerPoint {
+            point: z,
+            kind,
+            order: orders[kind],
+            flag: location.flag(self.group),
+            transform: location.transform,
+            distance: geometry.distance(Complex::ZERO, z),
+        })
+    }
+}
