@@ -1,0 +1,457 @@
+//! Fundamental regions of H ≤ G⁺ on a Coxeter-polygon surface: sets of tiles, one per right coset
+//! Hg, connected through shared sides, forming a closed disk that is hyperbolically convex. The
+//! faces of the H-tiling are the images h·A, so there are |H| faces of |G:H| tiles each.
+//!
+//! Convexity is decided combinatorially: at a point of a corner of order k the tiles of A form one
+//! arc of at most k tiles (inner angle ≤ π) or all 2k tiles (an interior point), and the region is
+//! a disk (χ = 1). A locally convex disk develops into the hyperbolic plane as a convex polygon.
+//!
+//! Enumeration grows regions breadth first from the identity tile (every region has an H-image
+//! holding it): layer by layer, each tile next to the last layer is taken or left out for good,
+//! so every region comes out exactly once, and partial regions whose corners can no longer be
+//! convex are cut off early.
+
+use crate::group::{Element, IDENTITY, Subgroup};
+use crate::surface::Surface;
+use serde::Serialize;
+use thiserror::Error;
+
+/// A fundamental region: its tiles in the order they were grown (identity first).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Region {
+    pub tiles: Vec<Element>,
+}
+
+/// Bounds on one enumeration.
+#[derive(Clone, Copy, Debug)]
+pub struct RegionLimits {
+    /// Stop after this many regions.
+    pub max_regions: usize,
+    /// Stop after this many take-or-leave decisions (the search is exponential in |A|).
+    pub max_steps: u64,
+}
+
+impl Default for RegionLimits {
+    fn default() -> Self {
+        RegionLimits {
+            max_regions: 1,
+            max_steps: 2_000_000,
+        }
+    }
+}
+
+/// The regions found, and whether the search ran to its end (no region missed).
+#[derive(Clone, Debug)]
+pub struct RegionSearch {
+    pub regions: Vec<Region>,
+    pub exhausted: bool,
+    pub steps: u64,
+}
+
+/// Why a set of tiles is not a convex fundamental region.
+#[derive(Debug, Error, Clone, PartialEq, Eq)]
+pub enum RegionDefect {
+    #[error("holds {found} tiles, |G:H| = {needed}")]
+    WrongSize { found: usize, needed: usize },
+    #[error("tiles {0} and {1} lie in the same right coset of H")]
+    SameCoset(Element, Element),
+    #[error("tile {0} is not allowed")]
+    NotAllowed(Element),
+    #[error("not connected through shared sides")]
+    Disconnected,
+    #[error("at corner {corner} of tile {tile} the region is not one arc of angle ≤ π")]
+    NotConvex { corner: usize, tile: Element },
+    #[error("not a disk: χ = {0}")]
+    NotDisk(i64),
+}
+
+/// Tile state during the search.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum State {
+    Open,
+    Taken,
+    Left,
+}
+
+/// Where each tile sits around the points of each corner type.
+struct CornerCycles {
+    /// `point[c][t]`: the point of corner c at tile t.
+    point: Vec<Vec<u32>>,
+    /// `cycle[c][point]`: the 2k tiles around it in cyclic order.
+    cycle: Vec<Vec<Vec<Element>>>,
+    /// Order k of each corner.
+    order: Vec<usize>,
+}
+
+impl CornerCycles {
+    fn new(surface: &Surface) -> CornerCycles {
+        let n = surface.tiles();
+        let corners = surface.polygon.corners.len();
+        let mut point = vec![vec![u32::MAX; n]; corners];
+        let mut cycle = vec![Vec::new(); corners];
+        for c in 0..corners {
+            for t in 0..n as Element {
+                if point[c][t as usize] != u32::MAX {
+                    continue;
+                }
+                let around = surface.tiles_around(t, c);
+                let id = cycle[c].len() as u32;
+                for &x in &around {
+                    point[c][x as usize] = id;
+                }
+                cycle[c].push(around);
+            }
+        }
+        let order = surface
+            .polygon
+            .corners
+            .iter()
+            .map(|c| c.order as usize)
+            .collect();
+        CornerCycles {
+            point,
+            cycle,
+            order,
+        }
+    }
+}
+
+/// Can the tiles around one point still end as one arc of ≤ k tiles, or as all 2k?
+/// `taken[i]` / `blocked[i]` per position; blocked tiles can never join the region.
+fn arc_feasible(taken: &[bool], blocked: &[bool], k: usize) -> bool {
+    let len = taken.len();
+    let count = taken.iter().filter(|&&x| x).count();
+    if count == 0 {
+        return true;
+    }
+    let blocked_count = blocked.iter().filter(|&&x| x).count();
+    if blocked_count == 0 && count > k {
+        // only the full circle remains possible; the caller's coset test decides it
+        return true;
+    }
+    // The complement of the arc is one gap between taken positions holding every blocked one.
+    let start = (0..len).find(|&i| taken[i]).expect("count > 0");
+    let mut best_gap = 0usize;
+    let mut i = 1;
+    while i <= len {
+        let pos = (start + i) % len;
+        if taken[pos] {
+            i += 1;
+            continue;
+        }
+        let mut gap = 0;
+        let mut holds_blocked = 0;
+        while i <= len && !taken[(start + i) % len] {
+            if blocked[(start + i) % len] {
+                holds_blocked += 1;
+            }
+            gap += 1;
+            i += 1;
+        }
+        if holds_blocked == blocked_count {
+            best_gap = best_gap.max(gap);
+        }
+    }
+    if best_gap == 0 {
+        // no gap holds all blocked positions (or none is free of them)
+        return blocked_count == 0 && count == len;
+    }
+    len - best_gap <= k
+}
+
+struct Search<'a> {
+    surface: &'a Surface,
+    cycles: CornerCycles,
+    coset_of: Vec<u32>,
+    allowed: Vec<bool>,
+    needed: usize,
+    state: Vec<State>,
+    coset_taken: Vec<bool>,
+    taken: usize,
+    order: Vec<Element>,
+    limits: RegionLimits,
+    steps: u64,
+    aborted: bool,
+    found: Vec<Region>,
+}
+
+impl Search<'_> {
+    fn blocked(&self, t: Element) -> bool {
+        let s = self.state[t as usize];
+        s == State::Left
+            || !self.allowed[t as usize]
+            || (s == State::Open && self.coset_taken[self.coset_of[t as usize] as usize])
+    }
+
+    /// Every point at tile t can still become convex.
+    fn corners_feasible(&self, t: Element) -> bool {
+        for c in 0..self.cycles.order.len() {
+            let around = &self.cycles.cycle[c][self.cycles.point[c][t as usize] as usize];
+            if !self.point_feasible(around, self.cycles.order[c]) {
+                return false;
+            }
+        }
+        true
+    }
+
+    fn point_feasible(&self, around: &[Element], k: usize) -> bool {
+        let taken: Vec<bool> = around
+            .iter()
+            .map(|&x| self.state[x as usize] == State::Taken)
+            .collect();
+        let blocked: Vec<bool> = around.iter().map(|&x| self.blocked(x)).collect();
+        if !arc_feasible(&taken, &blocked, k) {
+            return false;
+        }
+        let count = taken.iter().filter(|&&x| x).count();
+        if count > k {
+            // the full circle: the open tiles must lie in distinct untaken cosets
+            let mut cosets: Vec<u32> = around
+                .iter()
+                .filter(|&&x| self.state[x as usize] == State::Open)
+                .map(|&x| self.coset_of[x as usize])
+                .collect();
+            let before = cosets.len();
+            cosets.sort_unstable();
+            cosets.dedup();
+            if cosets.len() != before {
+                return false;
+            }
+        }
+        true
+    }
+
+    fn decide(&mut self, frontier: &[Element], i: usize, added: &mut Vec<Element>) {
+        if self.aborted || self.found.len() >= self.limits.max_regions {
+            return;
+        }
+        self.steps += 1;
+        if self.steps > self.limits.max_steps {
+            self.aborted = true;
+            return;
+        }
+        if i == frontier.len() {
+            self.next_layer(added);
+            return;
+        }
+        let t = frontier[i];
+        let coset = self.coset_of[t as usize] as usize;
+        if !self.coset_taken[coset] && self.taken < self.needed {
+            self.state[t as usize] = State::Taken;
+            self.coset_taken[coset] = true;
+            self.taken += 1;
+            self.order.push(t);
+            if self.corners_feasible(t) {
+                added.push(t);
+                self.decide(frontier, i + 1, added);
+                added.pop();
+            }
+            self.order.pop();
+            self.taken -= 1;
+            self.coset_taken[coset] = false;
+        }
+        self.state[t as usize] = State::Left;
+        if self.corners_feasible(t) {
+            self.decide(frontier, i + 1, added);
+        }
+        self.state[t as usize] = State::Open;
+    }
+
+    fn next_layer(&mut self, added: &[Element]) {
+        if added.is_empty() {
+            if self.taken == self.needed && self.is_disk() {
+                self.found.push(Region {
+                    tiles: self.order.clone(),
+                });
+            }
+            return;
+        }
+        let mut frontier = Vec::new();
+        for &t in added {
+            for &s in &self.surface.polygon.sides {
+                let x = self.surface.group.right(t, s);
+                if self.state[x as usize] == State::Open
+                    && self.allowed[x as usize]
+                    && !frontier.contains(&x)
+                {
+                    frontier.push(x);
+                }
+            }
+        }
+        let mut next = Vec::new();
+        self.decide(&frontier, 0, &mut next);
+    }
+
+    /// The finished region, checked from scratch: every corner convex and χ = 1.
+    fn is_disk(&self) -> bool {
+        let inside: Vec<bool> = self.state.iter().map(|&s| s == State::Taken).collect();
+        convex_at_every_corner(self.surface, &self.order, &inside).is_ok()
+            && region_euler_characteristic(self.surface, &self.order, &inside) == 1
+    }
+}
+
+/// At every corner point of the region its tiles form one arc of ≤ k tiles, or all 2k.
+fn convex_at_every_corner(
+    surface: &Surface,
+    tiles: &[Element],
+    inside: &[bool],
+) -> Result<(), RegionDefect> {
+    for &t in tiles {
+        for (c, corner) in surface.polygon.corners.iter().enumerate() {
+            let around = surface.tiles_around(t, c);
+            let taken: Vec<bool> = around.iter().map(|&x| inside[x as usize]).collect();
+            let blocked: Vec<bool> = taken.iter().map(|&x| !x).collect();
+            if !arc_feasible(&taken, &blocked, corner.order as usize) {
+                return Err(RegionDefect::NotConvex { corner: c, tile: t });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// χ of the closed region made of the given tiles: points − sides + tiles.
+fn region_euler_characteristic(surface: &Surface, tiles: &[Element], inside: &[bool]) -> i64 {
+    let sides = &surface.polygon.sides;
+    let mut shared = 0usize;
+    for &t in tiles {
+        for &s in sides {
+            if inside[surface.group.right(t, s) as usize] {
+                shared += 1;
+            }
+        }
+    }
+    let edges = tiles.len() * sides.len() - shared / 2;
+    let mut points = 0usize;
+    for c in 0..surface.polygon.corners.len() {
+        let mut seen: Vec<u32> = tiles
+            .iter()
+            .map(|&t| {
+                surface
+                    .tiles_around(t, c)
+                    .into_iter()
+                    .min()
+                    .expect("a corner has tiles")
+            })
+            .collect();
+        seen.sort_unstable();
+        seen.dedup();
+        points += seen.len();
+    }
+    points as i64 - edges as i64 + tiles.len() as i64
+}
+
+/// Enumerates the convex fundamental regions of H holding the identity tile, breadth first;
+/// `allowed` restricts the tiles (a target's region lies on one wall).
+pub fn regions(
+    surface: &Surface,
+    h: &Subgroup,
+    allowed: Option<&[bool]>,
+    limits: RegionLimits,
+) -> RegionSearch {
+    let n = surface.tiles();
+    let cosets = surface.group.right_cosets(h);
+    let allowed = allowed.map_or_else(|| vec![true; n], |a| a.to_vec());
+    let mut search = Search {
+        surface,
+        cycles: CornerCycles::new(surface),
+        coset_of: cosets.class_of,
+        allowed,
+        needed: cosets.classes,
+        state: vec![State::Open; n],
+        coset_taken: vec![false; cosets.classes],
+        taken: 0,
+        order: Vec::new(),
+        limits,
+        steps: 0,
+        aborted: false,
+        found: Vec::new(),
+    };
+    if search.allowed[IDENTITY as usize] {
+        let mut added = Vec::new();
+        search.decide(&[IDENTITY], 0, &mut added);
+    }
+    let full = search.found.len() >= limits.max_regions;
+    RegionSearch {
+        exhausted: !search.aborted && !full,
+        steps: search.steps,
+        regions: search.found,
+    }
+}
+
+/// Checks that the tiles form a convex fundamental region of H (within the allowed tiles).
+pub fn check_region(
+    surface: &Surface,
+    h: &Subgroup,
+    tiles: &[Element],
+    allowed: Option<&[bool]>,
+) -> Result<(), RegionDefect> {
+    let n = surface.tiles();
+    let cosets = surface.group.right_cosets(h);
+    if tiles.len() != cosets.classes {
+        return Err(RegionDefect::WrongSize {
+            found: tiles.len(),
+            needed: cosets.classes,
+        });
+    }
+    let mut owner = vec![None; cosets.classes];
+    let mut inside = vec![false; n];
+    for &t in tiles {
+        if allowed.is_some_and(|a| !a[t as usize]) {
+            return Err(RegionDefect::NotAllowed(t));
+        }
+        let c = cosets.class_of[t as usize] as usize;
+        if let Some(other) = owner[c] {
+            return Err(RegionDefect::SameCoset(other, t));
+        }
+        owner[c] = Some(t);
+        inside[t as usize] = true;
+    }
+    // connected through shared sides
+    let mut reached = vec![false; n];
+    let mut stack = vec![tiles[0]];
+    reached[tiles[0] as usize] = true;
+    let mut count = 1;
+    while let Some(t) = stack.pop() {
+        for &s in &surface.polygon.sides {
+            let x = surface.group.right(t, s);
+            if inside[x as usize] && !reached[x as usize] {
+                reached[x as usize] = true;
+                count += 1;
+                stack.push(x);
+            }
+        }
+    }
+    if count != tiles.len() {
+        return Err(RegionDefect::Disconnected);
+    }
+    convex_at_every_corner(surface, tiles, &inside)?;
+    let chi = region_euler_characteristic(surface, tiles, &inside);
+    if chi != 1 {
+        return Err(RegionDefect::NotDisk(chi));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::arc_feasible;
+
+    fn bits(s: &str) -> Vec<bool> {
+        s.chars().map(|c| c == '1').collect()
+    }
+
+    #[test]
+    fn arcs_of_at_most_k_tiles_or_the_full_circle() {
+        // k = 3: six tiles around the point
+        assert!(arc_feasible(&bits("111000"), &bits("000111"), 3));
+        assert!(!arc_feasible(&bits("111100"), &bits("000011"), 3));
+        assert!(arc_feasible(&bits("111111"), &bits("000000"), 3));
+        // two arcs that cannot join without a blocked tile
+        assert!(!arc_feasible(&bits("101000"), &bits("010111"), 3));
+        // two arcs that can still join through an open tile
+        assert!(arc_feasible(&bits("101000"), &bits("000111"), 3));
+        // more than k taken and one blocked: no full circle
+        assert!(!arc_feasible(&bits("111100"), &bits("000010"), 3));
+        assert!(arc_feasible(&bits("000000"), &bits("111111"), 3));
+    }
+}
