@@ -140,7 +140,15 @@ mod tests {
     #[test]
     fn triangle_surfaces_have_the_catalogue_genus() {
         let cat = Catalogue::shipped();
-        for name in ["cube", "hosohedron-5", "T44-2-0", "T36-2-2", "R3.1", "R5.6", "R7.1"] {
+        for name in [
+            "cube",
+            "hosohedron-5",
+            "T44-2-0",
+            "T36-2-2",
+            "R3.1",
+            "R5.6",
+            "R7.1",
+        ] {
             let map = cat.find(name).unwrap();
             let surface = Surface::regular(map).unwrap();
             assert_eq!(surface.genus(), map.genus() as i64, "{name}");

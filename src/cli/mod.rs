@@ -5,6 +5,7 @@ mod bench;
 mod bench_peers;
 mod info;
 mod list;
+mod targets;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -30,6 +31,7 @@ enum Command {
     List(list::ListArgs),
     Info(info::InfoArgs),
     Bench(bench::BenchArgs),
+    Targets(targets::TargetsArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -74,6 +76,7 @@ pub fn run() -> ExitCode {
         Command::List(args) => list::run(args),
         Command::Info(args) => info::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Targets(args) => targets::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -21,21 +21,12 @@ pub struct SubgroupClass {
 }
 
 /// Bounds on the enumeration.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct SubgroupLimits {
     /// Largest subgroup order kept (None: no bound).
     pub max_order: Option<usize>,
     /// Most pool elements a subgroup is generated from (None: until nothing new appears).
     pub max_generators: Option<usize>,
-}
-
-impl Default for SubgroupLimits {
-    fn default() -> Self {
-        SubgroupLimits {
-            max_order: None,
-            max_generators: None,
-        }
-    }
 }
 
 /// w·x·w⁻¹ for a word w.

@@ -1,0 +1,189 @@
+//! The worked targets of DESIGN.md §6 and §8, and properties of every target up to genus 20.
+
+use super::*;
+use crate::factor::check_region;
+use crate::group::EnumerationLimits;
+
+/// The fingerprint of the Coxeter group with corner orders (ab, bc, ca), built on its own.
+fn coxeter_fingerprint(orders: [usize; 3]) -> Fingerprint {
+    let rels = [
+        Word::dihedral(A, B, orders[0]),
+        Word::dihedral(B, C, orders[1]),
+        Word::dihedral(C, A, orders[2]),
+    ];
+    let g = Group::from_presentation(3, &rels, EnumerationLimits::default()).unwrap();
+    Fingerprint::of(&g, &g.whole())
+}
+
+/// A tile word as printed: `1` for the identity.
+fn parse_tile(text: &str) -> Word {
+    if text == "1" {
+        Word::default()
+    } else {
+        Word::parse(text).unwrap()
+    }
+}
+
+fn target_surface(base: &str, chops: &str) -> TargetSurface {
+    let map = Catalogue::shipped().find(base).unwrap();
+    TargetSurface::build(map, Chops::parse(chops).unwrap()).unwrap()
+}
+
+#[test]
+fn doubled_4_hosohedron_with_m_and_n_chopped_is_the_seed_target_for_r5_6() {
+    let ts = target_surface("hosohedron-4", "MN");
+    assert_eq!(ts.surface.polygon.sides.len(), 5);
+    assert!(ts.surface.polygon.corners.iter().all(|c| c.order == 2));
+    assert_eq!(ts.surface.euler_characteristic(), -8);
+    assert_eq!(ts.surface.genus(), 5);
+    let found = targets_on(&ts, &TargetLimits::default());
+    let t = found
+        .targets
+        .iter()
+        .find(|t| t.faces == 16)
+        .expect("a target with 16 faces");
+    assert_eq!(t.id, "hosohedron-4+d/MN/16a");
+    assert_eq!(t.fingerprint, coxeter_fingerprint([4, 2, 2]));
+    assert_eq!(t.signature, "(0; 2, 2, 2, 2, 2)");
+    assert_eq!(t.tiles_per_face, 2);
+    let group = &ts.surface.group;
+    let region = [IDENTITY, group.generator(B)];
+    check_region(&ts.surface, &t.subgroup, &region, Some(&ts.outer_wall())).unwrap();
+}
+
+#[test]
+fn the_tetrus_carries_s4_with_24_faces_of_2_tiles() {
+    let ts = target_surface("tetrahedron", "M");
+    assert_eq!(ts.surface.tiles(), 48);
+    let orders: Vec<u32> = ts.surface.polygon.corners.iter().map(|c| c.order).collect();
+    assert_eq!(orders, vec![2, 2, 3, 2]);
+    assert_eq!(ts.surface.genus(), 3);
+    let found = targets_on(&ts, &TargetLimits::default());
+    let t = found
+        .targets
+        .iter()
+        .find(|t| t.h_order == 24)
+        .expect("H_T = G_T⁺");
+    assert_eq!(t.fingerprint, coxeter_fingerprint([3, 3, 2]));
+    assert_eq!(t.signature, "(0; 2, 2, 2, 3)");
+    assert_eq!((t.faces, t.tiles_per_face), (24, 2));
+}
+
+#[test]
+fn the_genus_7_targets_of_r7_1() {
+    let c2_cubed = coxeter_fingerprint([2, 2, 2]);
+    for (base, chops) in [
+        ("hosohedron-8", "M"),
+        ("dihedron-8", "O"),
+        ("hosohedron-6", "MN"),
+        ("cube", "N"),
+        ("octahedron", "M"),
+    ] {
+        let ts = target_surface(base, chops);
+        assert_eq!(ts.surface.genus(), 7, "{base}/{chops}");
+        let found = targets_on(&ts, &TargetLimits::default());
+        assert!(
+            found
+                .targets
+                .iter()
+                .any(|t| t.fingerprint == c2_cubed && t.signature == "(0; 2, 2, 2, 2, 2, 2, 2)"),
+            "{base}/{chops}: {:?}",
+            found
+                .targets
+                .iter()
+                .map(|t| (&t.id, &t.signature))
+                .collect::<Vec<_>>()
+        );
+    }
+    // S3 (0; 2,2,2,2,3,3,3) on the doubled {3,6}_(1,1) with face centres chopped
+    let s3 = {
+        let rels = [Word::dihedral(A, B, 3)];
+        let g = Group::from_presentation(2, &rels, EnumerationLimits::default()).unwrap();
+        Fingerprint::of(&g, &g.whole())
+    };
+    let ts = target_surface("T36-1-1", "M");
+    assert_eq!(ts.surface.genus(), 7);
+    let found = targets_on(&ts, &TargetLimits::default());
+    assert!(
+        found
+            .targets
+            .iter()
+            .any(|t| t.fingerprint == s3 && t.signature == "(0; 2, 2, 2, 2, 3, 3, 3)")
+    );
+}
+
+#[test]
+fn every_chopped_double_up_to_genus_30_has_genus_2g_plus_k_minus_1() {
+    let cat = Catalogue::shipped();
+    for entry in cat.entries.iter().filter(|e| e.genus <= 1) {
+        let map = MapRef { entry, dual: false };
+        for chops in Chops::all() {
+            let (_, genus) = chopped_genus(map, chops);
+            if genus > 30 {
+                continue;
+            }
+            let ts = TargetSurface::build(map, chops).unwrap();
+            assert_eq!(ts.surface.tiles(), 2 * 2 * entry.rotation_order as usize);
+            assert_eq!(
+                ts.surface.genus(),
+                ts.expected_genus(),
+                "{}/{chops}",
+                entry.name
+            );
+            assert_eq!(ts.expected_genus(), genus);
+        }
+    }
+}
+
+#[test]
+fn every_target_up_to_genus_20_is_a_face_transitive_map_of_its_signature() {
+    let limits = TargetLimits {
+        max_genus: 20,
+        ..TargetLimits::default()
+    };
+    let (all, undecided) = targets(Catalogue::shipped(), &limits);
+    assert!(undecided.is_empty(), "{undecided:?}");
+    assert!(all.len() > 20, "{}", all.len());
+    let mut ids: Vec<&str> = all.iter().map(|t| t.id.as_str()).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    assert_eq!(ids.len(), all.len(), "ids are unique");
+    for t in &all {
+        let ts = target_surface(&t.base, &t.chops);
+        assert_eq!(t.genus, ts.expected_genus(), "{}", t.id);
+        assert_eq!(t.h_order * t.tiles_per_face, t.group_order, "{}", t.id);
+        assert!(
+            t.signature_full
+                .satisfies_riemann_hurwitz(ts.surface.euler_characteristic(), t.h_order),
+            "{}",
+            t.id
+        );
+        assert_eq!(t.signature_full.genus, 0);
+        // rebuild H_T from its generator words on a fresh enumeration
+        let words: Vec<Word> = t
+            .h_generators
+            .iter()
+            .map(|w| Word::parse(w).unwrap())
+            .collect();
+        let h = ts.surface.group.subgroup_of_words(&words);
+        assert_eq!(h.order(), t.h_order);
+        assert!(
+            h.elements.iter().all(|&x| ts.surface.parity(x) == 0),
+            "{}: even",
+            t.id
+        );
+        assert!(
+            h.elements.iter().any(|&x| ts.wall[x as usize] == 1),
+            "{}: swaps walls",
+            t.id
+        );
+        let tiles: Vec<Element> = t
+            .region
+            .iter()
+            .map(|w| ts.surface.group.eval(&parse_tile(w)))
+            .collect();
+        check_region(&ts.surface, &h, &tiles, Some(&ts.outer_wall()))
+            .unwrap_or_else(|e| panic!("{}: {e}", t.id));
+        assert_eq!(factor::signature(&ts.surface, &h).to_string(), t.signature);
+    }
+}
