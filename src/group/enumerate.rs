@@ -143,7 +143,7 @@ fn verify(table: &CosetTable, relators: &[Word]) -> Result<(), EnumerationError>
 fn primitive_root_len(word: &[Gen]) -> usize {
     let n = word.len();
     (1..=n)
-        .find(|&d| n % d == 0 && (d..n).all(|i| word[i] == word[i - d]))
+        .find(|&d| n.is_multiple_of(d) && (d..n).all(|i| word[i] == word[i - d]))
         .unwrap_or(n)
 }
 
@@ -282,6 +282,9 @@ impl Enumerator {
         }
     }
 
+    // r indexes the relators, their root lengths and `closed` together, and close_relator needs
+    // &mut self: an index loop is the clear form here.
+    #[allow(clippy::needless_range_loop)]
     fn run_hlt(&mut self) -> Result<(), EnumerationError> {
         // closed[r][α]: relator r (a proper power w^k) is known to close at α, because it closed
         // at some α·w^j; closed relators stay closed through coincidences.
