@@ -6,7 +6,9 @@
 pub mod region;
 pub mod subgroups;
 
-pub use region::{Region, RegionDefect, RegionLimits, RegionSearch, check_region, regions};
+pub use region::{
+    Region, RegionDefect, RegionLimits, RegionSearch, check_region, regions, regions_where,
+};
 pub use subgroups::{SubgroupClass, SubgroupLimits, conjugate_by_word, subgroup_classes};
 
 use crate::group::{Element, Partition, Subgroup};

@@ -161,6 +161,7 @@ fn arc_feasible(taken: &[bool], blocked: &[bool], k: usize) -> bool {
 
 struct Search<'a> {
     surface: &'a Surface,
+    accept: &'a dyn Fn(&[Element]) -> bool,
     cycles: CornerCycles,
     coset_of: Vec<u32>,
     allowed: Vec<bool>,
@@ -173,9 +174,21 @@ struct Search<'a> {
     steps: u64,
     aborted: bool,
     found: Vec<Region>,
+    /// Taken tiles around each point of each corner.
+    taken_at: Vec<Vec<u32>>,
+    scratch_taken: Vec<bool>,
+    scratch_blocked: Vec<bool>,
+    scratch_cosets: Vec<u32>,
 }
 
 impl Search<'_> {
+    fn count_taken(&mut self, t: Element, delta: i32) {
+        for c in 0..self.cycles.order.len() {
+            let point = self.cycles.point[c][t as usize] as usize;
+            self.taken_at[c][point] = (self.taken_at[c][point] as i32 + delta) as u32;
+        }
+    }
+
     fn blocked(&self, t: Element) -> bool {
         let s = self.state[t as usize];
         s == State::Left
@@ -184,41 +197,49 @@ impl Search<'_> {
     }
 
     /// Every point at tile t can still become convex.
-    fn corners_feasible(&self, t: Element) -> bool {
+    fn corners_feasible(&mut self, t: Element) -> bool {
         for c in 0..self.cycles.order.len() {
-            let around = &self.cycles.cycle[c][self.cycles.point[c][t as usize] as usize];
-            if !self.point_feasible(around, self.cycles.order[c]) {
+            let point = self.cycles.point[c][t as usize] as usize;
+            // one taken tile is an arc by itself: only points with two or more need a look
+            if self.taken_at[c][point] >= 2 && !self.point_feasible(c, point) {
                 return false;
             }
         }
         true
     }
 
-    fn point_feasible(&self, around: &[Element], k: usize) -> bool {
-        let taken: Vec<bool> = around
-            .iter()
-            .map(|&x| self.state[x as usize] == State::Taken)
-            .collect();
-        let blocked: Vec<bool> = around.iter().map(|&x| self.blocked(x)).collect();
-        if !arc_feasible(&taken, &blocked, k) {
-            return false;
+    fn point_feasible(&mut self, c: usize, point: usize) -> bool {
+        let k = self.cycles.order[c];
+        let mut taken = std::mem::take(&mut self.scratch_taken);
+        let mut blocked = std::mem::take(&mut self.scratch_blocked);
+        taken.clear();
+        blocked.clear();
+        let around = &self.cycles.cycle[c][point];
+        for &x in around {
+            taken.push(self.state[x as usize] == State::Taken);
+            blocked.push(self.blocked(x));
         }
+        let mut feasible = arc_feasible(&taken, &blocked, k);
         let count = taken.iter().filter(|&&x| x).count();
-        if count > k {
+        if feasible && count > k {
             // the full circle: the open tiles must lie in distinct untaken cosets
-            let mut cosets: Vec<u32> = around
-                .iter()
-                .filter(|&&x| self.state[x as usize] == State::Open)
-                .map(|&x| self.coset_of[x as usize])
-                .collect();
+            let mut cosets = std::mem::take(&mut self.scratch_cosets);
+            cosets.clear();
+            cosets.extend(
+                around
+                    .iter()
+                    .filter(|&&x| self.state[x as usize] == State::Open)
+                    .map(|&x| self.coset_of[x as usize]),
+            );
             let before = cosets.len();
             cosets.sort_unstable();
             cosets.dedup();
-            if cosets.len() != before {
-                return false;
-            }
+            feasible = cosets.len() == before;
+            self.scratch_cosets = cosets;
         }
-        true
+        self.scratch_taken = taken;
+        self.scratch_blocked = blocked;
+        feasible
     }
 
     fn decide(&mut self, frontier: &[Element], i: usize, added: &mut Vec<Element>) {
@@ -241,11 +262,13 @@ impl Search<'_> {
             self.coset_taken[coset] = true;
             self.taken += 1;
             self.order.push(t);
+            self.count_taken(t, 1);
             if self.corners_feasible(t) {
                 added.push(t);
                 self.decide(frontier, i + 1, added);
                 added.pop();
             }
+            self.count_taken(t, -1);
             self.order.pop();
             self.taken -= 1;
             self.coset_taken[coset] = false;
@@ -259,7 +282,7 @@ impl Search<'_> {
 
     fn next_layer(&mut self, added: &[Element]) {
         if added.is_empty() {
-            if self.taken == self.needed && self.is_disk() {
+            if self.taken == self.needed && self.is_disk() && (self.accept)(&self.order) {
                 self.found.push(Region {
                     tiles: self.order.clone(),
                 });
@@ -348,11 +371,23 @@ pub fn regions(
     allowed: Option<&[bool]>,
     limits: RegionLimits,
 ) -> RegionSearch {
+    regions_where(surface, h, allowed, limits, &|_| true)
+}
+
+/// As [`regions`], keeping only the regions `accept` takes (in growth order, identity first).
+pub fn regions_where(
+    surface: &Surface,
+    h: &Subgroup,
+    allowed: Option<&[bool]>,
+    limits: RegionLimits,
+    accept: &dyn Fn(&[Element]) -> bool,
+) -> RegionSearch {
     let n = surface.tiles();
     let cosets = surface.group.right_cosets(h);
     let allowed = allowed.map_or_else(|| vec![true; n], |a| a.to_vec());
     let mut search = Search {
         surface,
+        accept,
         cycles: CornerCycles::new(surface),
         coset_of: cosets.class_of,
         allowed,
@@ -365,7 +400,17 @@ pub fn regions(
         steps: 0,
         aborted: false,
         found: Vec::new(),
+        taken_at: Vec::new(),
+        scratch_taken: Vec::new(),
+        scratch_blocked: Vec::new(),
+        scratch_cosets: Vec::new(),
     };
+    search.taken_at = search
+        .cycles
+        .cycle
+        .iter()
+        .map(|c| vec![0; c.len()])
+        .collect();
     if search.allowed[IDENTITY as usize] {
         let mut added = Vec::new();
         search.decide(&[IDENTITY], 0, &mut added);

@@ -204,8 +204,11 @@ pub struct Target {
     /// Faces of the target map: |H_T| images of A_T.
     pub faces: usize,
     pub tiles_per_face: usize,
-    /// A_T: the first region found breadth first, as words of its tiles.
+    /// A_T: the first region found breadth first (preferring one with `mirror_face`), as words
+    /// of its tiles.
     pub region: Vec<String>,
+    /// d·A_T is itself a face h·A_T: the wall swap maps the target map to itself.
+    pub mirror_face: bool,
     #[serde(skip)]
     pub region_tiles: Vec<Element>,
     #[serde(skip)]
@@ -226,6 +229,8 @@ pub struct TargetLimits {
     /// Largest |A_T| searched.
     pub max_tiles_per_face: usize,
     pub region: RegionLimits,
+    /// Steps spent looking for a region whose mirror is a face before taking any region.
+    pub mirror_steps: u64,
 }
 
 impl Default for TargetLimits {
@@ -239,6 +244,7 @@ impl Default for TargetLimits {
                 max_regions: 1,
                 max_steps: 2_000_000,
             },
+            mirror_steps: 20_000,
         }
     }
 }
@@ -304,7 +310,18 @@ fn target_of(
     if signature.genus != 0 {
         return None;
     }
-    let search = factor::regions(surface, h, Some(outer), limits.region);
+    // prefer a region whose mirror d·A_T is itself a face (the wall swap is then a symmetry of
+    // the target map); else the first convex region on the outer wall
+    let cosets = group.right_cosets(h);
+    let mirrored = |tiles: &[Element]| mirror_is_face(group, h, &cosets.class_of, tiles);
+    let mirror_limits = RegionLimits {
+        max_steps: limits.mirror_steps,
+        ..limits.region
+    };
+    let mut search = factor::regions_where(surface, h, Some(outer), mirror_limits, &mirrored);
+    if search.regions.is_empty() {
+        search = factor::regions(surface, h, Some(outer), limits.region);
+    }
     let Some(region) = search.regions.into_iter().next() else {
         return if search.exhausted {
             None
@@ -323,8 +340,10 @@ fn target_of(
         .iter()
         .map(|c| format!("{}:{}", c.label, c.order))
         .collect();
+    let mirror_face = mirrored(&region.tiles);
     Some(Ok(Target {
         id: String::new(),
+        mirror_face,
         base: ts.base.clone(),
         chops: ts.chops.to_string(),
         genus: surface.genus(),
@@ -352,6 +371,24 @@ fn target_of(
         signature_full: signature,
         subgroup: h.clone(),
     }))
+}
+
+/// Is d·A a face? The face holding tile d is h·A with h = d·t⁻¹, t the tile of A in the coset Hd.
+fn mirror_is_face(group: &Group, h: &Subgroup, coset_of: &[u32], tiles: &[Element]) -> bool {
+    let d = group.generator(D);
+    let Some(&t) = tiles
+        .iter()
+        .find(|&&t| coset_of[t as usize] == coset_of[d as usize])
+    else {
+        return false;
+    };
+    let face = group.mul(d, group.inverse(t));
+    debug_assert!(h.contains(face));
+    let mut image: Vec<Element> = tiles.iter().map(|&x| group.mul(face, x)).collect();
+    let mut mirror: Vec<Element> = tiles.iter().map(|&x| group.left(D, x)).collect();
+    image.sort_unstable();
+    mirror.sort_unstable();
+    image == mirror
 }
 
 /// Ids by |H_T| and then (cone orders, shortlex key of the class): a, b, …, z, aa, ab, …

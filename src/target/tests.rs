@@ -67,6 +67,7 @@ fn the_tetrus_carries_s4_with_24_faces_of_2_tiles() {
     assert_eq!(t.fingerprint, coxeter_fingerprint([3, 3, 2]));
     assert_eq!(t.signature, "(0; 2, 2, 2, 3)");
     assert_eq!((t.faces, t.tiles_per_face), (24, 2));
+    assert!(t.mirror_face);
 }
 
 #[test]
@@ -110,6 +111,42 @@ fn the_genus_7_targets_of_r7_1() {
             .iter()
             .any(|t| t.fingerprint == s3 && t.signature == "(0; 2, 2, 2, 2, 3, 3, 3)")
     );
+}
+
+#[test]
+fn rotations_about_points_generate_every_subgroup_with_a_genus_0_quotient() {
+    for (base, chops) in [
+        ("tetrahedron", "M"),
+        ("cube", "N"),
+        ("hosohedron-4", "MN"),
+        ("hosohedron-3", "MNO"),
+        ("T44-2-0", "M"),
+        ("T36-1-1", "M"),
+    ] {
+        let ts = target_surface(base, chops);
+        let group = &ts.surface.group;
+        let conjugators: Vec<Word> = [A, B, C].iter().map(|&s| Word(vec![s])).collect();
+        let genus_0 = |pool: &[Element]| {
+            let mut keys: Vec<Vec<u32>> =
+                subgroup_classes(group, pool, &conjugators, SubgroupLimits::default())
+                    .into_iter()
+                    .filter(|c| {
+                        c.subgroup.order() > 1
+                            && factor::signature(&ts.surface, &c.subgroup).genus == 0
+                    })
+                    .map(|c| c.key)
+                    .collect();
+            keys.sort();
+            keys
+        };
+        let everything = genus_0(&factor::rotation_group(&ts.surface).elements);
+        assert!(!everything.is_empty());
+        assert_eq!(
+            genus_0(&ts.rotations_about_points()),
+            everything,
+            "{base}/{chops}"
+        );
+    }
 }
 
 #[test]
