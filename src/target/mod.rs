@@ -254,6 +254,8 @@ impl Default for TargetLimits {
 pub struct SurfaceTargets {
     pub targets: Vec<Target>,
     pub undecided: Vec<Undecided>,
+    /// Classes that swap the walls and have a genus-0 quotient, before the region search.
+    pub candidates: usize,
 }
 
 /// A subgroup that meets every restriction but the region, whose search ran out of steps.
@@ -276,40 +278,57 @@ pub fn targets_on(ts: &TargetSurface, limits: &TargetLimits) -> SurfaceTargets {
     let outer = ts.outer_wall();
     let mut targets = Vec::new();
     let mut undecided = Vec::new();
+    let mut candidates = 0;
     for class in classes {
-        match target_of(ts, &class, &outer, limits) {
+        let Some(signature) = candidate_signature(ts, &class, limits) else {
+            continue;
+        };
+        candidates += 1;
+        match target_of(ts, &class, signature, &outer, limits) {
             Some(Ok(t)) => targets.push(t),
             Some(Err(u)) => undecided.push(u),
             None => {}
         }
     }
     assign_ids(&mut targets);
-    SurfaceTargets { targets, undecided }
+    SurfaceTargets {
+        targets,
+        undecided,
+        candidates,
+    }
 }
 
-/// The target for one class of H_T: None when the restrictions rule it out, Err when the region
-/// search ran out of steps.
+/// The signature of a class that swaps the walls and has a genus-0 quotient, else None.
+fn candidate_signature(
+    ts: &TargetSurface,
+    class: &SubgroupClass,
+    limits: &TargetLimits,
+) -> Option<Signature> {
+    let h = &class.subgroup;
+    // d in one generator: H_T must swap the walls, or no region on one wall meets every coset
+    if h.generators.iter().all(|&x| ts.wall[x as usize] == 0) {
+        return None;
+    }
+    if ts.surface.tiles() / h.order() > limits.max_tiles_per_face {
+        return None;
+    }
+    let signature = factor::signature(&ts.surface, h);
+    (signature.genus == 0).then_some(signature)
+}
+
+/// The target for one candidate class of H_T: None when it has no convex region on one wall,
+/// Err when the region search ran out of steps.
 fn target_of(
     ts: &TargetSurface,
     class: &SubgroupClass,
+    signature: Signature,
     outer: &[bool],
     limits: &TargetLimits,
 ) -> Option<Result<Target, Undecided>> {
     let surface = &ts.surface;
     let group = &surface.group;
     let h = &class.subgroup;
-    // d in one generator: H_T must swap the walls, or no region on one wall meets every coset
-    if h.generators.iter().all(|&x| ts.wall[x as usize] == 0) {
-        return None;
-    }
     let tiles_per_face = surface.tiles() / h.order();
-    if tiles_per_face > limits.max_tiles_per_face {
-        return None;
-    }
-    let signature = factor::signature(surface, h);
-    if signature.genus != 0 {
-        return None;
-    }
     // prefer a region whose mirror d·A_T is itself a face (the wall swap is then a symmetry of
     // the target map); else the first convex region on the outer wall
     let cosets = group.right_cosets(h);

@@ -224,3 +224,63 @@ fn every_target_up_to_genus_20_is_a_face_transitive_map_of_its_signature() {
         assert_eq!(factor::signature(&ts.surface, &h).to_string(), t.signature);
     }
 }
+
+/// Counted with GAP 4.12: ConjugacyClassesSubgroups of G_T⁺ merged under conjugation in G_T,
+/// keeping those not inside the wall-preserving <a,b,c> with a genus-0 quotient.
+#[test]
+fn candidate_subgroups_agree_with_gap() {
+    for (base, chops, candidates, targets) in [
+        ("tetrahedron", "M", 4, 4),
+        ("cube", "N", 9, 9),
+        ("octahedron", "M", 9, 9),
+        ("hosohedron-4", "MN", 8, 8),
+        ("T44-2-0", "M", 21, 19),
+        ("icosahedron", "M", 3, 3),
+    ] {
+        let ts = target_surface(base, chops);
+        let found = targets_on(&ts, &TargetLimits::default());
+        assert_eq!(found.candidates, candidates, "{base}/{chops}");
+        assert!(found.undecided.is_empty());
+        assert_eq!(
+            found.targets.len(),
+            targets,
+            "{base}/{chops}: convex regions"
+        );
+    }
+}
+
+/// The dual of a hosohedron is a dihedron (a ↔ c, M ↔ N): chopping dual corner types must give
+/// the same targets, though the region search walks them differently.
+#[test]
+fn hosohedra_and_dihedra_give_dual_targets() {
+    let summary = |base: &str, chops: &str| {
+        let found = targets_on(&target_surface(base, chops), &TargetLimits::default());
+        assert!(found.undecided.is_empty(), "{base}/{chops}");
+        let mut s: Vec<(usize, String, usize)> = found
+            .targets
+            .iter()
+            .map(|t| (t.h_order, t.signature.clone(), t.fingerprint.classes))
+            .collect();
+        s.sort();
+        s
+    };
+    for n in 2..=8 {
+        for (chops, dual) in [
+            ("M", "N"),
+            ("O", "O"),
+            ("MN", "MN"),
+            ("MO", "NO"),
+            ("MNO", "MNO"),
+        ] {
+            let (hoso, di) = (format!("hosohedron-{n}"), format!("dihedron-{n}"));
+            let (_, genus) = chopped_genus(
+                Catalogue::shipped().find(&hoso).unwrap(),
+                Chops::parse(chops).unwrap(),
+            );
+            if genus < 2 {
+                continue;
+            }
+            assert_eq!(summary(&hoso, chops), summary(&di, dual), "{hoso}/{chops}");
+        }
+    }
+}
