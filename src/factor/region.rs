@@ -116,26 +116,38 @@ impl CornerCycles {
     }
 }
 
-/// Can the tiles around one point still end as one arc of ≤ k tiles, or as all 2k?
-/// `taken[i]` / `blocked[i]` per position; blocked tiles can never join the region.
-fn arc_feasible(taken: &[bool], blocked: &[bool], k: usize) -> bool {
+/// How the tiles around one point can still end: as one arc of ≤ k tiles (inner angle ≤ π), only
+/// as all 2k tiles (an interior point), or not at all.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum PointFate {
+    Arc,
+    FullCircle,
+    Impossible,
+}
+
+/// The fate of one point, from the taken and blocked positions around it (blocked tiles can never
+/// join the region; open ones may).
+fn point_fate(taken: &[bool], blocked: &[bool], k: usize) -> PointFate {
     let len = taken.len();
     let count = taken.iter().filter(|&&x| x).count();
     if count == 0 {
-        return true;
+        return PointFate::Arc;
     }
     let blocked_count = blocked.iter().filter(|&&x| x).count();
-    if blocked_count == 0 && count > k {
-        // only the full circle remains possible; the caller's coset test decides it
-        return true;
+    let full = if blocked_count == 0 {
+        PointFate::FullCircle
+    } else {
+        PointFate::Impossible
+    };
+    if count > k {
+        return full;
     }
     // The complement of the arc is one gap between taken positions holding every blocked one.
     let start = (0..len).find(|&i| taken[i]).expect("count > 0");
     let mut best_gap = 0usize;
     let mut i = 1;
     while i <= len {
-        let pos = (start + i) % len;
-        if taken[pos] {
+        if taken[(start + i) % len] {
             i += 1;
             continue;
         }
@@ -152,11 +164,16 @@ fn arc_feasible(taken: &[bool], blocked: &[bool], k: usize) -> bool {
             best_gap = best_gap.max(gap);
         }
     }
-    if best_gap == 0 {
-        // no gap holds all blocked positions (or none is free of them)
-        return blocked_count == 0 && count == len;
+    if best_gap > 0 && len - best_gap <= k {
+        PointFate::Arc
+    } else {
+        full
     }
-    len - best_gap <= k
+}
+
+/// Can the point still end convex (as an arc or as the full circle)?
+fn arc_feasible(taken: &[bool], blocked: &[bool], k: usize) -> bool {
+    point_fate(taken, blocked, k) != PointFate::Impossible
 }
 
 struct Search<'a> {
@@ -219,9 +236,9 @@ impl Search<'_> {
             taken.push(self.state[x as usize] == State::Taken);
             blocked.push(self.blocked(x));
         }
-        let mut feasible = arc_feasible(&taken, &blocked, k);
-        let count = taken.iter().filter(|&&x| x).count();
-        if feasible && count > k {
+        let fate = point_fate(&taken, &blocked, k);
+        let mut feasible = fate != PointFate::Impossible;
+        if fate == PointFate::FullCircle {
             // the full circle: the open tiles must lie in distinct untaken cosets
             let mut cosets = std::mem::take(&mut self.scratch_cosets);
             cosets.clear();
@@ -480,6 +497,37 @@ pub fn check_region(
 #[cfg(test)]
 mod tests {
     use super::arc_feasible;
+    use proptest::prelude::*;
+
+    /// Brute force: some way of taking open tiles leaves one arc of ≤ k tiles, or the full circle.
+    fn completable(taken: &[bool], blocked: &[bool], k: usize) -> bool {
+        let len = taken.len();
+        let open: Vec<usize> = (0..len).filter(|&i| !taken[i] && !blocked[i]).collect();
+        (0u32..1 << open.len()).any(|choice| {
+            let mut inside = taken.to_vec();
+            for (bit, &i) in open.iter().enumerate() {
+                if choice & (1 << bit) != 0 {
+                    inside[i] = true;
+                }
+            }
+            let count = inside.iter().filter(|&&x| x).count();
+            // one arc: at most one place where the circle steps from outside to inside
+            let starts = (0..len)
+                .filter(|&i| inside[i] && !inside[(i + len - 1) % len])
+                .count();
+            count == len || count == 0 || (starts == 1 && count <= k)
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn arc_test_agrees_with_brute_force(k in 2usize..=6, bits in any::<u32>(), block in any::<u32>()) {
+            let len = 2 * k;
+            let taken: Vec<bool> = (0..len).map(|i| bits & (1 << i) != 0).collect();
+            let blocked: Vec<bool> = (0..len).map(|i| !taken[i] && block & (1 << i) != 0).collect();
+            prop_assert_eq!(arc_feasible(&taken, &blocked, k), completable(&taken, &blocked, k));
+        }
+    }
 
     fn bits(s: &str) -> Vec<bool> {
         s.chars().map(|c| c == '1').collect()
