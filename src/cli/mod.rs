@@ -6,6 +6,7 @@ mod bench_peers;
 mod info;
 mod list;
 mod plane;
+mod targets;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -34,6 +35,7 @@ enum Command {
     Verify(verify::VerifyArgs),
     Bench(bench::BenchArgs),
     Plane(plane::PlaneArgs),
+    Targets(targets::TargetsArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -80,6 +82,7 @@ pub fn run() -> ExitCode {
         Command::Verify(args) => verify::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Plane(args) => plane::run(args),
+        Command::Targets(args) => targets::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
