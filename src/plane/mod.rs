@@ -51,6 +51,18 @@ pub struct Pairing {
     /// Orientation-preserving, takes side s of g's tile onto side s of the partner's tile (corner
     /// to corner of the same type) and g's outer neighbour onto the partner's tile.
     pub isometry: Isometry,
+    /// T_g ∘ σ_s, the outer neighbour's transform: `isometry` = T_{g·s} ∘ (T_g ∘ σ_s)⁻¹.
+    pub outside: Isometry,
+}
+
+impl Pairing {
+    /// The image of a point near the side, applied through the base triangle: a long
+    /// translation's matrix has large entries and loses digits near the disk's boundary, while
+    /// both factors here are well conditioned near their tiles.
+    pub fn apply(&self, model: &PlaneModel, z: Complex) -> Complex {
+        let there = model.tile(self.partner).transform;
+        there.apply(self.outside.inverse().apply(z))
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -141,6 +153,7 @@ impl PlaneModel {
                     side: s,
                     partner,
                     isometry: there.compose(&outside.inverse()),
+                    outside,
                 });
             }
         }

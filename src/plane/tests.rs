@@ -27,6 +27,12 @@ impl Rng {
 /// The genus-0 and genus-1 maps, every reflexible map of genus ≤ 10 with its dual, and a seeded
 /// sample of the larger ones.
 fn sample_maps() -> Vec<MapRef<'static>> {
+    if std::env::var_os("REGMAP_ALL_MAPS").is_some() {
+        return Catalogue::shipped()
+            .conder_reflexible()
+            .flat_map(|entry| [false, true].map(|dual| MapRef { entry, dual }))
+            .collect();
+    }
     let cat = Catalogue::shipped();
     let mut maps: Vec<MapRef> = Vec::new();
     for entry in &cat.entries {
@@ -49,6 +55,11 @@ fn sample_maps() -> Vec<MapRef<'static>> {
         });
     }
     maps
+}
+
+/// The largest distance of a corner from the origin (∞ on the sphere excluded).
+fn g_extent(model: &PlaneModel) -> f64 {
+    model.geometry.distance_at(model.extent())
 }
 
 fn model_of(map: MapRef<'_>) -> (RegularMap<'_>, PlaneModel) {
@@ -75,6 +86,15 @@ fn every_flag_has_one_tile_and_the_areas_add_up() {
             Geometry::Spherical => 4.0 * PI,
             Geometry::Euclidean => n as f64 * model.triangle.area(),
         };
+        if std::env::var_os("REGMAP_ALL_MAPS").is_some() {
+            let far = g_extent(&model);
+            eprintln!(
+                "extent {name} {{{},{}}} {} flags: {far:.2}",
+                model.p(),
+                model.q(),
+                n
+            );
+        }
         let area = model.area();
         assert!(
             (area - expected).abs() < 1e-8 * expected.max(1.0),
@@ -104,17 +124,30 @@ fn pairings_take_each_boundary_side_onto_its_partner() {
             );
             let from = model.side_ends(pairing.flag, pairing.side);
             let to = model.side_ends(pairing.partner, pairing.side);
+            // Through the base triangle to 1e-9; by the matrix as well as its size allows (the
+            // entries of a translation of length L are near e^{L/2}).
+            let size = p.alpha.norm_sqr();
             for (u, v) in from.iter().zip(&to) {
-                assert!((p.apply(*u) - *v).abs() < 1e-9, "{name}: {u:?} ↦ {v:?}");
+                let by_factors = (pairing.apply(&model, *u) - *v).abs();
+                assert!(
+                    by_factors < 1e-9,
+                    "{name}: {u:?} ↦ {v:?} off by {by_factors:e}"
+                );
+                let by_matrix = (p.apply(*u) - *v).abs();
+                assert!(
+                    by_matrix < 1e-9 + 1e-15 * size,
+                    "{name}: {by_matrix:e}, |α|² {size:e}"
+                );
             }
             let back = model
                 .pairing(pairing.partner, pairing.side)
                 .expect("partner on the boundary");
-            // Inverse pairings (compared on points: the matrices of long translations are large).
+            // Inverse pairings (compared on points, applied through the base triangle).
             for z in model.tile(pairing.partner).corners {
-                assert!((p.apply(back.isometry.apply(z)) - z).abs() < 1e-9, "{name}");
+                let there_and_back = pairing.apply(&model, back.apply(&model, z));
+                assert!((there_and_back - z).abs() < 1e-9, "{name}");
             }
-            // An isometry: distances between the tile's corners and centre are kept.
+            // The whole tile goes onto the partner's outer neighbour across the same side.
             let tile = model.tile(pairing.flag);
             let points = [
                 tile.corners[0],
@@ -122,11 +155,31 @@ fn pairings_take_each_boundary_side_onto_its_partner() {
                 tile.corners[2],
                 tile.centre,
             ];
+            let images = points.map(|z| p.apply(z));
+            let beyond = model
+                .tile(pairing.partner)
+                .transform
+                .compose(&model.triangle.reflection(pairing.side));
+            let base = model.triangle.corners();
+            for (image, z) in images
+                .iter()
+                .zip(base.iter().chain([&model.triangle.centre]))
+            {
+                assert!(
+                    (*image - beyond.apply(*z)).abs() < 1e-9 + 1e-15 * size,
+                    "{name}"
+                );
+            }
+            // Distances are kept. Measured on the matrix's images they are only as good as
+            // 1 − |z|² allows (a long translation has large entries: up to 1e-4 for genus 99);
+            // applied through the base triangle they are kept to 1e-8.
+            let exact = points.map(|z| pairing.apply(&model, z));
             for i in 0..4 {
+                assert!((exact[i] - images[i]).abs() < 1e-9 + 1e-15 * size, "{name}");
                 for j in 0..i {
                     let d = g.distance(points[i], points[j]);
-                    let e = g.distance(p.apply(points[i]), p.apply(points[j]));
-                    assert!((d - e).abs() < 1e-7 * d.max(1.0), "{name}: {d} vs {e}");
+                    let e = g.distance(exact[i], exact[j]);
+                    assert!((d - e).abs() < 1e-8, "{name}: {d} vs {e} through the base");
                 }
             }
         }
@@ -248,5 +301,43 @@ fn point_location_finds_the_flag_of_random_points() {
             assert!((location.transform.apply(location.base_point) - z).abs() < 1e-9);
         }
     }
-    assert_eq!(geometries.len(), 3);
+    if std::env::var_os("REGMAP_ALL_MAPS").is_none() {
+        assert_eq!(geometries.len(), 3);
+    }
+}
+
+/// Not a test: with REGMAP_ALL_MAPS set, prints how far each model's tiles are from congruent
+/// (the largest error of a side length, and the largest distance from the origin).
+#[test]
+#[ignore]
+fn report_tile_accuracy() {
+    let mut worst = (0.0f64, String::new());
+    for map in sample_maps() {
+        let (_, model) = model_of(map);
+        if model.geometry != Geometry::Hyperbolic {
+            continue;
+        }
+        // cosh d = 1 + 2|z − w|²/((1 − |z|²)(1 − |w|²)), stable for points near each other.
+        let d = |z: Complex, w: Complex| {
+            (1.0 + 2.0 * (z - w).norm_sqr() / ((1.0 - z.norm_sqr()) * (1.0 - w.norm_sqr()))).acosh()
+        };
+        let [m, n, o] = model.triangle.corners();
+        let sides = [d(m, n), d(n, o), d(o, m)];
+        let mut err = 0.0f64;
+        for t in &model.tiles {
+            let [m, n, o] = t.corners;
+            for (x, y) in [d(m, n), d(n, o), d(o, m)].iter().zip(&sides) {
+                err = err.max((x - y).abs());
+            }
+        }
+        if err > worst.0 {
+            worst = (err, map.name());
+        }
+        eprintln!(
+            "accuracy {} {err:e} extent {:.2}",
+            map.name(),
+            g_extent(&model)
+        );
+    }
+    eprintln!("worst side-length error {:e} in {}", worst.0, worst.1);
 }
