@@ -191,6 +191,38 @@ mod tests {
     }
 
     #[test]
+    fn the_greedy_search_matches_an_exhaustive_one_on_small_maps() {
+        // Every K = <a, b, x, y> over all pairs of double coset representatives, then grown to
+        // a maximal subgroup: the fewest colours must equal the greedy search's.
+        let cat = Catalogue::shipped();
+        for entry in cat.conder_reflexible().filter(|e| e.genus <= 4) {
+            for dual in [false, true] {
+                let map = crate::catalog::MapRef { entry, dual };
+                let g = RegularMap::build(map).unwrap().group;
+                let n = g.order();
+                let (a, b) = (g.generator(0), g.generator(1));
+                let face = g.subgroup(&[a, b]);
+                let reps = double_coset_representatives(&g, &face);
+                let mut best = face.order();
+                for (i, &x) in reps.iter().enumerate() {
+                    for &y in &reps[i..] {
+                        let mut k = g.subgroup(&[a, b, x, y]);
+                        if k.order() == n {
+                            continue;
+                        }
+                        let mut budget = usize::MAX;
+                        while let Some(bigger) = grow(&g, &k, &mut budget) {
+                            k = bigger;
+                        }
+                        best = best.max(k.order());
+                    }
+                }
+                assert_eq!(face_colouring(&g).colours, n / best, "{}", map.name());
+            }
+        }
+    }
+
+    #[test]
     fn the_hurwitz_map_of_genus_7_needs_28_colours() {
         // R7.1 (Hurwitz, PSL(2,8)): the largest subgroup over <a, b> ≅ S3 is D18 × C2, index 28.
         assert_eq!(face_colouring(&group("R7.1")).colours, 28);
