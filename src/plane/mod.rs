@@ -8,7 +8,7 @@ pub mod svg;
 #[cfg(test)]
 mod tests;
 
-use crate::geometry::{Complex, Geometry, Isometry, Triangle};
+use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
 use crate::group::{Element, Gen, Group};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -182,6 +182,12 @@ impl PlaneModel {
     pub fn side_ends(&self, flag: Element, side: Gen) -> [Complex; 2] {
         let corners = self.tile(flag).corners;
         Triangle::side_corners(side).map(|i| corners[i])
+    }
+
+    /// The flag whose triangle of the tiling holds a point (by point location, so also for
+    /// points outside the model's region).
+    pub fn flag_at(&self, group: &Group, z: Complex) -> Option<Element> {
+        locate(&self.triangle, z).map(|l| l.flag(group))
     }
 
     /// Sum of the tiles' areas, each measured from its corners.

@@ -48,7 +48,8 @@ impl View {
         let half = size / 2.0;
         let (centre, radius) = match model.geometry {
             Geometry::Hyperbolic => (Complex::ZERO, 1.0),
-            Geometry::Spherical => (Complex::ZERO, (model.extent() * 1.05).clamp(1.2, 3.0)),
+            // The near hemisphere (inside the dashed equator) fills over half the picture.
+            Geometry::Spherical => (Complex::ZERO, (model.extent() * 1.05).clamp(1.2, 1.8)),
             Geometry::Euclidean => {
                 let (mut lo, mut hi) = (
                     Complex::new(f64::MAX, f64::MAX),

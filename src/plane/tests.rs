@@ -95,6 +95,11 @@ fn every_flag_has_one_tile_and_the_areas_add_up() {
                 n
             );
         }
+        let angles = model.triangle.angles();
+        let wanted = [PI / model.p() as f64, PI / model.q() as f64, PI / 2.0];
+        for (got, want) in angles.iter().zip(wanted) {
+            assert!((got - want).abs() < 1e-9, "{name}: angle {got} for {want}");
+        }
         let area = model.area();
         assert!(
             (area - expected).abs() < 1e-8 * expected.max(1.0),
@@ -296,6 +301,7 @@ fn point_location_finds_the_flag_of_random_points() {
             let w = [rng.unit() + 0.02, rng.unit() + 0.02, rng.unit() + 0.02];
             let v = [0, 1, 2].map(|i| (0..3).map(|k| w[k] * corners[k][i]).sum::<f64>());
             let z = tile.transform.apply(g.project(v));
+            assert_eq!(model.flag_at(&regular.group, z), Some(tile.flag));
             let location = locate(&model.triangle, z).expect("located");
             assert_eq!(location.flag(&regular.group), tile.flag, "{}", map.name());
             assert!((location.transform.apply(location.base_point) - z).abs() < 1e-9);
