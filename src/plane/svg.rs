@@ -439,3 +439,101 @@ fn arrow(
         m.1 + sign * normal.1 * 1.6 * h
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The centre and the angular span of an SVG arc with equal radii and no rotation, by the
+    /// SVG specification's endpoint-to-centre conversion (implementation notes, F.6.5).
+    fn arc_centre(
+        p1: (f64, f64),
+        p2: (f64, f64),
+        r: f64,
+        large: bool,
+        sweep: bool,
+    ) -> ((f64, f64), f64, f64) {
+        let (x1, y1) = ((p1.0 - p2.0) / 2.0, (p1.1 - p2.1) / 2.0);
+        let d2 = x1 * x1 + y1 * y1;
+        let coef = ((r * r - d2).max(0.0) / d2).sqrt() * if large != sweep { 1.0 } else { -1.0 };
+        let (cx1, cy1) = (coef * y1, -coef * x1);
+        let centre = (cx1 + (p1.0 + p2.0) / 2.0, cy1 + (p1.1 + p2.1) / 2.0);
+        let theta1 = (y1 - cy1).atan2(x1 - cx1);
+        let theta2 = (-y1 - cy1).atan2(-x1 - cx1);
+        let mut delta = (theta2 - theta1).rem_euclid(std::f64::consts::TAU);
+        if !sweep {
+            delta -= std::f64::consts::TAU;
+        }
+        (centre, theta1, delta)
+    }
+
+    #[test]
+    fn arcs_pass_through_the_geodesic_midpoint() {
+        let triangle_of = |p, q| crate::geometry::Triangle::new(p, q);
+        let mut arcs = 0;
+        for (p, q) in [(3, 7), (3, 5)] {
+            let t = triangle_of(p, q);
+            let geometry = t.geometry;
+            let view = View {
+                geometry,
+                centre: Complex::ZERO,
+                scale: 400.0,
+                half: 500.0,
+                far: 8.0,
+            };
+            let points = [
+                Complex::new(0.3, 0.1),
+                Complex::new(-0.5, 0.45),
+                Complex::new(0.1, -0.8),
+                Complex::new(0.7, 0.6),
+                Complex::new(-0.2, -0.1),
+            ];
+            for &z in &points {
+                for &w in &points {
+                    if z == w {
+                        continue;
+                    }
+                    let mut d = String::new();
+                    view.geodesic(&mut d, z, w);
+                    let mid = view.page(geometry.midpoint(z, w));
+                    let numbers: Vec<f64> = d[1..].split(' ').map(|x| x.parse().unwrap()).collect();
+                    if d.starts_with('L') {
+                        continue;
+                    }
+                    let (r, large, sweep) = (numbers[0], numbers[3] == 1.0, numbers[4] == 1.0);
+                    let end = (numbers[5], numbers[6]);
+                    let (c, theta1, delta) = arc_centre(view.page(z), end, r, large, sweep);
+                    let dm = ((mid.0 - c.0).powi(2) + (mid.1 - c.1).powi(2)).sqrt();
+                    assert!(
+                        (dm - r).abs() < 1e-2,
+                        "{geometry:?} {z:?} {w:?}: {dm} vs {r}"
+                    );
+                    let theta_m = (mid.1 - c.1).atan2(mid.0 - c.0);
+                    let along = if sweep {
+                        (theta_m - theta1).rem_euclid(std::f64::consts::TAU)
+                    } else {
+                        -(theta1 - theta_m).rem_euclid(std::f64::consts::TAU)
+                    };
+                    assert!(along.abs() < delta.abs(), "{geometry:?} {z:?} {w:?}: {d}");
+                    arcs += 1;
+                }
+            }
+        }
+        assert!(arcs >= 30, "{arcs} arcs checked");
+    }
+
+    #[test]
+    fn shades_are_distinct_colours() {
+        for count in [2, 6, 28, 60] {
+            let mut all: Vec<String> = (0..count)
+                .flat_map(|k| {
+                    let (l, d) = shades(k, count);
+                    [l, d]
+                })
+                .collect();
+            all.sort();
+            all.dedup();
+            assert_eq!(all.len(), 2 * count);
+        }
+    }
+}
