@@ -85,7 +85,10 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
         svg_path.display()
     );
     let counts: Vec<String> = candidates.iter().map(|c| c.colours.to_string()).collect();
-    println!("  colourings by cosets found with {} colours", counts.join(", "));
+    println!(
+        "  colourings by cosets found with {} colours",
+        counts.join(", ")
+    );
     if let Some(png_path) = &args.png {
         let png = render_png(&svg, args.size).map_err(CliError::failure)?;
         write_atomically(png_path, &png)?;
