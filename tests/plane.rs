@@ -104,5 +104,9 @@ fn the_default_path_is_under_output_and_bad_requests_fail() {
     assert_eq!(bad.status.code(), Some(2));
     let unknown = regmap(&dir, &["plane", "no-such-map"]);
     assert_eq!(unknown.status.code(), Some(2));
+    // A chiral entry: its flag group collapses, so there is nothing to draw.
+    let chiral = regmap(&dir, &["plane", "C7.6"]);
+    assert_eq!(chiral.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&chiral.stderr).contains("chiral"));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -49,6 +49,14 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.name)?;
     let regular = RegularMap::build(map)?;
     let group = &regular.group;
+    if !regular.is_reflexible() {
+        return Err(CliError::input(format!(
+            "{} is chiral: its group collapses to {} elements when the reflections are added, so \
+             it has no plane model of reflected triangles",
+            map.name(),
+            group.order()
+        )));
+    }
     let model = PlaneModel::build(group)?;
     let candidates = face_colourings(group);
     let colouring = match args.colours {

@@ -49,7 +49,9 @@ pub struct Pairing {
     pub side: Gen,
     pub partner: Element,
     /// Orientation-preserving, takes side s of g's tile onto side s of the partner's tile (corner
-    /// to corner of the same type) and g's outer neighbour onto the partner's tile.
+    /// to corner of the same type) and g's outer neighbour onto the partner's tile. Its entries
+    /// grow like e^{L/2} with the translation length L, so near the disk's boundary prefer
+    /// [`Pairing::apply`] for points.
     pub isometry: Isometry,
     /// T_g ∘ σ_s, the outer neighbour's transform: `isometry` = T_{g·s} ∘ (T_g ∘ σ_s)⁻¹.
     pub outside: Isometry,
