@@ -8,7 +8,7 @@ pub mod svg;
 #[cfg(test)]
 mod tests;
 
-use crate::geometry::{Complex, Geometry, Isometry, Triangle};
+use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
 use crate::group::{Element, Gen, Group};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -49,8 +49,22 @@ pub struct Pairing {
     pub side: Gen,
     pub partner: Element,
     /// Orientation-preserving, takes side s of g's tile onto side s of the partner's tile (corner
-    /// to corner of the same type) and g's outer neighbour onto the partner's tile.
+    /// to corner of the same type) and g's outer neighbour onto the partner's tile. Its entries
+    /// grow like e^{L/2} with the translation length L, so near the disk's boundary prefer
+    /// [`Pairing::apply`] for points.
     pub isometry: Isometry,
+    /// T_g ∘ σ_s, the outer neighbour's transform: `isometry` = T_{g·s} ∘ (T_g ∘ σ_s)⁻¹.
+    pub outside: Isometry,
+}
+
+impl Pairing {
+    /// The image of a point near the side, applied through the base triangle: a long
+    /// translation's matrix has large entries and loses digits near the disk's boundary, while
+    /// both factors here are well conditioned near their tiles.
+    pub fn apply(&self, model: &PlaneModel, z: Complex) -> Complex {
+        let there = model.tile(self.partner).transform;
+        there.apply(self.outside.inverse().apply(z))
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -141,6 +155,7 @@ impl PlaneModel {
                     side: s,
                     partner,
                     isometry: there.compose(&outside.inverse()),
+                    outside,
                 });
             }
         }
@@ -169,6 +184,12 @@ impl PlaneModel {
     pub fn side_ends(&self, flag: Element, side: Gen) -> [Complex; 2] {
         let corners = self.tile(flag).corners;
         Triangle::side_corners(side).map(|i| corners[i])
+    }
+
+    /// The flag whose triangle of the tiling holds a point (by point location, so also for
+    /// points outside the model's region).
+    pub fn flag_at(&self, group: &Group, z: Complex) -> Option<Element> {
+        locate(&self.triangle, z).map(|l| l.flag(group))
     }
 
     /// Sum of the tiles' areas, each measured from its corners.
