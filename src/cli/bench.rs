@@ -37,6 +37,8 @@ struct EnumerateArgs {
 struct EnumerateReport {
     presentations: usize,
     regmap_seconds: f64,
+    /// CPU time of regmap's loop (this thread, Linux), steadier than wall clock on a shared machine.
+    regmap_cpu_seconds: Option<f64>,
     regmap_cosets_defined: usize,
     regmap_peak_memory_mib: Option<f64>,
     slowest: Vec<(String, f64, usize)>,
@@ -48,6 +50,10 @@ struct PeerTime {
     peer: String,
     seconds: Option<f64>,
     ratio_to_regmap: Option<f64>,
+    cpu_seconds: Option<f64>,
+    cpu_ratio_to_regmap: Option<f64>,
+    /// The peer's slowest presentations, as it timed them: name and seconds.
+    slowest: Vec<(String, f64)>,
     error: Option<String>,
 }
 
@@ -66,6 +72,7 @@ fn run_enumerate(args: EnumerateArgs) -> Result<(), CliError> {
         .collect();
     let mut times = Vec::with_capacity(entries.len());
     let mut defined = 0;
+    let cpu_start = thread_cpu_seconds();
     let start = Instant::now();
     for e in &entries {
         let t = Instant::now();
@@ -75,58 +82,100 @@ fn run_enumerate(args: EnumerateArgs) -> Result<(), CliError> {
         times.push((e.name.clone(), t.elapsed().as_secs_f64(), table.defined));
     }
     let regmap_seconds = start.elapsed().as_secs_f64();
+    let regmap_cpu_seconds = thread_cpu_seconds()
+        .zip(cpu_start)
+        .map(|(end, start)| end - start);
+    // Measured before the peers run, so their scripts do not count towards regmap's memory.
+    let regmap_peak_memory_mib = peak_memory_mib();
     times.sort_by(|a, b| b.1.total_cmp(&a.1));
     times.truncate(args.slowest);
     let peers = args
         .peers
         .iter()
         .map(|p| {
-            let result = super::bench_peers::time_peer(p, &entries);
+            let result = super::bench_peers::time_peer(p, &entries, args.slowest);
+            let seconds = result.as_ref().ok().map(|r| r.seconds);
+            let cpu_seconds = result.as_ref().ok().map(|r| r.cpu_seconds);
             PeerTime {
                 peer: p.clone(),
-                seconds: result.as_ref().ok().copied(),
-                ratio_to_regmap: result.as_ref().ok().map(|s| s / regmap_seconds),
-                error: result.err(),
+                seconds,
+                ratio_to_regmap: seconds.map(|s| s / regmap_seconds),
+                cpu_seconds,
+                cpu_ratio_to_regmap: cpu_seconds.zip(regmap_cpu_seconds).map(|(p, r)| p / r),
+                error: result.as_ref().err().cloned(),
+                slowest: result.map(|r| r.slowest).unwrap_or_default(),
             }
         })
         .collect();
     let report = EnumerateReport {
         presentations: entries.len(),
         regmap_seconds,
+        regmap_cpu_seconds,
         regmap_cosets_defined: defined,
-        regmap_peak_memory_mib: peak_memory_mib(),
+        regmap_peak_memory_mib,
         slowest: times,
         peers,
     };
     if args.json {
         return print_json(&report);
     }
-    println!("{} presentations (Conder's list, full groups over a, b, c)", report.presentations);
     println!(
-        "  regmap            {:>9.3} s   ({} cosets defined, peak memory {} MiB)",
+        "{} presentations (Conder's list, full groups over a, b, c)",
+        report.presentations
+    );
+    println!(
+        "  {:<20} {:>9} {:>9} {:>13} {:>12}",
+        "", "wall s", "cpu s", "wall÷regmap", "cpu÷regmap"
+    );
+    let cell =
+        |x: Option<f64>, digits: usize| x.map_or("?".to_string(), |v| format!("{v:.digits$}"));
+    println!(
+        "  {:<20} {:>9.3} {:>9} {:>13} {:>12}",
+        "regmap",
         report.regmap_seconds,
-        report.regmap_cosets_defined,
-        report
-            .regmap_peak_memory_mib
-            .map_or("?".to_string(), |m| format!("{m:.0}"))
+        cell(report.regmap_cpu_seconds, 3),
+        "1.0",
+        "1.0"
     );
     for p in &report.peers {
         match (&p.seconds, &p.error) {
             (Some(s), _) => println!(
-                "  {:<17} {:>9.3} s   ({:.1}× regmap)",
+                "  {:<20} {:>9.3} {:>9} {:>13} {:>12}",
                 p.peer,
                 s,
-                p.ratio_to_regmap.unwrap_or(f64::NAN)
+                cell(p.cpu_seconds, 3),
+                cell(p.ratio_to_regmap, 1),
+                cell(p.cpu_ratio_to_regmap, 1)
             ),
-            (None, Some(e)) => println!("  {:<17} not run: {e}", p.peer),
+            (None, Some(e)) => println!("  {:<20} not run: {e}", p.peer),
             _ => {}
         }
     }
-    println!("  slowest for regmap:");
+    println!(
+        "  regmap: {} cosets defined, peak memory {} MiB",
+        report.regmap_cosets_defined,
+        cell(report.regmap_peak_memory_mib, 0)
+    );
+    if !report.slowest.is_empty() {
+        println!("  slowest for regmap:");
+    }
     for (name, s, d) in &report.slowest {
         println!("    {name:<10} {:>8.2} ms  {d} cosets defined", s * 1e3);
     }
+    for p in report.peers.iter().filter(|p| !p.slowest.is_empty()) {
+        println!("  slowest for {}:", p.peer);
+        for (name, s) in &p.slowest {
+            println!("    {name:<10} {:>8.2} ms", s * 1e3);
+        }
+    }
     Ok(())
+}
+
+/// CPU time this thread has run (Linux scheduler statistics, nanosecond resolution), in seconds.
+fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let nanoseconds: f64 = stat.split_whitespace().next()?.parse().ok()?;
+    Some(nanoseconds * 1e-9)
 }
 
 /// Peak resident memory of this process (Linux), in MiB.
