@@ -143,7 +143,7 @@ fn verify(table: &CosetTable, relators: &[Word]) -> Result<(), EnumerationError>
 fn primitive_root_len(word: &[Gen]) -> usize {
     let n = word.len();
     (1..=n)
-        .find(|&d| n % d == 0 && (d..n).all(|i| word[i] == word[i - d]))
+        .find(|&d| n.is_multiple_of(d) && (d..n).all(|i| word[i] == word[i - d]))
         .unwrap_or(n)
 }
 
@@ -203,8 +203,11 @@ impl Enumerator {
             for word in [r, &inv] {
                 // Rotations repeat with the primitive root's period.
                 for start in 0..primitive_root_len(word) {
-                    let conj: Vec<Gen> =
-                        word[start..].iter().chain(&word[..start]).copied().collect();
+                    let conj: Vec<Gen> = word[start..]
+                        .iter()
+                        .chain(&word[..start])
+                        .copied()
+                        .collect();
                     if distinct.insert(conj.clone()) {
                         conjugates.push(conj);
                     }
@@ -285,17 +288,17 @@ impl Enumerator {
         let mut closed: Vec<Vec<bool>> = vec![Vec::new(); self.relators.len()];
         let mut c = 0u32;
         while (c as usize) < self.forward.len() {
-            for r in 0..self.relators.len() {
+            for (r, closed_r) in closed.iter_mut().enumerate() {
                 if !self.is_live(c) {
                     break;
                 }
                 let periodic = self.root_len[r] < self.relators[r].len();
-                if periodic && closed[r].get(c as usize) == Some(&true) {
+                if periodic && closed_r.get(c as usize) == Some(&true) {
                     continue;
                 }
                 self.close_relator(c, r)?;
                 if periodic && self.is_live(c) {
-                    self.mark_cycle(&mut closed[r], c, r);
+                    self.mark_cycle(closed_r, c, r);
                 }
             }
             for s in 0..self.gens as Gen {
@@ -637,7 +640,10 @@ mod tests {
             ..Default::default()
         };
         let err = enumerate(3, &coxeter(3, 7), limits).unwrap_err();
-        assert!(matches!(err, EnumerationError::CosetLimit { limit: 5000, .. }));
+        assert!(matches!(
+            err,
+            EnumerationError::CosetLimit { limit: 5000, .. }
+        ));
         assert!(err.to_string().contains("raise the limit"));
     }
 
@@ -653,7 +659,11 @@ mod tests {
 
     #[test]
     fn collapsing_presentation_gives_trivial_group() {
-        let rels = vec![Word(vec![0]), Word::dihedral(0, 1, 3), Word::dihedral(1, 2, 3)];
+        let rels = vec![
+            Word(vec![0]),
+            Word::dihedral(0, 1, 3),
+            Word::dihedral(1, 2, 3),
+        ];
         let t = enumerate(3, &rels, EnumerationLimits::default()).unwrap();
         // a = 1 forces b = 1 ((ab)^3 = b) and then c = 1.
         assert_eq!(t.len(), 1);
