@@ -192,6 +192,10 @@ pub struct Target {
     pub chopped_points: usize,
     /// |G_T|: tiles of the target surface.
     pub group_order: usize,
+    /// The tile: its sides in cyclic order (e.g. `adbc` for the tetrus) and the corners between
+    /// them as `label:order`, corner i after side i.
+    pub sides: String,
+    pub corners: Vec<String>,
     pub h_order: usize,
     /// Generators of H_T as words in a, b, c, d.
     pub h_generators: Vec<String>,
@@ -368,6 +372,13 @@ fn target_of(
         genus: surface.genus(),
         chopped_points: ts.chopped_points,
         group_order: surface.tiles(),
+        sides: Word(surface.polygon.sides.clone()).to_string(),
+        corners: surface
+            .polygon
+            .corners
+            .iter()
+            .map(|c| format!("{}:{}", c.label, c.order))
+            .collect(),
         h_order: h.order(),
         h_generators: h
             .generators

@@ -68,6 +68,8 @@ fn the_tetrus_carries_s4_with_24_faces_of_2_tiles() {
     assert_eq!(t.signature, "(0; 2, 2, 2, 3)");
     assert_eq!((t.faces, t.tiles_per_face), (24, 2));
     assert!(t.mirror_face);
+    assert_eq!(t.sides, "adbc");
+    assert_eq!(t.corners, ["Ma:2", "Mb:2", "N:3", "O:2"]);
 }
 
 #[test]
