@@ -193,6 +193,10 @@ struct Search<'a> {
     found: Vec<Region>,
     /// Taken tiles around each point of each corner.
     taken_at: Vec<Vec<u32>>,
+    /// Stamps of the reachability walk: per tile and per coset.
+    seen: Vec<u32>,
+    coset_seen: Vec<u32>,
+    generation: u32,
     scratch_taken: Vec<bool>,
     scratch_blocked: Vec<bool>,
     scratch_cosets: Vec<u32>,
@@ -306,6 +310,9 @@ impl Search<'_> {
             }
             return;
         }
+        if !self.enough_cosets_reachable(added) {
+            return;
+        }
         let mut frontier = Vec::new();
         for &t in added {
             for &s in &self.surface.polygon.sides {
@@ -320,6 +327,44 @@ impl Search<'_> {
         }
         let mut next = Vec::new();
         self.decide(&frontier, 0, &mut next);
+    }
+
+    /// Can the region still grow to every coset? Only open tiles reachable from the last layer
+    /// through open tiles of untaken cosets can join.
+    fn enough_cosets_reachable(&mut self, added: &[Element]) -> bool {
+        let missing = self.needed - self.taken;
+        if missing == 0 {
+            return true;
+        }
+        self.generation += 1;
+        let generation = self.generation;
+        let mut stack: Vec<Element> = added.to_vec();
+        let mut cosets = 0;
+        for &t in added {
+            self.seen[t as usize] = generation;
+        }
+        while let Some(t) = stack.pop() {
+            for &s in &self.surface.polygon.sides {
+                let x = self.surface.group.right(t, s);
+                if self.seen[x as usize] == generation
+                    || self.state[x as usize] != State::Open
+                    || self.blocked(x)
+                {
+                    continue;
+                }
+                self.seen[x as usize] = generation;
+                let coset = self.coset_of[x as usize] as usize;
+                if self.coset_seen[coset] != generation {
+                    self.coset_seen[coset] = generation;
+                    cosets += 1;
+                    if cosets >= missing {
+                        return true;
+                    }
+                }
+                stack.push(x);
+            }
+        }
+        false
     }
 
     /// The finished region, checked from scratch: every corner convex and χ = 1.
@@ -418,6 +463,9 @@ pub fn regions_where(
         aborted: false,
         found: Vec::new(),
         taken_at: Vec::new(),
+        seen: vec![0; n],
+        coset_seen: vec![0; cosets.classes],
+        generation: 0,
         scratch_taken: Vec::new(),
         scratch_blocked: Vec::new(),
         scratch_cosets: Vec::new(),
