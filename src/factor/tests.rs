@@ -95,3 +95,37 @@ fn every_signature_satisfies_riemann_hurwitz() {
         );
     }
 }
+
+/// DESIGN.md §8 (checked in GAP): the subgroups of PSL(2,8) with a genus-0 quotient of R7.1.
+#[test]
+fn r7_1_has_the_genus_0_subgroups_listed_for_its_targets() {
+    let map = Catalogue::shipped().find("R7.1").unwrap();
+    let surface = Surface::regular(map).unwrap();
+    let plus = rotation_group(&surface);
+    assert_eq!(plus.order(), 504);
+    let classes = subgroup_classes(
+        &surface.group,
+        &plus.elements,
+        &words(&["ab", "bc"]),
+        SubgroupLimits::default(),
+    );
+    let mut genus_0: Vec<(usize, String)> = classes
+        .iter()
+        .filter(|c| c.subgroup.order() > 1)
+        .map(|c| (c.subgroup.order(), signature(&surface, &c.subgroup)))
+        .filter(|(_, sig)| sig.genus == 0)
+        .map(|(order, sig)| (order, sig.to_string()))
+        .collect();
+    genus_0.sort();
+    let expected = [
+        (6, "(0; 2, 2, 2, 2, 3, 3, 3)"),
+        (8, "(0; 2, 2, 2, 2, 2, 2, 2)"),
+        (14, "(0; 2, 2, 2, 2, 7)"),
+        (18, "(0; 2, 2, 2, 2, 3)"),
+        (56, "(0; 2, 7, 7)"),
+        (504, "(0; 2, 3, 7)"),
+    ];
+    let expected: Vec<(usize, String)> =
+        expected.iter().map(|&(o, s)| (o, s.to_string())).collect();
+    assert_eq!(genus_0, expected);
+}
