@@ -487,5 +487,48 @@ pub fn targets(catalogue: &Catalogue, limits: &TargetLimits) -> (Vec<Target>, Ve
     (targets, undecided)
 }
 
+/// Why an id names no target.
+#[derive(Debug, thiserror::Error)]
+pub enum TargetError {
+    #[error(
+        "a target id reads <base>+d/<chops>/<order><letter>, e.g. tetrahedron+d/M/24a; found {0:?}"
+    )]
+    BadId(String),
+    #[error(transparent)]
+    Catalogue(#[from] crate::catalog::CatalogueError),
+    #[error("{0} is not a genus-0 or genus-1 map")]
+    NotABase(String),
+    #[error(transparent)]
+    Enumeration(#[from] EnumerationError),
+    #[error("no target {id}; that surface has {}", if .known.is_empty() { "none".to_string() } else { .known.join(", ") })]
+    Unknown { id: String, known: Vec<String> },
+}
+
+/// Rebuilds one target from its id: its surface and the target on it.
+pub fn target_by_id(
+    catalogue: &Catalogue,
+    id: &str,
+    limits: &TargetLimits,
+) -> Result<(TargetSurface, Target), TargetError> {
+    let bad = || TargetError::BadId(id.to_string());
+    let (base, rest) = id.split_once("+d/").ok_or_else(bad)?;
+    let (chops, _) = rest.split_once('/').ok_or_else(bad)?;
+    let chops = Chops::parse(chops).ok_or_else(bad)?;
+    let map = catalogue.find(base)?;
+    if map.genus() > 1 {
+        return Err(TargetError::NotABase(base.to_string()));
+    }
+    let ts = TargetSurface::build(map, chops)?;
+    let found = targets_on(&ts, limits);
+    let known = found.targets.iter().map(|t| t.id.clone()).collect();
+    match found.targets.into_iter().find(|t| t.id == id) {
+        Some(t) => Ok((ts, t)),
+        None => Err(TargetError::Unknown {
+            id: id.to_string(),
+            known,
+        }),
+    }
+}
+
 #[cfg(test)]
 mod tests;

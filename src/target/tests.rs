@@ -52,6 +52,26 @@ fn doubled_4_hosohedron_with_m_and_n_chopped_is_the_seed_target_for_r5_6() {
 }
 
 #[test]
+fn ids_rebuild_their_targets() {
+    let cat = Catalogue::shipped();
+    let limits = TargetLimits::default();
+    let (ts, t) = target_by_id(cat, "tetrahedron+d/M/24a", &limits).unwrap();
+    assert_eq!((ts.surface.genus(), t.h_order), (3, 24));
+    assert!(matches!(
+        target_by_id(cat, "tetrahedron+d/M/25a", &limits),
+        Err(TargetError::Unknown { .. })
+    ));
+    assert!(matches!(
+        target_by_id(cat, "tetrahedron/M", &limits),
+        Err(TargetError::BadId(_))
+    ));
+    assert!(matches!(
+        target_by_id(cat, "R3.1+d/M/24a", &limits),
+        Err(TargetError::NotABase(_))
+    ));
+}
+
+#[test]
 fn the_tetrus_carries_s4_with_24_faces_of_2_tiles() {
     let ts = target_surface("tetrahedron", "M");
     assert_eq!(ts.surface.tiles(), 48);
@@ -227,8 +247,9 @@ fn every_target_up_to_genus_20_is_a_face_transitive_map_of_its_signature() {
     }
 }
 
-/// Counted with GAP 4.12: ConjugacyClassesSubgroups of G_T⁺ merged under conjugation in G_T,
-/// keeping those not inside the wall-preserving <a,b,c> with a genus-0 quotient.
+/// Candidates counted with GAP 4.12: ConjugacyClassesSubgroups of G_T⁺ merged under conjugation
+/// in G_T, keeping those not inside the wall-preserving <a,b,c> with a genus-0 quotient. (How many
+/// of them have a convex region on one wall is this program's own finding.)
 #[test]
 fn candidate_subgroups_agree_with_gap() {
     for (base, chops, candidates, targets) in [
@@ -238,6 +259,14 @@ fn candidate_subgroups_agree_with_gap() {
         ("hosohedron-4", "MN", 8, 8),
         ("T44-2-0", "M", 21, 19),
         ("icosahedron", "M", 3, 3),
+        ("hosohedron-8", "M", 14, 13),
+        ("dihedron-8", "O", 14, 13),
+        ("T36-1-1", "M", 5, 5),
+        ("dihedron-6", "MO", 9, 9),
+        ("hosohedron-5", "MNO", 3, 3),
+        ("T63-2-0", "N", 7, 7),
+        ("dodecahedron", "N", 3, 3),
+        ("T44-1-1", "MNO", 4, 4),
     ] {
         let ts = target_surface(base, chops);
         let found = targets_on(&ts, &TargetLimits::default());
