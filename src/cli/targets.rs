@@ -21,6 +21,9 @@ pub struct TargetsArgs {
     /// Largest flag count of a base map.
     #[arg(long, default_value_t = TargetLimits::default().max_base_flags)]
     max_base_flags: usize,
+    /// Largest fundamental region searched, in tiles (|G_T : H_T|).
+    #[arg(long, default_value_t = TargetLimits::default().max_tiles_per_face)]
+    max_tiles_per_face: usize,
     /// Take-or-leave decisions allowed per region search before a subgroup counts as undecided.
     #[arg(long, default_value_t = TargetLimits::default().region.max_steps)]
     region_steps: u64,
@@ -33,6 +36,7 @@ pub fn run(args: TargetsArgs) -> Result<(), CliError> {
     let mut limits = TargetLimits {
         max_base_flags: args.max_base_flags,
         max_genus: args.max_genus,
+        max_tiles_per_face: args.max_tiles_per_face,
         ..TargetLimits::default()
     };
     if let Some(g) = args.genus {
