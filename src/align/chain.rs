@@ -65,7 +65,11 @@ fn parity(surface: &Surface, t: Element) -> bool {
 }
 
 /// Walks the boundary of a region (a disk of tiles) with the region on the left.
-pub fn boundary(surface: &Surface, h: &Subgroup, region: &[Element]) -> Result<Boundary, ChainError> {
+pub fn boundary(
+    surface: &Surface,
+    h: &Subgroup,
+    region: &[Element],
+) -> Result<Boundary, ChainError> {
     let group = &surface.group;
     let sides = &surface.polygon.sides;
     let corners = &surface.polygon.corners;
@@ -95,7 +99,11 @@ pub fn boundary(surface: &Surface, h: &Subgroup, region: &[Element]) -> Result<B
     loop {
         walk.push((t, i));
         // Counter-clockwise, side i of an even tile runs from corner i − 1 to corner i.
-        let c = if parity(surface, t) { (i + l - 1) % l } else { i };
+        let c = if parity(surface, t) {
+            (i + l - 1) % l
+        } else {
+            i
+        };
         let mut tiles_inside = 1;
         let mut side = i;
         let mut tile = t;
@@ -145,7 +153,9 @@ fn cone_order(surface: &Surface, h: &Subgroup, t: Element, c: usize) -> u32 {
     let tw = group.word(t);
     (0..corner.order as usize)
         .filter(|&i| {
-            let w = tw.then(&Word::dihedral(corner.u, corner.v, i)).then(&tw.inverse());
+            let w = tw
+                .then(&Word::dihedral(corner.u, corner.v, i))
+                .then(&tw.inverse());
             h.contains(group.eval(&w))
         })
         .count() as u32
@@ -184,7 +194,10 @@ pub fn chain(surface: &Surface, h: &Subgroup, region: &[Element]) -> Result<Chai
         // B_1 = at(0), B_k = at(k − 1), B_n = at(n − 1), B′_k = at(2n − 1 − k).
         let mirrored = (2..n).all(|k| at(k - 1).orbit == at(2 * n - 1 - k).orbit);
         let singles = [0, n - 1].iter().all(|&k| {
-            (0..count).filter(|&j| vertex(j).orbit == at(k).orbit).count() == 1
+            (0..count)
+                .filter(|&j| vertex(j).orbit == at(k).orbit)
+                .count()
+                == 1
         });
         if !mirrored || !singles {
             continue;

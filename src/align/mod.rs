@@ -1,6 +1,7 @@
 //! Alignment (DESIGN.md §8): placing a target's fundamental region in the hyperbolic plane of a
 //! map, proven by an explicit isomorphism of the subgroups.
 
+pub mod chain;
 pub mod isomorphism;
 pub mod search;
 

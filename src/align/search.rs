@@ -220,15 +220,30 @@ fn elliptic_fixed_point(y: &Isometry) -> Option<Complex> {
     (z.abs() < 1.0).then_some(z)
 }
 
-/// Whether the polygon (Poincaré disk) is convex and simple, as its Klein image is.
+/// The Klein-model image of a disk point, where geodesics are straight.
+fn klein(z: Complex) -> (f64, f64) {
+    let d = 1.0 + z.norm_sqr();
+    (2.0 * z.re / d, 2.0 * z.im / d)
+}
+
+fn cross(p: (f64, f64), q: (f64, f64), r: (f64, f64)) -> f64 {
+    (q.0 - p.0) * (r.1 - p.1) - (q.1 - p.1) * (r.0 - p.0)
+}
+
+/// Whether an open chain can still be part of a convex counter-clockwise polygon: every point
+/// lies on the left of (or on) the line of every edge of the chain.
+fn is_convex_chain(chain: &[Complex]) -> bool {
+    let k: Vec<(f64, f64)> = chain.iter().map(|&z| klein(z)).collect();
+    k.windows(2).all(|e| {
+        let length = ((e[1].0 - e[0].0).powi(2) + (e[1].1 - e[0].1).powi(2)).sqrt();
+        length > 1e-12 && k.iter().all(|&r| cross(e[0], e[1], r) >= -1e-9 * length)
+    })
+}
+
+/// Whether the polygon (Poincaré disk) is convex, simple and counter-clockwise, as its Klein
+/// image is.
 fn is_convex(polygon: &[Complex]) -> bool {
-    let klein: Vec<(f64, f64)> = polygon
-        .iter()
-        .map(|z| {
-            let d = 1.0 + z.norm_sqr();
-            (2.0 * z.re / d, 2.0 * z.im / d)
-        })
-        .collect();
+    let klein: Vec<(f64, f64)> = polygon.iter().map(|&z| klein(z)).collect();
     let n = klein.len();
     if n < 3 {
         return false;
@@ -251,7 +266,7 @@ fn is_convex(polygon: &[Complex]) -> bool {
         turning += cross.atan2(ux * vx + uy * vy);
         area += p.0 * q.1 - p.1 * q.0;
     }
-    area.abs() > 1e-12 && (turning.abs() - 2.0 * PI).abs() < 1e-6
+    area > 1e-12 && (turning - 2.0 * PI).abs() < 1e-6
 }
 
 struct Search<'a> {
@@ -262,6 +277,8 @@ struct Search<'a> {
     limits: SearchLimits,
     stats: SearchStats,
     chosen: Vec<(usize, Isometry, Element)>,
+    /// prefixes[i] = y₁⋯y_{i+1}, so B′_k = prefixes[k − 2](B_k).
+    prefixes: Vec<Isometry>,
     found: Option<(Vec<PlacedCone>, Vec<Complex>, Isomorphism)>,
     saw_closed_convex: bool,
 }
@@ -295,6 +312,7 @@ pub fn align(
         candidates,
         limits,
         chosen: Vec::new(),
+        prefixes: Vec::new(),
         found: None,
         saw_closed_convex: false,
     };
@@ -320,7 +338,9 @@ pub fn align(
         let c = search.candidates[first].clone();
         let (rotation, element) = corner_rotation(group, triangle.geometry, &c, target.orders[0]);
         search.chosen.push((first, rotation, element));
+        search.prefixes.push(rotation);
         search.descend(rotation);
+        search.prefixes.pop();
         search.chosen.pop();
     }
     let mut stats = search.stats.clone();
@@ -375,16 +395,28 @@ impl Search<'_> {
             let c = self.candidates[i].clone();
             let (rotation, element) = corner_rotation(self.group, self.triangle.geometry, &c, m);
             self.chosen.push((i, rotation, element));
-            if self.partial_isomorphism().is_some() {
-                self.descend(product.compose(&rotation));
+            let next = product.compose(&rotation);
+            self.prefixes.push(next);
+            if self.chain_can_close() && self.partial_isomorphism().is_some() {
+                self.descend(next);
             } else {
                 self.stats.backtracks += 1;
             }
+            self.prefixes.pop();
             self.chosen.pop();
             if self.found.is_some() || self.stats.nodes >= self.limits.max_nodes {
                 return;
             }
         }
+    }
+
+    /// The chain B′_k … B′₂ B₁ B₂ … B_k chosen so far can still be part of a convex polygon.
+    fn chain_can_close(&self) -> bool {
+        let k = self.chosen.len();
+        let b = |i: usize| self.candidates[self.chosen[i - 1].0].point;
+        let primed = |i: usize| self.prefixes[i - 2].apply(b(i));
+        let chain: Vec<Complex> = (2..=k).rev().map(primed).chain((1..=k).map(b)).collect();
+        is_convex_chain(&chain)
     }
 
     /// h_1 … h_k ↦ π(y_1) … π(y_k) extends to an isomorphism of the generated subgroups.

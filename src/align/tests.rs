@@ -79,3 +79,74 @@ fn r5_6_aligns_on_the_doubled_4_hosohedron() {
     let found = check_alignment("R5.6", &target, limits);
     assert_eq!(found.polygon.len(), 8);
 }
+
+use crate::target::{Chops, TargetLimits, TargetSurface, targets_on};
+
+fn target_surface(base: &str, chops: &str) -> TargetSurface {
+    let map = Catalogue::shipped().find(base).unwrap();
+    TargetSurface::build(map, Chops::parse(chops).unwrap()).unwrap()
+}
+
+#[test]
+fn target_regions_read_as_chains_give_cone_vectors_of_their_signature() {
+    let mut chains = 0;
+    for (base, chops) in [
+        ("tetrahedron", "M"),
+        ("tetrahedron", "MN"),
+        ("hosohedron-4", "MN"),
+        ("hosohedron-8", "M"),
+        ("cube", "N"),
+        ("octahedron", "M"),
+    ] {
+        let ts = target_surface(base, chops);
+        for t in targets_on(&ts, &TargetLimits::default()).targets {
+            let Ok(chain) = chain::chain(&ts.surface, &t.subgroup, &t.region_tiles) else {
+                continue;
+            };
+            chains += 1;
+            let g = &ts.surface.group;
+            let mut orders = chain.orders.clone();
+            orders.sort_unstable();
+            assert_eq!(orders, t.cone_orders, "{}", t.id);
+            assert_eq!(g.subgroup(&chain.rotations).order(), t.h_order, "{}", t.id);
+            for (&r, &m) in chain.rotations.iter().zip(&chain.orders) {
+                assert_eq!(g.element_order(r), m, "{}", t.id);
+            }
+            assert_eq!(chain.rotations.iter().fold(0, |x, &y| g.mul(x, y)), 0);
+        }
+    }
+    assert!(chains > 10, "only {chains} regions read as chains");
+}
+
+fn aligned_on(map: &str, base: &str, chops: &str, id: &str, limits: SearchLimits) -> Alignment {
+    let ts = target_surface(base, chops);
+    let t = targets_on(&ts, &TargetLimits::default())
+        .targets
+        .into_iter()
+        .find(|t| t.id == id)
+        .unwrap();
+    let chain = chain::chain(&ts.surface, &t.subgroup, &t.region_tiles).unwrap();
+    check_alignment(map, &chain.cone_vector(&ts.surface), limits)
+}
+
+#[test]
+fn kleins_quartic_aligns_on_the_tetrus_target() {
+    aligned_on(
+        "R3.1",
+        "tetrahedron",
+        "M",
+        "tetrahedron+d/M/24a",
+        SearchLimits::default(),
+    );
+}
+
+#[test]
+fn r5_6_aligns_on_the_doubled_4_hosohedron_target() {
+    aligned_on(
+        "R5.6",
+        "hosohedron-4",
+        "MN",
+        "hosohedron-4+d/MN/16a",
+        SearchLimits::default(),
+    );
+}
