@@ -183,7 +183,7 @@ pub fn chain(surface: &Surface, h: &Subgroup, region: &[Element]) -> Result<Chai
         .filter(|&i| boundary.vertices[i].cone_order > 1)
         .collect();
     let count = cones.len();
-    if count < 2 || count % 2 != 0 {
+    if count < 2 || !count.is_multiple_of(2) {
         return Err(ChainError::NotAChain);
     }
     let n = count / 2 + 1;
