@@ -24,6 +24,7 @@ pub mod embed;
 pub mod factor;
 pub mod geometry;
 pub mod group;
+pub mod mapping;
 pub mod plane;
 pub mod regular;
 pub mod surface;

@@ -1,0 +1,330 @@
+//! Mapping (DESIGN.md §9): a regular map drawn on a target surface. The aligned target region's
+//! mesh is laid out in the map's hyperbolic plane, cut along the map's edges, labelled with the
+//! map's faces, and copied to every face h·A_T of the target with the labels moved by the
+//! isomorphism. The result is a decorated surface that `verify` can prove from its file alone.
+
+pub mod layout;
+pub mod model;
+pub mod split;
+
+use crate::align::Alignment;
+use crate::align::chain::Chain;
+use crate::group::{Element, Group, Word};
+use crate::target::TargetSurface;
+use crate::target_mesh::TargetMesh;
+use crate::verify::SurfaceCells;
+use glam::DVec3;
+use layout::{along, to_klein, tutte};
+use split::{PiecePoint, Tiling};
+use std::collections::HashMap;
+use thiserror::Error;
+
+#[derive(Debug, Error, Clone, PartialEq, Eq)]
+pub enum MappingError {
+    #[error(
+        "the alignment's polygon has {polygon} corners but the region has {cones} cone vertices"
+    )]
+    PolygonMismatch { polygon: usize, cones: usize },
+    #[error("a mesh vertex fell outside the map's tiling")]
+    Lost,
+    #[error("map edge {0} did not come out as one curve from vertex to vertex")]
+    BrokenEdge(usize),
+}
+
+/// The decorated surface of a space model.
+#[derive(Clone, Debug)]
+pub struct SpaceModel {
+    pub positions: Vec<[f64; 3]>,
+    pub cells: SurfaceCells,
+    /// Mesh triangles of the laid-out region, before copying.
+    pub region_triangles: usize,
+}
+
+/// The element of the base map's group and the wall of a tile of the doubled surface.
+pub fn base_tile(target: &TargetSurface, base: &Group, x: Element) -> (Element, u8) {
+    let w: Vec<u8> = target
+        .surface
+        .group
+        .word(x)
+        .0
+        .into_iter()
+        .filter(|&s| s != 3)
+        .collect();
+    (base.eval(&Word(w)), target.wall[x as usize])
+}
+
+/// Mesh vertices along a target boundary side (tile t, polygon side i), in the walk's direction.
+fn side_vertices(
+    mesh: &TargetMesh,
+    tile: usize,
+    side: usize,
+    sides: usize,
+    n: usize,
+    reversed: bool,
+) -> Vec<u32> {
+    // Target side i is the mesh polygon's side i − 1, from its corner i − 1 to corner i.
+    let j = (side + sides - 1) % sides;
+    let grid = &mesh.tile_grids[tile];
+    let at = |quad: usize, u: usize, v: usize| grid[quad * (n + 1) * (n + 1) + u * (n + 1) + v];
+    let mut out: Vec<u32> = (0..=n).map(|u| at(j, u, 0)).collect();
+    out.extend((0..n).rev().map(|v| at((j + 1) % sides, 0, v)));
+    if reversed {
+        out.reverse();
+    }
+    out
+}
+
+/// Everything the mapping needs, gathered by the caller.
+pub struct MappingInput<'a> {
+    pub map_group: &'a Group,
+    pub p: u32,
+    pub q: u32,
+    pub target: &'a TargetSurface,
+    pub base_group: &'a Group,
+    pub mesh: &'a TargetMesh,
+    pub resolution: usize,
+    pub region: &'a [Element],
+    pub h: &'a [Element],
+    pub chain: &'a Chain,
+    pub alignment: &'a Alignment,
+}
+
+/// Builds the space model.
+pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError> {
+    let n = input.resolution;
+    let target_group = &input.target.surface.group;
+    let sides = input.target.surface.polygon.sides.len();
+    let tile_index = |x: Element| {
+        let (g, w) = base_tile(input.target, input.base_group, x);
+        2 * g as usize + w as usize
+    };
+    // Boundary: mesh vertices along the walk, split at the cone vertices.
+    let boundary = &input.chain.boundary;
+    let cones = &input.chain.cone_vertices;
+    let polygon: Vec<crate::geometry::Complex> = input
+        .alignment
+        .polygon
+        .iter()
+        .map(|p| crate::geometry::Complex::new(p[0], p[1]))
+        .collect();
+    if polygon.len() != cones.len() {
+        return Err(MappingError::PolygonMismatch {
+            polygon: polygon.len(),
+            cones: cones.len(),
+        });
+    }
+    let walk = boundary.sides.len();
+    let mut pinned: HashMap<u32, crate::geometry::Complex> = HashMap::new();
+    for (j, &start) in cones.iter().enumerate() {
+        let end = cones[(j + 1) % cones.len()];
+        let count = (end + walk - start) % walk;
+        let mut chain_vertices: Vec<u32> = Vec::new();
+        for k in 0..count {
+            let (t, i) = boundary.sides[(start + 1 + k) % walk];
+            let odd = target_group.length(t) % 2 == 1;
+            let verts = side_vertices(input.mesh, tile_index(t), i, sides, n, odd);
+            if chain_vertices.is_empty() {
+                chain_vertices.extend(verts);
+            } else {
+                chain_vertices.extend(&verts[1..]);
+            }
+        }
+        let (a, b) = (polygon[j], polygon[(j + 1) % polygon.len()]);
+        let segments = chain_vertices.len() - 1;
+        for (k, &v) in chain_vertices.iter().enumerate() {
+            pinned.insert(v, along(a, b, k as f64 / segments as f64));
+        }
+    }
+    // The region's triangles and vertex neighbours, and a grid slot for every vertex.
+    let mut region_tris: Vec<[u32; 3]> = Vec::new();
+    let mut slot: HashMap<u32, (Element, usize)> = HashMap::new();
+    let tiles: Vec<usize> = input.region.iter().map(|&x| tile_index(x)).collect();
+    for (&x, &tile) in input.region.iter().zip(&tiles) {
+        for (k, &v) in input.mesh.tile_grids[tile].iter().enumerate() {
+            slot.entry(v).or_insert((x, k));
+        }
+    }
+    for (t, tri) in input.mesh.triangles.iter().enumerate() {
+        if tiles.contains(&(input.mesh.tile_of_triangle[t] as usize)) {
+            region_tris.push(*tri);
+        }
+    }
+    let mut neighbours: HashMap<u32, Vec<u32>> = HashMap::new();
+    for tri in &region_tris {
+        for i in 0..3 {
+            let (a, b) = (tri[i], tri[(i + 1) % 3]);
+            let e = neighbours.entry(a).or_default();
+            if !e.contains(&b) {
+                e.push(b);
+            }
+            let e = neighbours.entry(b).or_default();
+            if !e.contains(&a) {
+                e.push(a);
+            }
+        }
+    }
+    let vertices: Vec<u32> = neighbours.keys().copied().collect();
+    let plane = tutte(&vertices, &neighbours, &pinned);
+    // Cut every region triangle along the map.
+    let mut tiling = Tiling::new(input.map_group, input.p, input.q);
+    let mut pieces = Vec::new();
+    for (t, tri) in region_tris.iter().enumerate() {
+        let klein = tri.map(|v| to_klein(plane[&v]));
+        pieces.extend(tiling.split(t, *tri, klein));
+    }
+    assemble(input, &region_tris, &slot, &pieces, &tile_index)
+}
+
+/// Copies the cut region to every face h·A_T and gathers the map's edges into polylines.
+fn assemble(
+    input: &MappingInput,
+    region_tris: &[[u32; 3]],
+    slot: &HashMap<u32, (Element, usize)>,
+    pieces: &[split::Piece],
+    tile_index: &dyn Fn(Element) -> usize,
+) -> Result<SpaceModel, MappingError> {
+    let target_group = &input.target.surface.group;
+    let map_group = input.map_group;
+    let iso = &input.alignment.isomorphism;
+    let faces = map_group.generator_cosets(&[0, 1]);
+    let edges = map_group.generator_cosets(&[2, 0]);
+    let mut positions: Vec<[f64; 3]> = Vec::new();
+    let mut ids: HashMap<(u8, u64, u64, i64), u32> = HashMap::new();
+    let mut cells = SurfaceCells::default();
+    // Map-edge segments: (edge coset) → list of (a, b).
+    let mut segments: HashMap<u32, Vec<(u32, u32)>> = HashMap::new();
+    let mut is_map_vertex: Vec<bool> = Vec::new();
+    for &h in input.h {
+        let phi = iso.apply(h).ok_or(MappingError::Lost)?;
+        // The copy of a region mesh vertex on the face h·A_T.
+        let copy = |v: u32| -> u32 {
+            let (x, k) = slot[&v];
+            input.mesh.tile_grids[tile_index(target_group.mul(h, x))][k]
+        };
+        for piece in pieces {
+            let tri = region_tris[piece.triangle];
+            let corners3 = tri.map(|v| input.mesh.positions[copy(v) as usize]);
+            let mut piece_ids = Vec::with_capacity(piece.points.len());
+            for (k, point) in piece.points.iter().enumerate() {
+                let (key, pos) = match *point {
+                    PiecePoint::Mesh(v) => {
+                        let c = copy(v);
+                        ((0, c as u64, 0, 0), input.mesh.positions[c as usize])
+                    }
+                    PiecePoint::OnEdge(u, v, t) => {
+                        let (cu, cv) = (copy(u), copy(v));
+                        let (lo, hi, tt) = if cu < cv {
+                            (cu, cv, t)
+                        } else {
+                            (cv, cu, 1.0 - t)
+                        };
+                        let pos = input.mesh.positions[lo as usize] * (1.0 - tt)
+                            + input.mesh.positions[hi as usize] * tt;
+                        ((1, lo as u64, hi as u64, (tt * 1e7).round() as i64), pos)
+                    }
+                    PiecePoint::Inside(z) => {
+                        let w = piece.weights[k];
+                        let pos = corners3[0] * w[0] + corners3[1] * w[1] + corners3[2] * w[2];
+                        let kx = ((z.re * 1e8).round() as i64) as u64;
+                        ((2, h as u64, kx, (z.im * 1e8).round() as i64), pos)
+                    }
+                };
+                let id = *ids.entry(key).or_insert_with(|| {
+                    positions.push(dvec(pos));
+                    is_map_vertex.push(false);
+                    (positions.len() - 1) as u32
+                });
+                if piece.map_vertex[k] {
+                    is_map_vertex[id as usize] = true;
+                }
+                piece_ids.push(id);
+            }
+            let flag = map_group.mul(phi, piece.flag);
+            let face = faces.class_of[flag as usize];
+            // Fan triangulation, turned to run the way the mesh triangle runs.
+            let reversed = piece.reversed;
+            for k in 1..piece_ids.len() - 1 {
+                let t = [piece_ids[0], piece_ids[k], piece_ids[k + 1]];
+                if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                    continue;
+                }
+                cells
+                    .triangles
+                    .push(if reversed { [t[0], t[2], t[1]] } else { t });
+                cells.triangle_face.push(Some(face));
+            }
+            for (k, side) in piece.on_map_edge.iter().enumerate() {
+                if let Some(g) = side {
+                    let moved = map_group.mul(phi, *g);
+                    let e = edges.class_of[moved as usize];
+                    let (a, b) = (piece_ids[k], piece_ids[(k + 1) % piece_ids.len()]);
+                    if a != b {
+                        let list = segments.entry(e).or_default();
+                        let seg = (a.min(b), a.max(b));
+                        if !list.contains(&seg) {
+                            list.push(seg);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    cells.vertex_count = positions.len();
+    let mut edge_ids: Vec<u32> = segments.keys().copied().collect();
+    edge_ids.sort_unstable();
+    for e in edge_ids {
+        let polyline = chain_segments(&segments[&e], &is_map_vertex)
+            .ok_or(MappingError::BrokenEdge(e as usize))?;
+        cells.edges.push(polyline);
+    }
+    Ok(SpaceModel {
+        positions,
+        cells,
+        region_triangles: region_tris.len(),
+    })
+}
+
+fn dvec(p: DVec3) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+/// Orders the segments of one map edge into a polyline from map vertex to map vertex.
+fn chain_segments(segments: &[(u32, u32)], is_map_vertex: &[bool]) -> Option<Vec<u32>> {
+    let mut next: HashMap<u32, Vec<u32>> = HashMap::new();
+    for &(a, b) in segments {
+        next.entry(a).or_default().push(b);
+        next.entry(b).or_default().push(a);
+    }
+    let start = next
+        .keys()
+        .copied()
+        .filter(|&v| is_map_vertex[v as usize] && next[&v].len() == 1)
+        .min()
+        .or_else(|| {
+            next.keys()
+                .copied()
+                .filter(|&v| is_map_vertex[v as usize])
+                .min()
+        })?;
+    let mut line = vec![start];
+    let mut prev = u32::MAX;
+    let mut cur = start;
+    loop {
+        let options = &next[&cur];
+        let step = options
+            .iter()
+            .copied()
+            .find(|&w| w != prev && !(line.len() > 1 && w == line[line.len() - 2]));
+        let Some(w) = step else { break };
+        line.push(w);
+        if line.len() > segments.len() + 1 {
+            return None;
+        }
+        prev = cur;
+        cur = w;
+        if is_map_vertex[cur as usize] {
+            break;
+        }
+    }
+    (line.len() == segments.len() + 1).then_some(line)
+}

@@ -1,0 +1,210 @@
+//! The whole chain for one map on one target: groups, the target's chain region, alignment, the
+//! target mesh, mapping — as one pure function from names to a decorated surface.
+
+use super::{MappingError, MappingInput, SpaceModel, map_onto_target};
+use crate::align::chain::{Chain, chain};
+use crate::align::{Alignment, SearchLimits, align};
+use crate::catalog::{Catalogue, MapRef};
+use crate::embed::embed;
+use crate::factor::{RegionLimits, regions_where};
+use crate::regular::RegularMap;
+use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
+use crate::target_mesh::{MeshParams, target_mesh};
+use serde::Serialize;
+use std::time::Instant;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum ModelError {
+    #[error(transparent)]
+    Target(#[from] crate::target::TargetError),
+    #[error(transparent)]
+    Enumeration(#[from] crate::group::EnumerationError),
+    #[error(transparent)]
+    Catalogue(#[from] crate::catalog::CatalogueError),
+    #[error("{0}")]
+    Embed(#[from] crate::embed::EmbedError),
+    #[error("target {0} has no region that reads as a chain polygon")]
+    NoChain(String),
+    #[error("{map} does not align on {target}: {reason}")]
+    NotAligned {
+        map: String,
+        target: String,
+        reason: String,
+    },
+    #[error(transparent)]
+    Mapping(#[from] MappingError),
+}
+
+/// Seconds spent in each stage.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct StageTimes {
+    pub groups: f64,
+    pub regions: f64,
+    pub align: f64,
+    pub target_mesh: f64,
+    pub mapping: f64,
+}
+
+/// A built model with what it was built from.
+pub struct BuiltModel {
+    pub model: SpaceModel,
+    pub target: Target,
+    pub alignment: Alignment,
+    pub chain: Chain,
+    pub times: StageTimes,
+    pub resolution: usize,
+}
+
+/// Chain regions of the target to try, at most this many.
+const CHAIN_REGIONS: usize = 24;
+
+/// Builds the space model of `map` on the target `target_id`.
+pub fn build_on_target(
+    map: MapRef,
+    target_id: &str,
+    limits: SearchLimits,
+) -> Result<BuiltModel, ModelError> {
+    let mut times = StageTimes::default();
+    let clock = Instant::now();
+    let catalogue = Catalogue::shipped();
+    let regular = RegularMap::build(map)?;
+    let (surface, target) = target_by_id(catalogue, target_id, &TargetLimits::default())?;
+    let base = catalogue.find(&surface.base)?;
+    let base_map = RegularMap::build(base)?;
+    times.groups = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
+    let accept = |tiles: &[u32]| chain(&surface.surface, &target.subgroup, tiles).is_ok();
+    let limits_r = RegionLimits {
+        max_regions: CHAIN_REGIONS,
+        max_steps: 2_000_000,
+    };
+    let mut regions = vec![target.region_tiles.clone()];
+    regions.extend(
+        regions_where(
+            &surface.surface,
+            &target.subgroup,
+            Some(&outer),
+            limits_r,
+            &accept,
+        )
+        .regions
+        .into_iter()
+        .map(|r| r.tiles),
+    );
+    times.regions = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let (p, q) = map.pq();
+    let mut last_reason = None;
+    let mut found = None;
+    for region in regions {
+        let Ok(ch) = chain(&surface.surface, &target.subgroup, &region) else {
+            continue;
+        };
+        match align(
+            &regular.group,
+            p,
+            q,
+            &ch.cone_vector(&surface.surface),
+            limits,
+        ) {
+            Ok(a) => {
+                found = Some((region, ch, a));
+                break;
+            }
+            Err(f) => last_reason = Some(f.reason.to_string()),
+        }
+    }
+    times.align = clock.elapsed().as_secs_f64();
+    let Some((region, ch, alignment)) = found else {
+        return Err(match last_reason {
+            None => ModelError::NoChain(target_id.to_string()),
+            Some(reason) => ModelError::NotAligned {
+                map: map.name(),
+                target: target_id.to_string(),
+                reason,
+            },
+        });
+    };
+    let clock = Instant::now();
+    let (bp, bq) = base.pq();
+    let embedding = embed(&base_map.group, bp, bq, &base.relators())?;
+    let chops = chopped_corners(&surface);
+    // Enough mesh cells per map face that faces come out as smooth patches.
+    let faces_per_region = regular.facts().faces as f64 / target.h_order as f64;
+    let cells_per_tile = 2.0 * 4.0;
+    let resolution = ((faces_per_region * 60.0 / (region.len() as f64 * cells_per_tile))
+        .sqrt()
+        .ceil() as usize)
+        .clamp(3, 12);
+    let params = MeshParams {
+        resolution,
+        ..Default::default()
+    };
+    let mesh = target_mesh(&base_map.group, &embedding, chops, &params);
+    times.target_mesh = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let input = MappingInput {
+        map_group: &regular.group,
+        p,
+        q,
+        target: &surface,
+        base_group: &base_map.group,
+        mesh: &mesh,
+        resolution,
+        region: &region,
+        h: &target.subgroup.elements,
+        chain: &ch,
+        alignment: &alignment,
+    };
+    let model = map_onto_target(&input)?;
+    times.mapping = clock.elapsed().as_secs_f64();
+    Ok(BuiltModel {
+        model,
+        target,
+        alignment,
+        chain: ch,
+        times,
+        resolution,
+    })
+}
+
+/// Which of M, N, O the target chops.
+fn chopped_corners(surface: &TargetSurface) -> [bool; 3] {
+    let text = surface.chops.to_string();
+    [text.contains('M'), text.contains('N'), text.contains('O')]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::verify::{ExpectedMap, verify};
+
+    fn proves(name: &str, target: &str) {
+        let map = Catalogue::shipped().find(name).unwrap();
+        let built = build_on_target(map, target, SearchLimits::default())
+            .unwrap_or_else(|e| panic!("{name} on {target}: {e}"));
+        let r = RegularMap::build(map).unwrap();
+        let f = r.facts();
+        let expected = ExpectedMap {
+            relators: map.relators(),
+            flags: f.flags,
+            vertices: f.vertices,
+            edges: f.edges,
+            faces: f.faces,
+        };
+        let v = verify(&built.model.cells, &expected);
+        assert!(v.is_proof(), "{name} on {target}: {:?}", v.problems);
+    }
+
+    #[test]
+    fn kleins_quartic_on_the_tetrus_is_proved_from_its_mesh() {
+        proves("R3.1", "tetrahedron+d/M/24a");
+    }
+
+    #[test]
+    fn r5_6_on_the_doubled_hosohedron_is_proved_from_its_mesh() {
+        proves("R5.6", "hosohedron-4+d/MN/16a");
+    }
+}
