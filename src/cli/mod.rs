@@ -5,11 +5,15 @@ mod bench;
 mod bench_peers;
 mod info;
 mod list;
+mod model;
 mod plane;
 mod targets;
 mod verify;
 
 use clap::{Parser, Subcommand};
+use std::fs;
+use std::io::Write;
+use std::path::Path;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -32,6 +36,7 @@ struct Cli {
 enum Command {
     List(list::ListArgs),
     Info(info::InfoArgs),
+    Model(model::ModelArgs),
     Verify(verify::VerifyArgs),
     Bench(bench::BenchArgs),
     Plane(plane::PlaneArgs),
@@ -79,6 +84,7 @@ pub fn run() -> ExitCode {
     let result = match cli.command {
         Command::List(args) => list::run(args),
         Command::Info(args) => info::run(args),
+        Command::Model(args) => model::run(args),
         Command::Verify(args) => verify::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Plane(args) => plane::run(args),
@@ -99,4 +105,28 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
         .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;
     println!("{text}");
     Ok(())
+}
+
+/// Writes to a temporary file beside the target, then renames it over the target, so a reader
+/// never sees half a file.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let fail =
+        |e: std::io::Error| CliError::failure(format!("cannot write {}: {e}", path.display()));
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    fs::create_dir_all(dir).map_err(fail)?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let temporary = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = fs::File::create(&temporary)
+        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
+        .and_then(|()| fs::rename(&temporary, path));
+    if result.is_err() {
+        let _ = fs::remove_file(&temporary);
+    }
+    result.map_err(fail)
 }

@@ -1,14 +1,12 @@
 //! `regmap plane NAME`: the plane model of a map as an SVG picture (and optionally a PNG).
 
-use super::CliError;
+use super::{CliError, write_atomically};
 use regmap::catalog::Catalogue;
 use regmap::colouring::face_colourings;
 use regmap::plane::png::render_png;
 use regmap::plane::svg::{SvgOptions, plane_svg};
 use regmap::plane::{PlaneError, PlaneModel};
 use regmap::regular::RegularMap;
-use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Draw a map's plane model: one triangle per flag in the Poincaré disk, on the sphere
@@ -103,28 +101,4 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
         println!("  PNG {}×{} → {}", args.size, args.size, png_path.display());
     }
     Ok(())
-}
-
-/// Writes to a temporary file beside the target, then renames it over the target, so a reader
-/// never sees half a file.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let fail =
-        |e: std::io::Error| CliError::failure(format!("cannot write {}: {e}", path.display()));
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    fs::create_dir_all(dir).map_err(fail)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temporary = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = fs::File::create(&temporary)
-        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
-        .and_then(|()| fs::rename(&temporary, path));
-    if result.is_err() {
-        let _ = fs::remove_file(&temporary);
-    }
-    result.map_err(fail)
 }

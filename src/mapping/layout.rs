@@ -29,34 +29,65 @@ pub fn along(z: Complex, w: Complex, f: f64) -> Complex {
     to.inverse().apply(u.scale(g.radius_at(f * d) / r))
 }
 
-/// Tutte embedding: every free vertex at the mean of its neighbours (Gauss–Seidel in Klein
-/// coordinates), pinned vertices fixed. Returns disk positions.
+/// Floater's mean-value weights from the 3D mesh: for each triangle corner at v with angle θ,
+/// tan(θ/2)/|v − w| toward each of the other two corners. Positive, so the Tutte embedding with
+/// these weights is one-to-one for a convex boundary, and close to conformal.
+pub fn mean_value_weights(
+    triangles: &[[u32; 3]],
+    position: &dyn Fn(u32) -> [f64; 3],
+) -> HashMap<u32, Vec<(u32, f64)>> {
+    let mut weights: HashMap<u32, HashMap<u32, f64>> = HashMap::new();
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let norm = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    for t in triangles {
+        for i in 0..3 {
+            let (v, a, b) = (t[i], t[(i + 1) % 3], t[(i + 2) % 3]);
+            let (pv, pa, pb) = (position(v), position(a), position(b));
+            let (ea, eb) = (sub(pa, pv), sub(pb, pv));
+            let (la, lb) = (norm(ea), norm(eb));
+            let cos =
+                ((ea[0] * eb[0] + ea[1] * eb[1] + ea[2] * eb[2]) / (la * lb)).clamp(-1.0, 1.0);
+            let half = (cos.acos() / 2.0).tan();
+            let w = weights.entry(v).or_default();
+            *w.entry(a).or_default() += half / la.max(1e-12);
+            *w.entry(b).or_default() += half / lb.max(1e-12);
+        }
+    }
+    weights
+        .into_iter()
+        .map(|(v, w)| (v, w.into_iter().collect()))
+        .collect()
+}
+
+/// Tutte embedding: every free vertex at the weighted mean of its neighbours (Gauss–Seidel in
+/// Klein coordinates), pinned vertices fixed. Returns disk positions.
 pub fn tutte(
-    vertices: &[u32],
-    neighbours: &HashMap<u32, Vec<u32>>,
+    weights: &HashMap<u32, Vec<(u32, f64)>>,
     pinned: &HashMap<u32, Complex>,
 ) -> HashMap<u32, Complex> {
-    let mut klein: HashMap<u32, Complex> = HashMap::with_capacity(vertices.len());
+    let mut klein: HashMap<u32, Complex> = HashMap::with_capacity(weights.len());
     let centre = pinned
         .values()
         .fold(Complex::ZERO, |s, &z| s + to_klein(z))
         .scale(1.0 / pinned.len().max(1) as f64);
-    for &v in vertices {
+    for &v in weights.keys() {
         klein.insert(v, pinned.get(&v).map_or(centre, |&z| to_klein(z)));
     }
-    let free: Vec<u32> = vertices
-        .iter()
+    let mut free: Vec<u32> = weights
+        .keys()
         .copied()
         .filter(|v| !pinned.contains_key(v))
         .collect();
+    free.sort_unstable();
     for _ in 0..20_000 {
         let mut change: f64 = 0.0;
         for &v in &free {
-            let nb = &neighbours[&v];
-            let mean = nb
+            let (sum, total) = weights[&v]
                 .iter()
-                .fold(Complex::ZERO, |s, w| s + klein[w])
-                .scale(1.0 / nb.len() as f64);
+                .fold((Complex::ZERO, 0.0), |(s, t), &(w, x)| {
+                    (s + klein[&w].scale(x), t + x)
+                });
+            let mean = sum.scale(1.0 / total);
             change = change.max((mean - klein[&v]).abs());
             klein.insert(v, mean);
         }

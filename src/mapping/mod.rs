@@ -14,7 +14,7 @@ use crate::target::TargetSurface;
 use crate::target_mesh::TargetMesh;
 use crate::verify::SurfaceCells;
 use glam::DVec3;
-use layout::{along, to_klein, tutte};
+use layout::{along, mean_value_weights, to_klein, tutte};
 use split::{PiecePoint, Tiling};
 use std::collections::HashMap;
 use thiserror::Error;
@@ -74,6 +74,33 @@ fn side_vertices(
     out
 }
 
+/// A length for each side of the target polygon, the same wherever the side is (paired sides
+/// must be laid out alike): the mean 3D length of that side over all tiles.
+fn side_lengths(input: &MappingInput, tile_index: &dyn Fn(Element) -> usize) -> Vec<f64> {
+    let n = input.resolution;
+    let sides = input.target.surface.polygon.sides.len();
+    let group = &input.target.surface.group;
+    (0..sides)
+        .map(|i| {
+            let tiles = group.order();
+            let total: f64 = (0..tiles as Element)
+                .map(|x| {
+                    let verts = side_vertices(input.mesh, tile_index(x), i, sides, n, false);
+                    verts
+                        .windows(2)
+                        .map(|w| {
+                            (input.mesh.positions[w[0] as usize]
+                                - input.mesh.positions[w[1] as usize])
+                                .length()
+                        })
+                        .sum::<f64>()
+                })
+                .sum();
+            total / tiles as f64
+        })
+        .collect()
+}
+
 /// Everything the mapping needs, gathered by the caller.
 pub struct MappingInput<'a> {
     pub map_group: &'a Group,
@@ -114,25 +141,28 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
         });
     }
     let walk = boundary.sides.len();
+    let nominal = side_lengths(input, &tile_index);
     let mut pinned: HashMap<u32, crate::geometry::Complex> = HashMap::new();
     for (j, &start) in cones.iter().enumerate() {
         let end = cones[(j + 1) % cones.len()];
         let count = (end + walk - start) % walk;
-        let mut chain_vertices: Vec<u32> = Vec::new();
+        // Mesh vertices along this polygon side, each with the nominal length walked so far.
+        let mut chain_vertices: Vec<(u32, f64)> = Vec::new();
+        let mut walked = 0.0;
         for k in 0..count {
             let (t, i) = boundary.sides[(start + 1 + k) % walk];
             let odd = target_group.length(t) % 2 == 1;
             let verts = side_vertices(input.mesh, tile_index(t), i, sides, n, odd);
-            if chain_vertices.is_empty() {
-                chain_vertices.extend(verts);
-            } else {
-                chain_vertices.extend(&verts[1..]);
+            let step = nominal[i] / (verts.len() - 1) as f64;
+            let skip = usize::from(!chain_vertices.is_empty());
+            for (m, &v) in verts.iter().enumerate().skip(skip) {
+                chain_vertices.push((v, walked + m as f64 * step));
             }
+            walked += nominal[i];
         }
         let (a, b) = (polygon[j], polygon[(j + 1) % polygon.len()]);
-        let segments = chain_vertices.len() - 1;
-        for (k, &v) in chain_vertices.iter().enumerate() {
-            pinned.insert(v, along(a, b, k as f64 / segments as f64));
+        for &(v, at) in &chain_vertices {
+            pinned.insert(v, along(a, b, at / walked));
         }
     }
     // The region's triangles and vertex neighbours, and a grid slot for every vertex.
@@ -149,22 +179,12 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
             region_tris.push(*tri);
         }
     }
-    let mut neighbours: HashMap<u32, Vec<u32>> = HashMap::new();
-    for tri in &region_tris {
-        for i in 0..3 {
-            let (a, b) = (tri[i], tri[(i + 1) % 3]);
-            let e = neighbours.entry(a).or_default();
-            if !e.contains(&b) {
-                e.push(b);
-            }
-            let e = neighbours.entry(b).or_default();
-            if !e.contains(&a) {
-                e.push(a);
-            }
-        }
-    }
-    let vertices: Vec<u32> = neighbours.keys().copied().collect();
-    let plane = tutte(&vertices, &neighbours, &pinned);
+    let position = |v: u32| {
+        let p = input.mesh.positions[v as usize];
+        [p.x, p.y, p.z]
+    };
+    let weights = mean_value_weights(&region_tris, &position);
+    let plane = tutte(&weights, &pinned);
     // Cut every region triangle along the map.
     let mut tiling = Tiling::new(input.map_group, input.p, input.q);
     let mut pieces = Vec::new();

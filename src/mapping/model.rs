@@ -34,6 +34,8 @@ pub enum ModelError {
     },
     #[error(transparent)]
     Mapping(#[from] MappingError),
+    #[error("no target of {0}'s genus aligned and mapped")]
+    NoTarget(String),
 }
 
 /// Seconds spent in each stage.
@@ -168,6 +170,40 @@ pub fn build_on_target(
         times,
         resolution,
     })
+}
+
+/// A target tried and why it did not give a model.
+pub type TargetFailure = (String, String);
+
+/// Tries the targets of the map's genus, in the order `regmap targets` lists them, until one
+/// aligns and maps. Returns the failures met on the way with the model.
+pub fn build_on_some_target(
+    map: MapRef,
+    limits: SearchLimits,
+) -> Result<(BuiltModel, Vec<TargetFailure>), (ModelError, Vec<TargetFailure>)> {
+    let genus = map.genus() as i64;
+    let order = map.entry.rotation_order as usize;
+    let target_limits = TargetLimits {
+        min_genus: genus,
+        max_genus: genus,
+        ..Default::default()
+    };
+    let (targets, _) = crate::target::targets(Catalogue::shipped(), &target_limits);
+    let mut failures = Vec::new();
+    // Larger H first: fewer cone points, quicker searches, fewer tiles per face.
+    let mut candidates: Vec<&Target> = targets
+        .iter()
+        .filter(|t| order.is_multiple_of(t.h_order))
+        .collect();
+    candidates.sort_by(|a, b| b.h_order.cmp(&a.h_order).then(a.id.cmp(&b.id)));
+    for t in candidates {
+        match build_on_target(map, &t.id, limits) {
+            Ok(built) => return Ok((built, failures)),
+            Err(e) => failures.push((t.id.clone(), e.to_string())),
+        }
+    }
+    let error = ModelError::NoTarget(map.name());
+    Err((error, failures))
 }
 
 /// Which of M, N, O the target chops.

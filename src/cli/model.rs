@@ -1,0 +1,165 @@
+//! `regmap model NAME`: the space model of a map on a target surface, written as OBJ + MTL with
+//! its provenance in model.json, and proved by the same check `regmap verify` runs.
+
+use super::{CliError, print_json, write_atomically};
+use regmap::align::SearchLimits;
+use regmap::catalog::Catalogue;
+use regmap::colouring::face_colouring;
+use regmap::mapping::model::{BuiltModel, build_on_some_target, build_on_target};
+use regmap::plane::svg::shades;
+use regmap::regular::RegularMap;
+use regmap::verify::{ExpectedMap, Verification, obj, verify};
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Build the space model of a map: align a target's region in the map's hyperbolic plane, map the
+/// target mesh onto it, and write DIR/NAME/surface.obj (triangles grouped `g face_<i>` with
+/// `usemtl` of the face colour, map edges as `l` polylines grouped `g edge_<j>`), surface.mtl and
+/// model.json. The model is verified before it is written.
+#[derive(clap::Args)]
+pub struct ModelArgs {
+    /// Map name, e.g. R3.1, R5.6, R7.1'.
+    name: String,
+    /// Target id (see `regmap targets`); by default every target of the map's genus is tried.
+    #[arg(long)]
+    target: Option<String>,
+    /// Output folder; the model goes to DIR/NAME/.
+    #[arg(long, default_value = "output")]
+    out: PathBuf,
+    /// Hyperbolic radius searched for cone points.
+    #[arg(long, default_value_t = 3.5)]
+    radius: f64,
+    /// Search nodes per target before giving up.
+    #[arg(long, default_value_t = 2_000_000)]
+    max_nodes: u64,
+    /// Print model.json to standard output as well.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct ModelReport<'a> {
+    map: String,
+    genus: u32,
+    p: u32,
+    q: u32,
+    target: &'a str,
+    h_order: usize,
+    signature: &'a str,
+    alignment: &'a regmap::align::Alignment,
+    resolution: usize,
+    vertices: usize,
+    triangles: usize,
+    edges: usize,
+    colours: usize,
+    seconds: &'a regmap::mapping::model::StageTimes,
+    verification: &'a Verification,
+    tried: Vec<(String, String)>,
+}
+
+pub fn run(args: ModelArgs) -> Result<(), CliError> {
+    let map = Catalogue::shipped().find(&args.name)?;
+    let limits = SearchLimits {
+        radius: args.radius,
+        max_nodes: args.max_nodes,
+    };
+    let (built, tried): (BuiltModel, Vec<(String, String)>) = match &args.target {
+        Some(id) => (
+            build_on_target(map, id, limits).map_err(|e| CliError::failure(e.to_string()))?,
+            Vec::new(),
+        ),
+        None => build_on_some_target(map, limits).map_err(|(e, tried)| {
+            let lines: Vec<String> = tried
+                .iter()
+                .map(|(t, why)| format!("  {t}: {why}"))
+                .collect();
+            CliError::failure(format!("{e}\n{}", lines.join("\n")))
+        })?,
+    };
+    let regular = RegularMap::build(map)?;
+    let facts = regular.facts();
+    let expected = ExpectedMap {
+        relators: map.relators(),
+        flags: facts.flags,
+        vertices: facts.vertices,
+        edges: facts.edges,
+        faces: facts.faces,
+    };
+    let verification = verify(&built.model.cells, &expected);
+    if !verification.is_proof() {
+        return Err(CliError::failure(format!(
+            "the model of {} on {} failed its own verification: {}",
+            map.name(),
+            built.target.id,
+            verification.problems.join("; ")
+        )));
+    }
+    let colouring = face_colouring(&regular.group);
+    let faces = regular.group.generator_cosets(&[0, 1]);
+    // Face numbers in the model are face cosets; the colouring is indexed the same way.
+    let colour_of_face = |f: u32| {
+        let flag = faces.class_of.iter().position(|&c| c == f).unwrap_or(0);
+        colouring.colour_of_flag[flag]
+    };
+    let dir = args.out.join(map.name());
+    let text = obj::write(
+        &built.model.positions,
+        &built.model.cells,
+        &|f| format!("colour_{}", colour_of_face(f)),
+        Some("surface.mtl"),
+    );
+    write_atomically(&dir.join("surface.obj"), text.as_bytes())?;
+    let mut mtl = String::new();
+    for k in 0..colouring.colours {
+        let (_, dark) = shades(k, colouring.colours);
+        let rgb = hex_rgb(&dark);
+        mtl.push_str(&format!(
+            "newmtl colour_{k}\nKd {:.4} {:.4} {:.4}\nKa 0 0 0\nKs 0.1 0.1 0.1\nNs 20\n\n",
+            rgb[0], rgb[1], rgb[2]
+        ));
+    }
+    write_atomically(&dir.join("surface.mtl"), mtl.as_bytes())?;
+    let report = ModelReport {
+        map: map.name(),
+        genus: map.genus(),
+        p: facts.p,
+        q: facts.q,
+        target: &built.target.id,
+        h_order: built.target.h_order,
+        signature: &built.target.signature,
+        alignment: &built.alignment,
+        resolution: built.resolution,
+        vertices: built.model.positions.len(),
+        triangles: built.model.cells.triangles.len(),
+        edges: built.model.cells.edges.len(),
+        colours: colouring.colours,
+        seconds: &built.times,
+        verification: &verification,
+        tried,
+    };
+    let json = serde_json::to_string_pretty(&report)
+        .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;
+    write_atomically(&dir.join("model.json"), json.as_bytes())?;
+    if args.json {
+        print_json(&report)?;
+    } else {
+        println!(
+            "{} on {} ({} , |H| = {}): {} triangles, V {} E {} F {} — verified → {}",
+            map.name(),
+            built.target.id,
+            built.target.signature,
+            built.target.h_order,
+            report.triangles,
+            verification.vertices,
+            verification.edges,
+            verification.faces,
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+fn hex_rgb(hex: &str) -> [f64; 3] {
+    let v = u32::from_str_radix(hex.trim_start_matches('#'), 16).unwrap_or(0);
+    [(v >> 16) & 255, (v >> 8) & 255, v & 255].map(|c| c as f64 / 255.0)
+}

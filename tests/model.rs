@@ -1,0 +1,52 @@
+//! `regmap model` end to end: every model the command writes is proved by `regmap verify`.
+
+use std::process::Command;
+
+fn regmap(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_regmap"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn models_written_by_the_command_are_proved_by_verify() {
+    let out = std::env::temp_dir().join(format!("regmap-model-{}", std::process::id()));
+    let dir = out.to_str().unwrap();
+    for (map, target) in [
+        ("R3.1", "tetrahedron+d/M/24a"),
+        ("R5.6", "hosohedron-4+d/MN/16a"),
+    ] {
+        let made = regmap(&["model", map, "--target", target, "--out", dir]);
+        assert!(
+            made.status.success(),
+            "{}",
+            String::from_utf8_lossy(&made.stderr)
+        );
+        let obj = out.join(map).join("surface.obj");
+        let checked = regmap(&["verify", obj.to_str().unwrap(), "--map", map]);
+        assert!(
+            checked.status.success(),
+            "{}",
+            String::from_utf8_lossy(&checked.stderr)
+        );
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join(map).join("model.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["target"], target);
+        assert_eq!(
+            json["verification"]["problems"].as_array().unwrap().len(),
+            0
+        );
+        let mtl = std::fs::read_to_string(out.join(map).join("surface.mtl")).unwrap();
+        assert!(mtl.matches("newmtl").count() >= 2);
+        // The surface carries the map, not its dual.
+        let dual = format!("{map}'");
+        let wrong = regmap(&["verify", obj.to_str().unwrap(), "--map", &dual]);
+        assert!(!wrong.status.success());
+    }
+    let bad = regmap(&["model", "R3.1", "--target", "nonsense", "--out", dir]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("nonsense"));
+    std::fs::remove_dir_all(&out).unwrap();
+}
