@@ -7,6 +7,7 @@ mod info;
 mod list;
 mod model;
 mod plane;
+mod search;
 mod targets;
 mod verify;
 
@@ -37,6 +38,7 @@ enum Command {
     List(list::ListArgs),
     Info(info::InfoArgs),
     Model(model::ModelArgs),
+    Search(search::SearchArgs),
     Verify(verify::VerifyArgs),
     Bench(bench::BenchArgs),
     Plane(plane::PlaneArgs),
@@ -85,6 +87,7 @@ pub fn run() -> ExitCode {
         Command::List(args) => list::run(args),
         Command::Info(args) => info::run(args),
         Command::Model(args) => model::run(args),
+        Command::Search(args) => search::run(args),
         Command::Verify(args) => verify::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Plane(args) => plane::run(args),

@@ -1,0 +1,226 @@
+//! `regmap search`: the catalogue run — every map and dual up to a genus, each tried on the targets
+//! of its genus, every realised model verified, results in output/search/results.json.
+
+use super::{CliError, print_json, write_atomically};
+use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use regmap::align::SearchLimits;
+use regmap::catalog::{Catalogue, MapRef};
+use regmap::mapping::model::build_on_some_target;
+use regmap::regular::RegularMap;
+use regmap::verify::{ExpectedMap, verify};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Try every map and dual of Conder's list up to a genus on the targets of its genus.
+///
+/// Writes OUT/search/results.json (one object per map: name, genus, type, realized, target,
+/// reason, seconds) and prints a summary. `--shard K/N` takes the K-th of N disjoint parts
+/// (every N-th map starting at the K-th, 1-based), so GNU parallel or a Slurm array can run
+/// the parts on many machines; `regmap search --merge a.json b.json …` joins them.
+#[derive(clap::Args)]
+pub struct SearchArgs {
+    /// Largest genus tried.
+    #[arg(long, default_value_t = 101)]
+    genus_max: u32,
+    /// Smallest genus tried.
+    #[arg(long, default_value_t = 2)]
+    genus_min: u32,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Only the K-th of N parts, as K/N.
+    #[arg(long, value_parser = parse_shard)]
+    shard: Option<(usize, usize)>,
+    /// Join result files of shards instead of searching.
+    #[arg(long, num_args = 1.., value_name = "FILE")]
+    merge: Vec<PathBuf>,
+    /// Search nodes per target.
+    #[arg(long, default_value_t = 100_000)]
+    max_nodes: u64,
+    /// Output folder.
+    #[arg(long, default_value = "output")]
+    out: PathBuf,
+    /// Results file (default OUT/search/results.json).
+    #[arg(long)]
+    results: Option<PathBuf>,
+    /// Print the results as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_shard(text: &str) -> Result<(usize, usize), String> {
+    let (k, n) = text
+        .split_once('/')
+        .ok_or_else(|| format!("expected K/N such as 2/8, found {text:?}"))?;
+    let (k, n): (usize, usize) = (
+        k.parse().map_err(|_| format!("bad K in {text:?}"))?,
+        n.parse().map_err(|_| format!("bad N in {text:?}"))?,
+    );
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("expected 1 ≤ K ≤ N, found {text:?}"));
+    }
+    Ok((k, n))
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct SearchResult {
+    pub name: String,
+    pub genus: u32,
+    pub p: u32,
+    pub q: u32,
+    pub realized: bool,
+    pub target: Option<String>,
+    pub reason: Option<String>,
+    pub seconds: f64,
+}
+
+/// The maps of a run, in catalogue order: each reflexible map, then its dual unless self-dual.
+fn maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
+    let mut out = Vec::new();
+    for entry in Catalogue::shipped().conder_reflexible() {
+        if entry.genus < min || entry.genus > max {
+            continue;
+        }
+        out.push(MapRef { entry, dual: false });
+        if !entry.listed_self_dual {
+            out.push(MapRef { entry, dual: true });
+        }
+    }
+    out
+}
+
+fn try_map(map: MapRef, limits: SearchLimits) -> SearchResult {
+    let clock = Instant::now();
+    let (p, q) = map.pq();
+    let outcome = build_on_some_target(map, limits);
+    let (realized, target, reason) = match outcome {
+        Ok((built, _)) => {
+            let proved = RegularMap::build(map).map(|r| {
+                let f = r.facts();
+                let expected = ExpectedMap {
+                    relators: map.relators(),
+                    flags: f.flags,
+                    vertices: f.vertices,
+                    edges: f.edges,
+                    faces: f.faces,
+                };
+                verify(&built.model.cells, &expected)
+            });
+            match proved {
+                Ok(v) if v.is_proof() => (true, Some(built.target.id), None),
+                Ok(v) => (false, Some(built.target.id), Some(v.problems.join("; "))),
+                Err(e) => (false, None, Some(e.to_string())),
+            }
+        }
+        Err((e, _)) => (false, None, Some(e.to_string())),
+    };
+    SearchResult {
+        name: map.name(),
+        genus: map.genus(),
+        p,
+        q,
+        realized,
+        target,
+        reason,
+        seconds: clock.elapsed().as_secs_f64(),
+    }
+}
+
+pub fn run(args: SearchArgs) -> Result<(), CliError> {
+    let results_path = args
+        .results
+        .clone()
+        .unwrap_or_else(|| args.out.join("search").join("results.json"));
+    let results = if args.merge.is_empty() {
+        search(&args)?
+    } else {
+        merge(&args.merge)?
+    };
+    let json = serde_json::to_string_pretty(&results)
+        .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;
+    write_atomically(&results_path, json.as_bytes())?;
+    if args.json {
+        return print_json(&results);
+    }
+    summary(&results);
+    println!("results → {}", results_path.display());
+    Ok(())
+}
+
+fn search(args: &SearchArgs) -> Result<Vec<SearchResult>, CliError> {
+    let mut all = maps(args.genus_min, args.genus_max);
+    if let Some((k, n)) = args.shard {
+        all = all
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| i % n == k - 1)
+            .map(|(_, m)| m)
+            .collect();
+    }
+    let limits = SearchLimits {
+        max_nodes: args.max_nodes,
+        ..Default::default()
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::failure(format!("cannot start workers: {e}")))?;
+    let bar = ProgressBar::new(all.len() as u64).with_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} maps ({elapsed}, eta {eta})")
+            .expect("constant template"),
+    );
+    let results = pool.install(|| {
+        all.par_iter()
+            .progress_with(bar.clone())
+            .map(|&m| try_map(m, limits))
+            .collect()
+    });
+    bar.finish_and_clear();
+    Ok(results)
+}
+
+fn merge(files: &[PathBuf]) -> Result<Vec<SearchResult>, CliError> {
+    let mut all: Vec<SearchResult> = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(f)
+            .map_err(|e| CliError::input(format!("cannot read {}: {e}", f.display())))?;
+        let part: Vec<SearchResult> = serde_json::from_str(&text).map_err(|e| {
+            CliError::input(format!(
+                "{}: not a results file of regmap search: {e}",
+                f.display()
+            ))
+        })?;
+        all.extend(part);
+    }
+    // Catalogue order, whatever the shards' order.
+    let order: std::collections::HashMap<String, usize> = maps(0, u32::MAX)
+        .iter()
+        .enumerate()
+        .map(|(i, m)| (m.name(), i))
+        .collect();
+    all.sort_by_key(|r| order.get(&r.name).copied().unwrap_or(usize::MAX));
+    all.dedup_by(|a, b| a.name == b.name);
+    Ok(all)
+}
+
+fn summary(results: &[SearchResult]) {
+    let realized = results.iter().filter(|r| r.realized).count();
+    println!(
+        "{realized} of {} maps (duals counted) have a verified space model",
+        results.len()
+    );
+    let mut by_genus: std::collections::BTreeMap<u32, (usize, usize)> = Default::default();
+    for r in results {
+        let e = by_genus.entry(r.genus).or_default();
+        e.1 += 1;
+        if r.realized {
+            e.0 += 1;
+        }
+    }
+    println!("genus  realized/tried");
+    for (g, (ok, all)) in by_genus {
+        println!("{g:>5}  {ok}/{all}");
+    }
+}
