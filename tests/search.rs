@@ -1,0 +1,63 @@
+//! `regmap search` end to end: shards joined by `--merge` give the single run's results.
+
+use std::process::Command;
+
+fn regmap(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_regmap"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn results(path: &std::path::Path) -> Vec<serde_json::Value> {
+    let mut v: Vec<serde_json::Value> =
+        serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+    for r in &mut v {
+        r.as_object_mut().unwrap().remove("seconds");
+    }
+    v
+}
+
+#[test]
+fn merged_shards_equal_a_single_run_and_every_realised_model_is_named() {
+    let dir = std::env::temp_dir().join(format!("regmap-search-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let whole = dir.join("whole.json");
+    let run = |extra: &[&str], file: &std::path::Path| {
+        let mut args = vec!["search", "--genus-max", "2", "--max-nodes", "50000"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--results", file.to_str().unwrap()]);
+        let out = regmap(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    run(&[], &whole);
+    let mut parts = Vec::new();
+    for k in 1..=3 {
+        let part = dir.join(format!("part{k}.json"));
+        run(&["--shard", &format!("{k}/3")], &part);
+        parts.push(part);
+    }
+    let merged = dir.join("merged.json");
+    let mut args = vec!["search", "--results", merged.to_str().unwrap(), "--merge"];
+    args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+    assert!(regmap(&args).status.success());
+    let single = results(&whole);
+    assert_eq!(results(&merged), single);
+    // Genus 2 has 6 reflexible maps; with duals (unless self-dual) 10 rows.
+    assert_eq!(single.len(), 10);
+    for r in &single {
+        assert_eq!(
+            r["realized"].as_bool().unwrap(),
+            r["target"].is_string(),
+            "{r}"
+        );
+    }
+    assert!(single.iter().any(|r| r["realized"] == true));
+    let bad = regmap(&["search", "--shard", "4/3"]);
+    assert_eq!(bad.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
