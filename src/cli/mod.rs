@@ -8,6 +8,7 @@ mod list;
 mod model;
 mod plane;
 mod search;
+mod target;
 mod targets;
 mod verify;
 
@@ -43,6 +44,7 @@ enum Command {
     Bench(bench::BenchArgs),
     Plane(plane::PlaneArgs),
     Targets(targets::TargetsArgs),
+    Target(target::TargetArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -92,6 +94,7 @@ pub fn run() -> ExitCode {
         Command::Bench(args) => bench::run(args),
         Command::Plane(args) => plane::run(args),
         Command::Targets(args) => targets::run(args),
+        Command::Target(args) => target::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

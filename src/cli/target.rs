@@ -1,0 +1,100 @@
+//! `regmap target ID`: the 3D surface of one target, each face of the target map in its colour.
+
+use super::{CliError, write_atomically};
+use regmap::catalog::Catalogue;
+use regmap::plane::svg::shades;
+use regmap::target::{TargetLimits, target_by_id};
+use regmap::target_mesh::{MeshParams, target_model};
+use regmap::verify::{SurfaceCells, obj};
+use std::path::PathBuf;
+
+/// Write the 3D mesh of a target surface: outer and inner walls, tunnels at the chopped corners,
+/// each face h·A_T of the target map in its colour.
+#[derive(clap::Args)]
+pub struct TargetArgs {
+    /// Target id, e.g. tetrahedron+d/M/24a (see `regmap targets`).
+    id: String,
+    /// Write OBJ (+ MTL beside it).
+    #[arg(long)]
+    obj: Option<PathBuf>,
+    /// Grid cells along each half side of a tile.
+    #[arg(long, default_value_t = 3)]
+    resolution: usize,
+    /// Wall offset from the base surface (unit sphere / torus of major radius 1).
+    #[arg(long, default_value_t = 0.12)]
+    offset: f64,
+    /// Chop radius as a fraction of the largest that keeps the tunnels apart.
+    #[arg(long, default_value_t = 0.6)]
+    chop: f64,
+    /// Smoothing steps.
+    #[arg(long, default_value_t = 10)]
+    smoothing: usize,
+}
+
+pub fn run(args: TargetArgs) -> Result<(), CliError> {
+    if !(args.chop > 0.0 && args.chop < 1.0) {
+        return Err(CliError::input(format!(
+            "--chop must lie strictly between 0 and 1, found {}",
+            args.chop
+        )));
+    }
+    if !(args.offset > 0.0 && args.offset < 0.5) || args.resolution == 0 {
+        return Err(CliError::input(
+            "--offset must lie in (0, 0.5) and --resolution be at least 1",
+        ));
+    }
+    let (surface, target) = target_by_id(Catalogue::shipped(), &args.id, &TargetLimits::default())
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let params = MeshParams {
+        resolution: args.resolution,
+        wall_offset: args.offset,
+        chop_fraction: args.chop,
+        smoothing: args.smoothing,
+    };
+    let model =
+        target_model(&surface, &target, &params).map_err(|e| CliError::failure(e.to_string()))?;
+    println!(
+        "{}: genus {}, {} faces of {} tiles, {} triangles",
+        target.id,
+        target.genus,
+        model.faces,
+        target.tiles_per_face,
+        model.mesh.triangles.len()
+    );
+    if let Some(path) = &args.obj {
+        let cells = SurfaceCells {
+            vertex_count: model.mesh.positions.len(),
+            triangles: model.mesh.triangles.clone(),
+            triangle_face: model.face_of_triangle.iter().map(|&f| Some(f)).collect(),
+            edges: Vec::new(),
+        };
+        let positions: Vec<[f64; 3]> = model
+            .mesh
+            .positions
+            .iter()
+            .map(|p| [p.x, p.y, p.z])
+            .collect();
+        let colours = model.faces.min(12);
+        let mtl_name = path.with_extension("mtl");
+        let mtl_file = mtl_name
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned());
+        let text = obj::write(
+            &positions,
+            &cells,
+            &|f| format!("colour_{}", f as usize % colours),
+            mtl_file.as_deref(),
+        );
+        write_atomically(path, text.as_bytes())?;
+        let mut mtl = String::new();
+        for k in 0..colours {
+            let (light, _) = shades(k, colours);
+            let v = u32::from_str_radix(light.trim_start_matches('#'), 16).unwrap_or(0);
+            let [r, g, b] = [(v >> 16) & 255, (v >> 8) & 255, v & 255].map(|c| c as f64 / 255.0);
+            mtl.push_str(&format!("newmtl colour_{k}\nKd {r:.4} {g:.4} {b:.4}\n\n"));
+        }
+        write_atomically(&mtl_name, mtl.as_bytes())?;
+        println!("  OBJ → {}", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,93 @@
+//! Every target up to genus 10 as a 3D mesh: closed, 2-manifold, consistently oriented, of the
+//! target's genus, with one connected patch per face of the target map and no degenerate triangle.
+
+use regmap::catalog::Catalogue;
+use regmap::embed::embed;
+use regmap::regular::RegularMap;
+use regmap::target::{Chops, TargetLimits, TargetSurface, targets};
+use regmap::target_mesh::{MeshParams, target_faces, target_mesh};
+use regmap::verify::topology::Fans;
+use std::collections::{BTreeMap, HashMap};
+
+#[test]
+fn every_target_up_to_genus_10_is_a_closed_surface_with_its_faces() {
+    let catalogue = Catalogue::shipped();
+    let limits = TargetLimits {
+        max_genus: 10,
+        ..Default::default()
+    };
+    let (all, _) = targets(catalogue, &limits);
+    assert!(all.len() > 500, "{} targets", all.len());
+    let mut by_surface: BTreeMap<(String, String), Vec<_>> = BTreeMap::new();
+    for t in &all {
+        by_surface
+            .entry((t.base.clone(), t.chops.clone()))
+            .or_default()
+            .push(t);
+    }
+    let params = MeshParams {
+        resolution: 2,
+        smoothing: 2,
+        ..Default::default()
+    };
+    for ((base, chops), list) in by_surface {
+        let map = catalogue.find(&base).unwrap();
+        let surface = TargetSurface::build(map, Chops::parse(&chops).unwrap()).unwrap();
+        let base_map = RegularMap::build(map).unwrap();
+        let (p, q) = map.pq();
+        let e = embed(&base_map.group, p, q, &map.relators()).unwrap();
+        let text = surface.chops.to_string();
+        let chopped = [text.contains('M'), text.contains('N'), text.contains('O')];
+        let mesh = target_mesh(&base_map.group, &e, chopped, &params);
+        Fans::new(mesh.positions.len(), &mesh.triangles, &[])
+            .unwrap_or_else(|err| panic!("{base}/{chops}: {err}"));
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+            assert!(
+                (b - a).cross(c - a).length() > 1e-12,
+                "{base}/{chops}: degenerate"
+            );
+        }
+        for target in list {
+            assert_eq!(
+                mesh.euler_characteristic(),
+                2 - 2 * target.genus,
+                "{}",
+                target.id
+            );
+            let faces = target_faces(&surface, target, &base_map.group, &mesh);
+            assert!(
+                faces.iter().all(|&f| f != u32::MAX),
+                "{}: unlabelled",
+                target.id
+            );
+            // One connected patch per face: union triangles of a face across shared edges.
+            let mut parent: Vec<usize> = (0..faces.len()).collect();
+            fn find(p: &mut [usize], mut x: usize) -> usize {
+                while p[x] != x {
+                    p[x] = p[p[x]];
+                    x = p[x];
+                }
+                x
+            }
+            let mut by_edge: HashMap<(u32, u32), usize> = HashMap::new();
+            for (i, t) in mesh.triangles.iter().enumerate() {
+                for k in 0..3 {
+                    let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
+                    if let Some(&j) = by_edge.get(&(a, b)) {
+                        if faces[i] == faces[j] {
+                            let (x, y) = (find(&mut parent, i), find(&mut parent, j));
+                            parent[x] = y;
+                        }
+                    } else {
+                        by_edge.insert((a, b), i);
+                    }
+                }
+            }
+            let mut patches: Vec<usize> = (0..faces.len()).map(|i| find(&mut parent, i)).collect();
+            patches.sort_unstable();
+            patches.dedup();
+            assert_eq!(patches.len(), target.faces, "{}", target.id);
+        }
+    }
+}
