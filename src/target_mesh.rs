@@ -511,6 +511,59 @@ impl TargetMesh {
     }
 }
 
+/// The 3D mesh of a target with the face of the target map (an image h·A_T) of every triangle.
+pub struct TargetModel {
+    pub mesh: TargetMesh,
+    /// Index of the element h of H_T whose face h·A_T holds the triangle.
+    pub face_of_triangle: Vec<u32>,
+    pub faces: usize,
+}
+
+/// Builds the mesh of a target surface and labels it with the target's faces.
+pub fn target_model(
+    surface: &crate::target::TargetSurface,
+    target: &crate::target::Target,
+    params: &MeshParams,
+) -> Result<TargetModel, crate::target::TargetError> {
+    let catalogue = crate::catalog::Catalogue::shipped();
+    let base = catalogue.find(&surface.base)?;
+    let base_map = crate::regular::RegularMap::build(base)?;
+    let (p, q) = base.pq();
+    let embedding = crate::embed::embed(&base_map.group, p, q, &base.relators())
+        .map_err(|e| crate::target::TargetError::NotABase(e.to_string()))?;
+    let text = surface.chops.to_string();
+    let chopped = [text.contains('M'), text.contains('N'), text.contains('O')];
+    let mesh = target_mesh(&base_map.group, &embedding, chopped, params);
+    let face_of_triangle = target_faces(surface, target, &base_map.group, &mesh);
+    Ok(TargetModel {
+        mesh,
+        face_of_triangle,
+        faces: target.subgroup.order(),
+    })
+}
+
+/// The face h·A_T (as the index of h in H_T's elements) of every triangle of a target's mesh.
+pub fn target_faces(
+    surface: &crate::target::TargetSurface,
+    target: &crate::target::Target,
+    base_group: &Group,
+    mesh: &TargetMesh,
+) -> Vec<u32> {
+    let group = &surface.surface.group;
+    let mut face_of_tile = vec![u32::MAX; mesh.tile_grids.len()];
+    for (i, &h) in target.subgroup.elements.iter().enumerate() {
+        for &a in &target.region_tiles {
+            let x = group.mul(h, a);
+            let (g, wall) = crate::mapping::base_tile(surface, base_group, x);
+            face_of_tile[2 * g as usize + wall as usize] = i as u32;
+        }
+    }
+    mesh.tile_of_triangle
+        .iter()
+        .map(|&t| face_of_tile[t as usize])
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -567,57 +620,4 @@ mod tests {
         check("tetrahedron", [true, false, false], &MeshParams::default());
         check("hosohedron-8", [true, false, false], &MeshParams::default());
     }
-}
-
-/// The 3D mesh of a target with the face of the target map (an image h·A_T) of every triangle.
-pub struct TargetModel {
-    pub mesh: TargetMesh,
-    /// Index of the element h of H_T whose face h·A_T holds the triangle.
-    pub face_of_triangle: Vec<u32>,
-    pub faces: usize,
-}
-
-/// Builds the mesh of a target surface and labels it with the target's faces.
-pub fn target_model(
-    surface: &crate::target::TargetSurface,
-    target: &crate::target::Target,
-    params: &MeshParams,
-) -> Result<TargetModel, crate::target::TargetError> {
-    let catalogue = crate::catalog::Catalogue::shipped();
-    let base = catalogue.find(&surface.base)?;
-    let base_map = crate::regular::RegularMap::build(base)?;
-    let (p, q) = base.pq();
-    let embedding = crate::embed::embed(&base_map.group, p, q, &base.relators())
-        .map_err(|e| crate::target::TargetError::NotABase(e.to_string()))?;
-    let text = surface.chops.to_string();
-    let chopped = [text.contains('M'), text.contains('N'), text.contains('O')];
-    let mesh = target_mesh(&base_map.group, &embedding, chopped, params);
-    let face_of_triangle = target_faces(surface, target, &base_map.group, &mesh);
-    Ok(TargetModel {
-        mesh,
-        face_of_triangle,
-        faces: target.subgroup.order(),
-    })
-}
-
-/// The face h·A_T (as the index of h in H_T's elements) of every triangle of a target's mesh.
-pub fn target_faces(
-    surface: &crate::target::TargetSurface,
-    target: &crate::target::Target,
-    base_group: &Group,
-    mesh: &TargetMesh,
-) -> Vec<u32> {
-    let group = &surface.surface.group;
-    let mut face_of_tile = vec![u32::MAX; mesh.tile_grids.len()];
-    for (i, &h) in target.subgroup.elements.iter().enumerate() {
-        for &a in &target.region_tiles {
-            let x = group.mul(h, a);
-            let (g, wall) = crate::mapping::base_tile(surface, base_group, x);
-            face_of_tile[2 * g as usize + wall as usize] = i as u32;
-        }
-    }
-    mesh.tile_of_triangle
-        .iter()
-        .map(|&t| face_of_tile[t as usize])
-        .collect()
 }
