@@ -5,7 +5,7 @@ use super::{CliError, print_json, write_atomically};
 use regmap::align::SearchLimits;
 use regmap::catalog::Catalogue;
 use regmap::colouring::face_colouring;
-use regmap::mapping::model::{BuiltModel, build_on_some_target, build_on_target};
+use regmap::mapping::model::{BuiltModel, build_on_some_target, build_on_target, targets_of_genus};
 use regmap::plane::svg::shades;
 use regmap::regular::RegularMap;
 use regmap::verify::{ExpectedMap, Verification, obj, verify};
@@ -68,13 +68,15 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
             build_on_target(map, id, limits).map_err(|e| CliError::failure(e.to_string()))?,
             Vec::new(),
         ),
-        None => build_on_some_target(map, limits).map_err(|(e, tried)| {
-            let lines: Vec<String> = tried
-                .iter()
-                .map(|(t, why)| format!("  {t}: {why}"))
-                .collect();
-            CliError::failure(format!("{e}\n{}", lines.join("\n")))
-        })?,
+        None => build_on_some_target(map, limits, &targets_of_genus(map.genus() as i64)).map_err(
+            |(e, tried)| {
+                let lines: Vec<String> = tried
+                    .iter()
+                    .map(|(t, why)| format!("  {t}: {why}"))
+                    .collect();
+                CliError::failure(format!("{e}\n{}", lines.join("\n")))
+            },
+        )?,
     };
     let regular = RegularMap::build(map)?;
     let facts = regular.facts();

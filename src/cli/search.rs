@@ -6,10 +6,12 @@ use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use regmap::align::SearchLimits;
 use regmap::catalog::{Catalogue, MapRef};
-use regmap::mapping::model::build_on_some_target;
+use regmap::mapping::model::{build_on_some_target, targets_of_genus};
 use regmap::regular::RegularMap;
+use regmap::target::{Target, TargetSurface};
 use regmap::verify::{ExpectedMap, verify};
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -91,10 +93,10 @@ fn maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
     out
 }
 
-fn try_map(map: MapRef, limits: SearchLimits) -> SearchResult {
+fn try_map(map: MapRef, limits: SearchLimits, targets: &[(TargetSurface, Target)]) -> SearchResult {
     let clock = Instant::now();
     let (p, q) = map.pq();
-    let outcome = build_on_some_target(map, limits);
+    let outcome = build_on_some_target(map, limits, targets);
     let (realized, target, reason) = match outcome {
         Ok((built, _)) => {
             let proved = RegularMap::build(map).map(|r| {
@@ -172,9 +174,16 @@ fn search(args: &SearchArgs) -> Result<Vec<SearchResult>, CliError> {
             .expect("constant template"),
     );
     let results = pool.install(|| {
+        // The targets of each genus, built once for all its maps.
+        let mut genera: Vec<u32> = all.iter().map(|m| m.genus()).collect();
+        genera.dedup();
+        let targets: HashMap<u32, Vec<(TargetSurface, Target)>> = genera
+            .par_iter()
+            .map(|&g| (g, targets_of_genus(g as i64)))
+            .collect();
         all.par_iter()
             .progress_with(bar.clone())
-            .map(|&m| try_map(m, limits))
+            .map(|&m| try_map(m, limits, &targets[&m.genus()]))
             .collect()
     });
     bar.finish_and_clear();

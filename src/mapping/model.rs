@@ -67,11 +67,23 @@ pub fn build_on_target(
     target_id: &str,
     limits: SearchLimits,
 ) -> Result<BuiltModel, ModelError> {
+    let (surface, target) =
+        target_by_id(Catalogue::shipped(), target_id, &TargetLimits::default())?;
+    build_with(map, &surface, &target, limits)
+}
+
+/// Builds the space model of `map` on a target already at hand.
+pub fn build_with(
+    map: MapRef,
+    surface: &TargetSurface,
+    target: &Target,
+    limits: SearchLimits,
+) -> Result<BuiltModel, ModelError> {
+    let target_id = target.id.as_str();
     let mut times = StageTimes::default();
     let clock = Instant::now();
     let catalogue = Catalogue::shipped();
     let regular = RegularMap::build(map)?;
-    let (surface, target) = target_by_id(catalogue, target_id, &TargetLimits::default())?;
     let base = catalogue.find(&surface.base)?;
     let base_map = RegularMap::build(base)?;
     times.groups = clock.elapsed().as_secs_f64();
@@ -132,7 +144,7 @@ pub fn build_on_target(
     let clock = Instant::now();
     let (bp, bq) = base.pq();
     let embedding = embed(&base_map.group, bp, bq, &base.relators())?;
-    let chops = chopped_corners(&surface);
+    let chops = chopped_corners(surface);
     // Enough mesh cells per map face that faces come out as smooth patches.
     let faces_per_region = regular.facts().faces as f64 / target.h_order as f64;
     let cells_per_tile = 2.0 * 4.0;
@@ -151,7 +163,7 @@ pub fn build_on_target(
         map_group: &regular.group,
         p,
         q,
-        target: &surface,
+        target: surface,
         base_group: &base_map.group,
         mesh: &mesh,
         resolution,
@@ -164,7 +176,7 @@ pub fn build_on_target(
     times.mapping = clock.elapsed().as_secs_f64();
     Ok(BuiltModel {
         model,
-        target,
+        target: target.clone(),
         alignment,
         chain: ch,
         times,
@@ -175,35 +187,71 @@ pub fn build_on_target(
 /// A target tried and why it did not give a model.
 pub type TargetFailure = (String, String);
 
-/// Tries the targets of the map's genus, in the order `regmap targets` lists them, until one
-/// aligns and maps. Returns the failures met on the way with the model.
-pub fn build_on_some_target(
-    map: MapRef,
-    limits: SearchLimits,
-) -> Result<(BuiltModel, Vec<TargetFailure>), (ModelError, Vec<TargetFailure>)> {
-    let genus = map.genus() as i64;
-    let order = map.entry.rotation_order as usize;
-    let target_limits = TargetLimits {
+/// Every target of one genus with its surface, built once and shared by the maps of that genus.
+pub fn targets_of_genus(genus: i64) -> Vec<(TargetSurface, Target)> {
+    let catalogue = Catalogue::shipped();
+    let limits = TargetLimits {
         min_genus: genus,
         max_genus: genus,
         ..Default::default()
     };
-    let (targets, _) = crate::target::targets(Catalogue::shipped(), &target_limits);
+    let (targets, _) = crate::target::targets(catalogue, &limits);
+    let mut surfaces: Vec<TargetSurface> = Vec::new();
+    let mut out = Vec::new();
+    for t in targets {
+        let index = match surfaces
+            .iter()
+            .position(|s| s.base == t.base && s.chops.to_string() == t.chops)
+        {
+            Some(i) => i,
+            None => {
+                let (surface, _) = match target_by_id(catalogue, &t.id, &limits) {
+                    Ok(x) => x,
+                    Err(_) => continue,
+                };
+                surfaces.push(surface);
+                surfaces.len() - 1
+            }
+        };
+        out.push((index, t));
+    }
+    out.into_iter()
+        .map(|(i, t)| (clone_surface(&surfaces[i]), t))
+        .collect()
+}
+
+fn clone_surface(s: &TargetSurface) -> TargetSurface {
+    TargetSurface {
+        base: s.base.clone(),
+        chops: s.chops,
+        base_genus: s.base_genus,
+        chopped_points: s.chopped_points,
+        surface: s.surface.clone(),
+        wall: s.wall.clone(),
+    }
+}
+
+/// Tries the given targets (those of the map's genus), largest H first, until one aligns and
+/// maps. Returns the failures met on the way with the model.
+pub fn build_on_some_target(
+    map: MapRef,
+    limits: SearchLimits,
+    candidates: &[(TargetSurface, Target)],
+) -> Result<(BuiltModel, Vec<TargetFailure>), (ModelError, Vec<TargetFailure>)> {
+    let order = map.entry.rotation_order as usize;
     let mut failures = Vec::new();
-    // Larger H first: fewer cone points, quicker searches, fewer tiles per face.
-    let mut candidates: Vec<&Target> = targets
+    let mut fitting: Vec<&(TargetSurface, Target)> = candidates
         .iter()
-        .filter(|t| order.is_multiple_of(t.h_order))
+        .filter(|(_, t)| t.genus == map.genus() as i64 && order.is_multiple_of(t.h_order))
         .collect();
-    candidates.sort_by(|a, b| b.h_order.cmp(&a.h_order).then(a.id.cmp(&b.id)));
-    for t in candidates {
-        match build_on_target(map, &t.id, limits) {
+    fitting.sort_by(|a, b| b.1.h_order.cmp(&a.1.h_order).then(a.1.id.cmp(&b.1.id)));
+    for (surface, t) in fitting {
+        match build_with(map, surface, t, limits) {
             Ok(built) => return Ok((built, failures)),
             Err(e) => failures.push((t.id.clone(), e.to_string())),
         }
     }
-    let error = ModelError::NoTarget(map.name());
-    Err((error, failures))
+    Err((ModelError::NoTarget(map.name()), failures))
 }
 
 /// Which of M, N, O the target chops.
