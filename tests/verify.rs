@@ -8,14 +8,7 @@ use regmap::verify::{ExpectedMap, obj, reference::reference_surface, verify};
 use std::process::Command;
 
 fn expected(r: &RegularMap) -> ExpectedMap {
-    let f = r.facts();
-    ExpectedMap {
-        relators: r.map.relators(),
-        flags: f.flags,
-        vertices: f.vertices,
-        edges: f.edges,
-        faces: f.faces,
-    }
+    ExpectedMap::of(r)
 }
 
 /// A small deterministic generator (xorshift), so the sample is the same on every run.

@@ -80,13 +80,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
     };
     let regular = RegularMap::build(map)?;
     let facts = regular.facts();
-    let expected = ExpectedMap {
-        relators: map.relators(),
-        flags: facts.flags,
-        vertices: facts.vertices,
-        edges: facts.edges,
-        faces: facts.faces,
-    };
+    let expected = ExpectedMap::of(&regular);
     let verification = verify(&built.model.cells, &expected);
     if !verification.is_proof() {
         return Err(CliError::failure(format!(

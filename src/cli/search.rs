@@ -100,14 +100,7 @@ fn try_map(map: MapRef, limits: SearchLimits, targets: &[(TargetSurface, Target)
     let (realized, target, reason) = match outcome {
         Ok((built, _)) => {
             let proved = RegularMap::build(map).map(|r| {
-                let f = r.facts();
-                let expected = ExpectedMap {
-                    relators: map.relators(),
-                    flags: f.flags,
-                    vertices: f.vertices,
-                    edges: f.edges,
-                    faces: f.faces,
-                };
+                let expected = ExpectedMap::of(&r);
                 verify(&built.model.cells, &expected)
             });
             match proved {

@@ -32,14 +32,7 @@ pub fn run(args: VerifyArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::input(format!("cannot read {shown}: {e}")))?;
     let surface = obj::parse(&text, &shown).map_err(|e| CliError::input(e.to_string()))?;
     let regular = RegularMap::build(map)?;
-    let facts = regular.facts();
-    let expected = ExpectedMap {
-        relators: map.relators(),
-        flags: facts.flags,
-        vertices: facts.vertices,
-        edges: facts.edges,
-        faces: facts.faces,
-    };
+    let expected = ExpectedMap::of(&regular);
     let v = verify(&surface.cells, &expected);
     if args.json {
         print_json(&v)?;

@@ -270,14 +270,7 @@ mod tests {
         let built = build_on_target(map, target, SearchLimits::default())
             .unwrap_or_else(|e| panic!("{name} on {target}: {e}"));
         let r = RegularMap::build(map).unwrap();
-        let f = r.facts();
-        let expected = ExpectedMap {
-            relators: map.relators(),
-            flags: f.flags,
-            vertices: f.vertices,
-            edges: f.edges,
-            faces: f.faces,
-        };
+        let expected = ExpectedMap::of(&r);
         let v = verify(&built.model.cells, &expected);
         assert!(v.is_proof(), "{name} on {target}: {:?}", v.problems);
     }

@@ -35,6 +35,20 @@ pub struct ExpectedMap {
     pub faces: usize,
 }
 
+impl ExpectedMap {
+    /// What a map's own group says it is.
+    pub fn of(map: &crate::regular::RegularMap) -> ExpectedMap {
+        let f = map.facts();
+        ExpectedMap {
+            relators: map.map.relators(),
+            flags: f.flags,
+            vertices: f.vertices,
+            edges: f.edges,
+            faces: f.faces,
+        }
+    }
+}
+
 /// The outcome: the counts rebuilt from the file and every check, each with its own verdict.
 #[derive(Clone, Debug, Serialize)]
 pub struct Verification {

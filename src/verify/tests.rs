@@ -4,14 +4,7 @@ use crate::catalog::Catalogue;
 use crate::regular::RegularMap;
 
 fn expected(r: &RegularMap) -> ExpectedMap {
-    let f = r.facts();
-    ExpectedMap {
-        relators: r.map.relators(),
-        flags: f.flags,
-        vertices: f.vertices,
-        edges: f.edges,
-        faces: f.faces,
-    }
+    ExpectedMap::of(r)
 }
 
 fn build(name: &str) -> RegularMap<'static> {
