@@ -65,7 +65,8 @@ impl<'a> RegularMap<'a> {
     }
 
     pub fn petrie_length(&self) -> u32 {
-        self.group.element_order(self.group.eval(&Word(vec![A, B, C])))
+        self.group
+            .element_order(self.group.eval(&Word(vec![A, B, C])))
     }
 
     pub fn facts(&self) -> MapFacts {

@@ -64,7 +64,11 @@ fn parse_line(line: &str) -> Result<MapEntry, String> {
     let reflexible = match kind {
         "reflexible" => true,
         "chiral" => false,
-        other => return Err(format!("action must be reflexible or chiral, found {other:?}")),
+        other => {
+            return Err(format!(
+                "action must be reflexible or chiral, found {other:?}"
+            ));
+        }
     };
     if reflexible != flags.split(',').any(|f| f == "m") {
         return Err(format!(
@@ -88,7 +92,8 @@ fn parse_line(line: &str) -> Result<MapEntry, String> {
         Word::dihedral(C, A, 2),
     ];
     for text in fields[7].split(',') {
-        let xyz = parse_relator(text.trim()).map_err(|e| format!("relator {:?}: {e}", text.trim()))?;
+        let xyz =
+            parse_relator(text.trim()).map_err(|e| format!("relator {:?}: {e}", text.trim()))?;
         let w = reflection_word(&xyz).cyclically_reduced();
         if !w.is_empty() && !relators.contains(&w) {
             relators.push(w);
@@ -151,7 +156,11 @@ fn parse_factor(chars: &[char], pos: &mut usize) -> Result<Vec<Syllable>, String
             *pos += 1;
             inner
         }
-        Some(c) => return Err(format!("expected x, y, z or '(' at position {pos}, found {c:?}")),
+        Some(c) => {
+            return Err(format!(
+                "expected x, y, z or '(' at position {pos}, found {c:?}"
+            ));
+        }
         None => return Err("expected x, y, z or '(' at the end".to_string()),
     };
     if chars.get(*pos) != Some(&'^') {
@@ -229,6 +238,9 @@ mod tests {
         let err = parse_list(text, "list.tsv").unwrap_err();
         let message = err.to_string();
         assert!(message.contains("list.tsv:4"), "{message}");
-        assert!(message.contains("p must be a positive integer"), "{message}");
+        assert!(
+            message.contains("p must be a positive integer"),
+            "{message}"
+        );
     }
 }

@@ -41,7 +41,10 @@ fn suggestion_text(suggestions: &[String]) -> String {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Source {
     /// A line of Conder's list: its triangle-group-quotient index and relators as written there.
-    Conder { tgq: String, relators: String },
+    Conder {
+        tgq: String,
+        relators: String,
+    },
     Spherical,
     Toroidal,
 }
@@ -151,7 +154,13 @@ impl Catalogue {
             .entries
             .iter()
             .enumerate()
-            .map(|(i, e)| (edit_distance(&wanted, &e.name.to_ascii_lowercase()), i, e.name.as_str()))
+            .map(|(i, e)| {
+                (
+                    edit_distance(&wanted, &e.name.to_ascii_lowercase()),
+                    i,
+                    e.name.as_str(),
+                )
+            })
             .collect();
         scored.sort();
         let best = scored.first().map_or(0, |s| s.0);
@@ -212,7 +221,10 @@ mod tests {
         assert_eq!(cat.find("r3.1").unwrap().pq(), (3, 7));
         match cat.find("R3.100").unwrap_err() {
             CatalogueError::UnknownName { suggestions, .. } => {
-                assert!(suggestions.iter().any(|s| s.starts_with("R3.1")), "{suggestions:?}")
+                assert!(
+                    suggestions.iter().any(|s| s.starts_with("R3.1")),
+                    "{suggestions:?}"
+                )
             }
             e => panic!("{e}"),
         }

@@ -17,12 +17,12 @@ pub const MAX_TORUS_B: u32 = 8;
 /// numerically: each is a pure translation by one step, in the named direction).
 fn translation(p: u32, diagonal: bool) -> Word {
     let text = match (p, diagonal) {
-        (4, false) => "abcb",         // to the next face centre of {4,4}
-        (4, true) => "abacbc",        // R²S²: to the diagonal face centre of {4,4}
-        (3, false) => "abcbcb",       // R·S⁻²: one edge of {3,6}
-        (3, true) => "abcbacbcbc",    // (1,1): three edges' length across {3,6}
-        (6, false) => "ababcb",       // dual of (3, false)
-        (6, true) => "ababacbabc",    // dual of (3, true)
+        (4, false) => "abcb",      // to the next face centre of {4,4}
+        (4, true) => "abacbc",     // R²S²: to the diagonal face centre of {4,4}
+        (3, false) => "abcbcb",    // R·S⁻²: one edge of {3,6}
+        (3, true) => "abcbacbcbc", // (1,1): three edges' length across {3,6}
+        (6, false) => "ababcb",    // dual of (3, false)
+        (6, true) => "ababacbabc", // dual of (3, true)
         _ => unreachable!("torus maps have p in {{3, 4, 6}}"),
     };
     Word::parse(text).expect("constant word")
@@ -68,10 +68,24 @@ pub fn small_maps() -> Vec<MapEntry> {
         ("icosahedron", 3, 5),
         ("dodecahedron", 5, 3),
     ] {
-        maps.push(entry(name.to_string(), 0, p, q, spherical_flags(p, q), None));
+        maps.push(entry(
+            name.to_string(),
+            0,
+            p,
+            q,
+            spherical_flags(p, q),
+            None,
+        ));
     }
     for n in 2..=MAX_HOSOHEDRON {
-        maps.push(entry(format!("hosohedron-{n}"), 0, 2, n, 4 * n as u64, None));
+        maps.push(entry(
+            format!("hosohedron-{n}"),
+            0,
+            2,
+            n,
+            4 * n as u64,
+            None,
+        ));
     }
     for n in 2..=MAX_HOSOHEDRON {
         maps.push(entry(format!("dihedron-{n}"), 0, n, 2, 4 * n as u64, None));

@@ -50,7 +50,10 @@ pub fn run(args: InfoArgs) -> Result<(), CliError> {
             f.flags, info.listed_rotation_order
         );
     }
-    println!("  flags {}  V {}  E {}  F {}", f.flags, f.vertices, f.edges, f.faces);
+    println!(
+        "  flags {}  V {}  E {}  F {}",
+        f.flags, f.vertices, f.edges, f.faces
+    );
     println!("  Petrie length {}", f.petrie);
     println!("  reflexible {}  self-dual {}", f.reflexible, f.self_dual);
     let fp = &info.fingerprint;

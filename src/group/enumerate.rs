@@ -203,8 +203,11 @@ impl Enumerator {
             for word in [r, &inv] {
                 // Rotations repeat with the primitive root's period.
                 for start in 0..primitive_root_len(word) {
-                    let conj: Vec<Gen> =
-                        word[start..].iter().chain(&word[..start]).copied().collect();
+                    let conj: Vec<Gen> = word[start..]
+                        .iter()
+                        .chain(&word[..start])
+                        .copied()
+                        .collect();
                     if distinct.insert(conj.clone()) {
                         conjugates.push(conj);
                     }
@@ -637,7 +640,10 @@ mod tests {
             ..Default::default()
         };
         let err = enumerate(3, &coxeter(3, 7), limits).unwrap_err();
-        assert!(matches!(err, EnumerationError::CosetLimit { limit: 5000, .. }));
+        assert!(matches!(
+            err,
+            EnumerationError::CosetLimit { limit: 5000, .. }
+        ));
         assert!(err.to_string().contains("raise the limit"));
     }
 
@@ -653,7 +659,11 @@ mod tests {
 
     #[test]
     fn collapsing_presentation_gives_trivial_group() {
-        let rels = vec![Word(vec![0]), Word::dihedral(0, 1, 3), Word::dihedral(1, 2, 3)];
+        let rels = vec![
+            Word(vec![0]),
+            Word::dihedral(0, 1, 3),
+            Word::dihedral(1, 2, 3),
+        ];
         let t = enumerate(3, &rels, EnumerationLimits::default()).unwrap();
         // a = 1 forces b = 1 ((ab)^3 = b) and then c = 1.
         assert_eq!(t.len(), 1);

@@ -24,11 +24,7 @@ impl Fingerprint {
         let conjugators = Conjugators::new(group, h);
         let classes = conjugators.classes(group.order());
         let class_count = count_classes_in(&classes, h);
-        let centre = h
-            .elements
-            .iter()
-            .filter(|&&x| conjugators.fixes(x))
-            .count();
+        let centre = h.elements.iter().filter(|&&x| conjugators.fixes(x)).count();
         let derived = derived_subgroup(group, h, &conjugators);
         Fingerprint {
             order: h.order(),

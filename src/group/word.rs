@@ -20,7 +20,12 @@ impl Word {
     pub fn parse(text: &str) -> Option<Word> {
         text.chars()
             .filter(|ch| !ch.is_whitespace())
-            .map(|ch| GENERATOR_LETTERS.iter().position(|&l| l == ch).map(|i| i as Gen))
+            .map(|ch| {
+                GENERATOR_LETTERS
+                    .iter()
+                    .position(|&l| l == ch)
+                    .map(|i| i as Gen)
+            })
             .collect::<Option<Vec<_>>>()
             .map(Word)
     }
@@ -104,8 +109,20 @@ mod tests {
     fn reduction_cancels_pairs_and_cyclic_ends() {
         let w = Word::parse("abbcac").unwrap();
         assert_eq!(w.reduced().to_string(), "acac");
-        assert_eq!(Word::parse("cabac").unwrap().cyclically_reduced().to_string(), "b");
-        assert_eq!(Word::parse("abcb").unwrap().cyclically_reduced().to_string(), "abcb");
+        assert_eq!(
+            Word::parse("cabac")
+                .unwrap()
+                .cyclically_reduced()
+                .to_string(),
+            "b"
+        );
+        assert_eq!(
+            Word::parse("abcb")
+                .unwrap()
+                .cyclically_reduced()
+                .to_string(),
+            "abcb"
+        );
         assert_eq!(Word::parse("abba").unwrap().reduced().to_string(), "1");
     }
 

@@ -1,0 +1,5 @@
+//! Fabrication (DESIGN.md §10): from a decorated surface and a print profile to checked solids
+//! in millimetres and the files a slicer reads.
+
+pub mod manifold;
+pub mod mesh;
