@@ -3,3 +3,4 @@
 
 pub mod manifold;
 pub mod mesh;
+pub mod profile;

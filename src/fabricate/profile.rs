@@ -1,0 +1,308 @@
+//! Print profiles: `profiles/*.toml`, shipped inside the binary, or any TOML file by path.
+//! Every length is in millimetres; every value is checked against its allowed range.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+use thiserror::Error;
+
+/// The shipped profiles, by name, with their text.
+pub const SHIPPED: [(&str, &str); 4] = [
+    ("fdm-0.4mm", include_str!("../../profiles/fdm-0.4mm.toml")),
+    ("resin", include_str!("../../profiles/resin.toml")),
+    ("sls-pa12", include_str!("../../profiles/sls-pa12.toml")),
+    ("preview", include_str!("../../profiles/preview.toml")),
+];
+
+pub const DEFAULT_PROFILE: &str = "fdm-0.4mm";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Style {
+    /// The surface thickened both ways, each map face a coloured tile, edges as tubes.
+    Shell,
+    /// The filled handlebody with a coloured skin and the edge tubes.
+    Solid,
+    /// Edge tubes and vertex balls only.
+    Wire,
+}
+
+impl Style {
+    pub fn parse(text: &str) -> Option<Style> {
+        match text {
+            "shell" => Some(Style::Shell),
+            "solid" => Some(Style::Solid),
+            "wire" => Some(Style::Wire),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for Style {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Style::Shell => "shell",
+            Style::Solid => "solid",
+            Style::Wire => "wire",
+        })
+    }
+}
+
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ProfileError {
+    #[error("no profile named {name:?}; shipped: {}; or give a path to a .toml file", .shipped.join(", "))]
+    Unknown { name: String, shipped: Vec<String> },
+    #[error("{file}: cannot read: {message}")]
+    Io { file: String, message: String },
+    #[error("{file}: {message}")]
+    Parse { file: String, message: String },
+    #[error("{file}: {key} = {value} is out of range; allowed: {allowed}")]
+    Range {
+        file: String,
+        key: String,
+        value: String,
+        allowed: String,
+    },
+}
+
+/// A print profile, as checked.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Profile {
+    pub name: String,
+    pub description: String,
+    pub print: Print,
+    pub shell: Shell,
+    pub wire: Wire,
+    pub tessellation: Tessellation,
+    pub colours: Colours,
+    pub limits: Limits,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Print {
+    /// Longest side of the model's bounding box, mm.
+    pub size: f64,
+    pub style: Style,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shell {
+    /// Total tile thickness, mm.
+    pub thickness: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wire {
+    pub tube_radius: f64,
+    pub ball_radius: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tessellation {
+    pub circle_segments: u32,
+    pub face_subdivision: u32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Colours {
+    pub limit: u32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    pub min_wall: f64,
+    pub min_feature: f64,
+}
+
+impl Profile {
+    /// A shipped profile by name, or a TOML file by path (anything containing `/` or ending in
+    /// `.toml`).
+    pub fn load(name_or_path: &str) -> Result<Profile, ProfileError> {
+        if let Some((name, text)) = SHIPPED.iter().find(|(n, _)| *n == name_or_path) {
+            return Profile::parse(text, &format!("profiles/{name}.toml"));
+        }
+        if name_or_path.contains('/') || name_or_path.ends_with(".toml") {
+            let path = Path::new(name_or_path);
+            let text = std::fs::read_to_string(path).map_err(|e| ProfileError::Io {
+                file: name_or_path.to_string(),
+                message: e.to_string(),
+            })?;
+            return Profile::parse(&text, name_or_path);
+        }
+        Err(ProfileError::Unknown {
+            name: name_or_path.to_string(),
+            shipped: SHIPPED.iter().map(|(n, _)| n.to_string()).collect(),
+        })
+    }
+
+    pub fn default_profile() -> Profile {
+        Profile::load(DEFAULT_PROFILE).expect("the default profile is valid")
+    }
+
+    /// Parses and checks a profile; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<Profile, ProfileError> {
+        let profile: Profile = toml::from_str(text).map_err(|e| ProfileError::Parse {
+            file: file.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        profile.check(file)?;
+        Ok(profile)
+    }
+
+    /// Every range, including those that depend on other keys.
+    pub fn check(&self, file: &str) -> Result<(), ProfileError> {
+        let range = |key: &str, value: f64, lo: f64, hi: f64, allowed: String| {
+            if value.is_finite() && value >= lo && value <= hi {
+                Ok(())
+            } else {
+                Err(ProfileError::Range {
+                    file: file.to_string(),
+                    key: key.to_string(),
+                    value: value.to_string(),
+                    allowed,
+                })
+            }
+        };
+        let plain = |key: &str, value: f64, lo: f64, hi: f64| {
+            range(key, value, lo, hi, format!("{lo} ..= {hi}"))
+        };
+        plain("print.size", self.print.size, 10.0, 1000.0)?;
+        plain("limits.min_wall", self.limits.min_wall, 0.1, 10.0)?;
+        plain("limits.min_feature", self.limits.min_feature, 0.1, 10.0)?;
+        let wall = self.limits.min_wall.max(0.2);
+        range(
+            "shell.thickness",
+            self.shell.thickness,
+            wall,
+            20.0,
+            format!("{wall} ..= 20 (at least limits.min_wall)"),
+        )?;
+        let tube_lo = (self.limits.min_feature / 2.0).max(0.1);
+        range(
+            "wire.tube_radius",
+            self.wire.tube_radius,
+            tube_lo,
+            20.0,
+            format!("{tube_lo} ..= 20 (diameter at least limits.min_feature)"),
+        )?;
+        if self.print.style != Style::Wire && self.wire.tube_radius <= self.shell.thickness / 2.0 {
+            return Err(ProfileError::Range {
+                file: file.to_string(),
+                key: "wire.tube_radius".into(),
+                value: self.wire.tube_radius.to_string(),
+                allowed: format!(
+                    "more than shell.thickness / 2 = {} for the {} style",
+                    self.shell.thickness / 2.0,
+                    self.print.style
+                ),
+            });
+        }
+        range(
+            "wire.ball_radius",
+            self.wire.ball_radius,
+            self.wire.tube_radius,
+            30.0,
+            format!(
+                "{} ..= 30 (at least wire.tube_radius)",
+                self.wire.tube_radius
+            ),
+        )?;
+        plain(
+            "tessellation.circle_segments",
+            self.tessellation.circle_segments as f64,
+            6.0,
+            256.0,
+        )?;
+        plain(
+            "tessellation.face_subdivision",
+            self.tessellation.face_subdivision as f64,
+            1.0,
+            64.0,
+        )?;
+        plain("colours.limit", self.colours.limit as f64, 1.0, 16.0)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_profiles_parse_and_meet_their_process_limits() {
+        for (name, _) in SHIPPED {
+            let p = Profile::load(name).unwrap();
+            assert_eq!(p.name, name);
+        }
+        assert_eq!(Profile::load("fdm-0.4mm").unwrap().limits.min_wall, 0.8);
+        let sls = Profile::load("sls-pa12").unwrap();
+        assert_eq!((sls.limits.min_wall, sls.limits.min_feature), (0.7, 1.0));
+        assert_eq!(Profile::load("resin").unwrap().limits.min_wall, 0.5);
+        assert_eq!(Profile::default_profile().name, DEFAULT_PROFILE);
+    }
+
+    fn with(replace: &str, by: &str) -> Result<Profile, ProfileError> {
+        let text = SHIPPED[0].1;
+        assert!(text.contains(replace), "{replace}");
+        Profile::parse(&text.replace(replace, by), "my.toml")
+    }
+
+    #[test]
+    fn bad_values_name_file_key_and_range() {
+        let e = with("thickness = 2.0", "thickness = 0.5").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "my.toml: shell.thickness = 0.5 is out of range; allowed: 0.8 ..= 20 (at least \
+             limits.min_wall)"
+        );
+        let e = with("size = 100.0", "size = 5.0").unwrap_err().to_string();
+        assert!(
+            e.starts_with("my.toml: print.size = 5 ") && e.ends_with("10 ..= 1000"),
+            "{e}"
+        );
+        let e = with("limit = 16", "limit = 40").unwrap_err().to_string();
+        assert!(
+            e.contains("colours.limit = 40") && e.contains("1 ..= 16"),
+            "{e}"
+        );
+        let e = with("tube_radius = 1.6", "tube_radius = 0.9")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("wire.tube_radius") && e.contains("shell.thickness / 2"),
+            "{e}"
+        );
+        let e = with("ball_radius = 2.4", "ball_radius = 1.0")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("wire.ball_radius = 1 ") && e.contains("1.6 ..= 30"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn syntax_unknown_keys_and_styles_are_errors_naming_the_file() {
+        let e = with("style = \"shell\"", "style = \"lattice\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("my.toml: ") && e.contains("lattice"), "{e}");
+        let e = with("[limits]", "[limits]\nmin_wal = 1.0")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("my.toml: ") && e.contains("min_wal"), "{e}");
+        let e = Profile::load("laser").unwrap_err().to_string();
+        assert!(e.contains("fdm-0.4mm, resin, sls-pa12, preview"), "{e}");
+        let e = Profile::load("/nonexistent/p.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("/nonexistent/p.toml: cannot read"), "{e}");
+    }
+}
