@@ -178,6 +178,69 @@ impl Manifold {
         Ok(solid)
     }
 
+    /// The solid bounded by a closed mesh whose triangles carry labels: each distinct label gets
+    /// its own fresh original ID, so that a boolean result still tells which label each of its
+    /// triangles came from. Returns the solid and the (original ID, label) pairs.
+    pub fn from_labelled_mesh(
+        mesh: &TriMesh,
+        labels: &[u32],
+    ) -> Result<(Manifold, Vec<(u32, u32)>), ManifoldError> {
+        assert_eq!(labels.len(), mesh.triangles.len(), "one label per triangle");
+        let mut order: Vec<usize> = (0..mesh.triangles.len()).collect();
+        order.sort_by_key(|&t| labels[t]);
+        let mut props: Vec<f64> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
+        let mut tris: Vec<u64> = order
+            .iter()
+            .flat_map(|&t| mesh.triangles[t].map(u64::from))
+            .collect();
+        let mut run_index: Vec<u64> = Vec::new();
+        let mut run_labels: Vec<u32> = Vec::new();
+        for (k, &t) in order.iter().enumerate() {
+            if run_labels.last() != Some(&labels[t]) {
+                run_index.push(3 * k as u64);
+                run_labels.push(labels[t]);
+            }
+        }
+        run_index.push(tris.len() as u64);
+        // SAFETY: a plain call reserving IDs, without preconditions.
+        let first = unsafe { sys::manifold_reserve_ids(run_labels.len() as u32) };
+        let mut ids: Vec<u32> = (0..run_labels.len() as u32).map(|k| first + k).collect();
+        let mut options = sys::ManifoldMeshGL64Options {
+            run_indices: run_index.as_mut_ptr(),
+            run_indices_length: run_index.len(),
+            run_original_ids: ids.as_mut_ptr(),
+            run_original_ids_length: ids.len(),
+            merge_from_vert: std::ptr::null_mut(),
+            merge_to_vert: std::ptr::null_mut(),
+            merge_verts_length: 0,
+            halfedge_tangents: std::ptr::null_mut(),
+        };
+        // SAFETY: a plain size query.
+        let mesh_storage = Storage::new(unsafe { sys::manifold_meshgl64_size() });
+        // SAFETY: every array pointer is valid for the length passed with it and lives across
+        // the call (the C side copies them); null pointers mark the options not given.
+        let gl = unsafe {
+            sys::manifold_meshgl64_w_options(
+                mesh_storage.as_mem(),
+                props.as_mut_ptr(),
+                mesh.positions.len(),
+                3,
+                tris.as_mut_ptr(),
+                mesh.triangles.len(),
+                &mut options,
+            )
+        };
+        // SAFETY: as in `from_mesh`: a Manifold built from a live MeshGL64, which is then
+        // destroyed before its storage is freed.
+        let solid = unsafe {
+            let solid = Manifold::build(|mem| sys::manifold_of_meshgl64(mem, gl));
+            sys::manifold_destruct_meshgl64(gl);
+            solid
+        };
+        solid.status()?;
+        Ok((solid, ids.into_iter().zip(run_labels).collect()))
+    }
+
     /// A sphere of `radius` about `centre`, with `segments` around its equator.
     pub fn sphere(centre: DVec3, radius: f64, segments: u32) -> Manifold {
         // SAFETY: `manifold_sphere` constructs into the given memory; plain values otherwise.
@@ -303,15 +366,25 @@ impl Manifold {
             sys::manifold_meshgl64_run_index(runs.as_mut_ptr().cast(), gl);
             let mut ids = vec![0u32; sys::manifold_meshgl64_run_original_id_length(gl)];
             sys::manifold_meshgl64_run_original_id(ids.as_mut_ptr().cast(), gl);
+            let merges = sys::manifold_meshgl64_merge_length(gl);
+            let mut merge_from = vec![0u64; merges];
+            let mut merge_to = vec![0u64; merges];
+            sys::manifold_meshgl64_merge_from_vert(merge_from.as_mut_ptr().cast(), gl);
+            sys::manifold_meshgl64_merge_to_vert(merge_to.as_mut_ptr().cast(), gl);
             sys::manifold_destruct_meshgl64(gl);
 
             let positions = props
                 .chunks_exact(num_prop)
                 .map(|p| DVec3::new(p[0], p[1], p[2]))
                 .collect();
+            // Vertices split for properties or at run boundaries are merged back into one.
+            let mut to: Vec<u32> = (0..props.len() / num_prop).map(|v| v as u32).collect();
+            for (&from, &target) in merge_from.iter().zip(&merge_to) {
+                to[from as usize] = target as u32;
+            }
             let triangles: Vec<[u32; 3]> = tris
                 .chunks_exact(3)
-                .map(|t| [t[0] as u32, t[1] as u32, t[2] as u32])
+                .map(|t| [to[t[0] as usize], to[t[1] as usize], to[t[2] as usize]])
                 .collect();
             let mut original_id = vec![u32::MAX; triangles.len()];
             for (r, &id) in ids.iter().enumerate() {
@@ -389,6 +462,23 @@ mod tests {
         // include a's three faces at the origin, area 12 minus the overlap-free parts.
         let area_a = out.mesh.submesh(|t| out.original_id[t] == ia).area();
         assert!((area_a - (24.0 - 3.0)).abs() < 1e-9, "{area_a}");
+    }
+
+    #[test]
+    fn labels_become_original_ids_that_survive_a_difference() {
+        let cube = cube_mesh(0.0, 2.0);
+        let labels: Vec<u32> = (0..12).map(|t| (t / 2 % 2) as u32 + 7).collect();
+        let (a, ids) = Manifold::from_labelled_mesh(&cube, &labels).unwrap();
+        assert_eq!(ids.iter().map(|p| p.1).collect::<Vec<_>>(), vec![7, 8]);
+        let b = Manifold::from_mesh(&cube_mesh(1.0, 3.0)).unwrap().as_original();
+        let out = a.difference(&b).unwrap().to_mesh();
+        let label = |id: u32| ids.iter().find(|p| p.0 == id).map(|p| p.1);
+        let from_a: f64 = out
+            .mesh
+            .submesh(|t| label(out.original_id[t]).is_some())
+            .area();
+        assert!((from_a - 21.0).abs() < 1e-9, "{from_a}");
+        assert!(out.original_id.iter().all(|&id| label(id).is_some() || id == b.original_id().unwrap()));
     }
 
     #[test]

@@ -4,3 +4,5 @@
 pub mod manifold;
 pub mod mesh;
 pub mod profile;
+pub mod bodies;
+pub mod report;

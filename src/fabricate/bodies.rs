@@ -1,0 +1,407 @@
+//! Bodies: edge tubes (swept circles) and vertex balls unioned into a frame; face tiles (the
+//! surface offset both ways along its vertex normals, one closed shell per face) minus the
+//! frame, so that colour bodies never overlap; for the solid style a core; and their union.
+
+use crate::decorated::{Colour, DecoratedSurface, EDGE_COLOUR};
+use crate::fabricate::manifold::{Manifold, ManifoldError};
+use crate::fabricate::mesh::{TriMesh, UnionFind};
+use crate::fabricate::profile::{Profile, Style};
+use glam::DVec3;
+use std::collections::{BTreeSet, HashMap};
+use std::f64::consts::TAU;
+use thiserror::Error;
+
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum FabricateError {
+    #[error("Manifold refused {what}: {error}")]
+    Manifold {
+        what: String,
+        error: ManifoldError,
+    },
+    #[error("{0}")]
+    Input(String),
+}
+
+fn manifold_err(what: impl Into<String>) -> impl FnOnce(ManifoldError) -> FabricateError {
+    let what = what.into();
+    move |error| FabricateError::Manifold { what, error }
+}
+
+/// What a body is, for the report and for the expected topology.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// The face tiles of one colour.
+    Tiles,
+    /// Edge tubes and vertex balls.
+    Frame,
+    /// The filled inside (solid style).
+    Core,
+    /// Everything, for a single-material print.
+    Union,
+}
+
+/// One printable body in millimetres.
+#[derive(Clone, Debug)]
+pub struct Body {
+    pub name: String,
+    pub role: Role,
+    pub colour: Colour,
+    pub mesh: TriMesh,
+    /// Genus of each connected component of its surface, as the construction predicts (sorted).
+    pub expected_genus: Vec<i64>,
+    /// Manifold's own volume of the solid.
+    pub manifold_volume: f64,
+}
+
+/// The bodies of one print, and their union with each triangle's body (through original IDs).
+#[derive(Clone, Debug)]
+pub struct Fabrication {
+    pub style: Style,
+    pub bodies: Vec<Body>,
+    pub union: Body,
+    /// For each triangle of the union, the index of the body it came from.
+    pub union_body_of_triangle: Vec<usize>,
+    /// Σ body volumes − union volume: zero when no two bodies overlap.
+    pub overlap_volume: f64,
+}
+
+/// Builds the print of a decorated surface with a profile; `style` overrides the profile's.
+pub fn fabricate(
+    surface: &DecoratedSurface,
+    profile: &Profile,
+    style: Option<Style>,
+) -> Result<Fabrication, FabricateError> {
+    let style = style.unwrap_or(profile.print.style);
+    let mut surface = surface.clone();
+    surface
+        .validate()
+        .map_err(|e| FabricateError::Input(e.to_string()))?;
+    surface.colour_faces_greedily(profile.colours.limit as usize);
+    let r_tube = profile.wire.tube_radius;
+    let r_ball = profile.wire.ball_radius;
+    let t = profile.shell.thickness;
+    let margin = r_ball.max(r_tube).max(t / 2.0);
+    surface.fit(profile.print.size - 2.0 * margin, margin);
+    let normals = surface.mesh.vertex_normals();
+    let segments = profile.tessellation.circle_segments;
+
+    let frame = frame(&surface, &normals, r_tube, r_ball, segments)?;
+    let frame_mesh = frame.to_mesh().mesh;
+    let genus = surface.genus as i64;
+    let edge_colour = Colour {
+        name: EDGE_COLOUR.0.to_string(),
+        rgb: EDGE_COLOUR.1,
+    };
+    let mut solids = Vec::new();
+    let mut bodies = Vec::new();
+    let (outer, inner) = match style {
+        Style::Shell => (t / 2.0, t / 2.0),
+        _ => (0.0, t),
+    };
+    if style != Style::Wire {
+        for (c, colour) in surface.palette.iter().enumerate() {
+            let faces: BTreeSet<u32> = (0..surface.mesh.triangles.len())
+                .filter(|&k| surface.colour_of_triangle[k] == c as u32)
+                .map(|k| surface.face_of_triangle[k])
+                .collect();
+            let tiles: Vec<Manifold> = faces
+                .iter()
+                .map(|&f| {
+                    let tile = tile(&surface, &normals, f, outer, inner);
+                    Manifold::from_mesh(&tile).map_err(manifold_err(format!("the tile of face {f}")))
+                })
+                .collect::<Result<_, _>>()?;
+            let tiles = Manifold::union_all(&tiles)
+                .and_then(|u| u.difference(&frame))
+                .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
+            bodies.push(Body {
+                name: format!("tiles_{}", colour.name),
+                role: Role::Tiles,
+                colour: colour.clone(),
+                mesh: tiles.to_mesh().mesh,
+                expected_genus: vec![0; faces.len()],
+                manifold_volume: tiles.volume(),
+            });
+            solids.push(tiles);
+        }
+    }
+    if style == Style::Solid {
+        let mut core = surface.mesh.clone();
+        for (p, n) in core.positions.iter_mut().zip(&normals) {
+            *p -= *n * inner;
+        }
+        let core = Manifold::from_mesh(&core)
+            .and_then(|c| c.difference(&frame))
+            .map_err(manifold_err("the core"))?;
+        bodies.push(Body {
+            name: "core".into(),
+            role: Role::Core,
+            colour: edge_colour.clone(),
+            mesh: core.to_mesh().mesh,
+            expected_genus: vec![genus],
+            manifold_volume: core.volume(),
+        });
+        solids.push(core);
+    }
+    let e = surface.edges.len() as i64;
+    let v = surface.vertices.len() as i64;
+    bodies.push(Body {
+        name: "frame".into(),
+        role: Role::Frame,
+        colour: edge_colour.clone(),
+        mesh: frame_mesh,
+        expected_genus: vec![e - v + 1],
+        manifold_volume: frame.volume(),
+    });
+    solids.push(frame);
+
+    // The union is built from whole surfaces, not from the bodies (whose cut faces coincide
+    // with the frame's and would leave slivers): the closed shell (or the filled surface) with
+    // one original ID per colour, and the frame with its own. The original IDs of the result
+    // say which body each triangle belongs to.
+    let frame_body = bodies.len() - 1;
+    let union_input = match style {
+        Style::Wire => None,
+        Style::Shell => {
+            let mut shell = surface.mesh.clone();
+            let mut bottom = surface.mesh.clone();
+            for (k, n) in normals.iter().enumerate() {
+                shell.positions[k] += *n * outer;
+                bottom.positions[k] -= *n * inner;
+            }
+            for t in &mut bottom.triangles {
+                t.swap(1, 2);
+            }
+            shell.append(&bottom);
+            let mut labels = surface.colour_of_triangle.clone();
+            labels.extend_from_slice(&surface.colour_of_triangle);
+            Some((shell, labels))
+        }
+        Style::Solid => Some((surface.mesh.clone(), surface.colour_of_triangle.clone())),
+    };
+    let frame_original = solids[frame_body].as_original();
+    let mut body_of_id: HashMap<u32, usize> = HashMap::new();
+    if let Some(id) = frame_original.original_id() {
+        body_of_id.insert(id, frame_body);
+    }
+    let union = match union_input {
+        None => frame_original,
+        Some((mesh, labels)) => {
+            let (skin, ids) = Manifold::from_labelled_mesh(&mesh, &labels)
+                .map_err(manifold_err("the thickened surface"))?;
+            body_of_id.extend(ids.into_iter().map(|(id, c)| (id, c as usize)));
+            skin.union(&frame_original).map_err(manifold_err("the union"))?
+        }
+    };
+    let out = union.to_mesh();
+    let union_body_of_triangle = out
+        .original_id
+        .iter()
+        .map(|id| body_of_id.get(id).copied().unwrap_or(frame_body))
+        .collect();
+    let union_volume = union.volume();
+    let overlap_volume = bodies.iter().map(|b| b.manifold_volume).sum::<f64>() - union_volume;
+    let union = Body {
+        name: "union".into(),
+        role: Role::Union,
+        colour: edge_colour,
+        mesh: out.mesh,
+        expected_genus: match style {
+            Style::Shell => vec![genus, genus],
+            Style::Solid => vec![genus],
+            Style::Wire => vec![e - v + 1],
+        },
+        manifold_volume: union_volume,
+    };
+    Ok(Fabrication {
+        style,
+        bodies,
+        union,
+        union_body_of_triangle,
+        overlap_volume,
+    })
+}
+
+/// The frame: a tube along every edge polyline and a ball at every map vertex, unioned.
+fn frame(
+    surface: &DecoratedSurface,
+    normals: &[DVec3],
+    r_tube: f64,
+    r_ball: f64,
+    segments: u32,
+) -> Result<Manifold, FabricateError> {
+    let mut parts = Vec::with_capacity(surface.edges.len() + surface.vertices.len());
+    for (k, line) in surface.edges.iter().enumerate() {
+        let points: Vec<DVec3> = line
+            .iter()
+            .map(|&v| surface.mesh.positions[v as usize])
+            .collect();
+        let ups: Vec<DVec3> = line.iter().map(|&v| normals[v as usize]).collect();
+        let mesh = tube(&points, &ups, r_tube, segments);
+        parts.push(Manifold::from_mesh(&mesh).map_err(manifold_err(format!("the tube of edge {k}")))?);
+    }
+    for &v in &surface.vertices {
+        parts.push(Manifold::sphere(
+            surface.mesh.positions[v as usize],
+            r_ball,
+            segments,
+        ));
+    }
+    Manifold::union_all(&parts).map_err(manifold_err("the frame"))
+}
+
+/// A closed tube of radius `r` swept along a polyline: rings of `segments` points in the plane
+/// bisecting each corner, oriented by `ups` (the surface normal), capped flat at both ends.
+pub fn tube(points: &[DVec3], ups: &[DVec3], r: f64, segments: u32) -> TriMesh {
+    let m = points.len();
+    let s = segments.max(3);
+    let mut mesh = TriMesh::default();
+    for i in 0..m {
+        let back = if i > 0 { (points[i] - points[i - 1]).normalize_or_zero() } else { DVec3::ZERO };
+        let ahead = if i + 1 < m { (points[i + 1] - points[i]).normalize_or_zero() } else { DVec3::ZERO };
+        let t = (back + ahead).normalize_or_zero();
+        let mut u = ups[i] - t * ups[i].dot(t);
+        if u.length_squared() < 1e-12 {
+            u = t.any_orthonormal_vector();
+        }
+        let u = u.normalize();
+        let w = t.cross(u);
+        // In a corner the ring is stretched across the bend so the tube keeps its radius.
+        let cos_half = back.dot(t).max(ahead.dot(t)).clamp(0.3, 1.0);
+        let across = if i > 0 && i + 1 < m { (ahead - back).normalize_or_zero() } else { DVec3::ZERO };
+        for j in 0..s {
+            let theta = TAU * j as f64 / s as f64;
+            let d = u * theta.cos() + w * theta.sin();
+            let stretch = if across == DVec3::ZERO {
+                1.0
+            } else {
+                let along = d.dot(across);
+                1.0 + along * along * (1.0 / cos_half - 1.0)
+            };
+            mesh.positions.push(points[i] + d * (r * stretch));
+        }
+    }
+    let ring = |i: usize, j: u32| (i as u32) * s + (j % s);
+    for i in 0..m - 1 {
+        for j in 0..s {
+            let (a, b, c, d) = (ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j));
+            mesh.triangles.push([a, b, c]);
+            mesh.triangles.push([a, c, d]);
+        }
+    }
+    let start = mesh.positions.len() as u32;
+    mesh.positions.push(points[0]);
+    mesh.positions.push(points[m - 1]);
+    for j in 0..s {
+        mesh.triangles.push([start, ring(0, j + 1), ring(0, j)]);
+        mesh.triangles.push([start + 1, ring(m - 1, j), ring(m - 1, j + 1)]);
+    }
+    mesh
+}
+
+/// The tile of one map face: its triangles cut out along the map's edges, offset by `outer`
+/// along the vertex normals (top) and by `-inner` (bottom, reversed), closed by side walls.
+pub fn tile(
+    surface: &DecoratedSurface,
+    normals: &[DVec3],
+    face: u32,
+    outer: f64,
+    inner: f64,
+) -> TriMesh {
+    let mesh = &surface.mesh;
+    let tris: Vec<usize> = (0..mesh.triangles.len())
+        .filter(|&t| surface.face_of_triangle[t] == face)
+        .collect();
+    let mut cut: BTreeSet<(u32, u32)> = BTreeSet::new();
+    for line in &surface.edges {
+        for w in line.windows(2) {
+            cut.insert((w[0].min(w[1]), w[0].max(w[1])));
+        }
+    }
+    // Corners (local triangle k, corner c) are one tile vertex when joined across uncut edges.
+    let mut owner: HashMap<(u32, u32), (usize, usize)> = HashMap::new(); // directed edge → (k, c)
+    for (k, &t) in tris.iter().enumerate() {
+        let tri = mesh.triangles[t];
+        for c in 0..3 {
+            owner.insert((tri[c], tri[(c + 1) % 3]), (k, c));
+        }
+    }
+    let mut uf = UnionFind::new(3 * tris.len());
+    let mut boundary = Vec::new();
+    for (&(u, v), &(k, c)) in &owner {
+        let uncut = !cut.contains(&(u.min(v), u.max(v)));
+        match owner.get(&(v, u)) {
+            Some(&(k2, c2)) if uncut => {
+                // Triangle k runs u→v from corner c; triangle k2 runs v→u from corner c2.
+                uf.union(3 * k + c, 3 * k2 + (c2 + 1) % 3); // u
+                uf.union(3 * k + (c + 1) % 3, 3 * k2 + c2); // v
+            }
+            _ => boundary.push((k, c)),
+        }
+    }
+    let mut index: HashMap<usize, u32> = HashMap::new();
+    let mut source: Vec<u32> = Vec::new();
+    let mut vertex = |corner: usize, uf: &mut UnionFind, k: usize, c: usize| {
+        let root = uf.find(corner);
+        *index.entry(root).or_insert_with(|| {
+            source.push(mesh.triangles[tris[k]][c]);
+            source.len() as u32 - 1
+        })
+    };
+    let local: Vec<[u32; 3]> = (0..tris.len())
+        .map(|k| [0, 1, 2].map(|c| vertex(3 * k + c, &mut uf, k, c)))
+        .collect();
+    let boundary: Vec<(u32, u32)> = boundary
+        .into_iter()
+        .map(|(k, c)| (local[k][c], local[k][(c + 1) % 3]))
+        .collect();
+    let n = source.len() as u32;
+    let mut out = TriMesh::default();
+    for &v in &source {
+        let (p, nv) = (mesh.positions[v as usize], normals[v as usize]);
+        out.positions.push(p + nv * outer);
+    }
+    for &v in &source {
+        let (p, nv) = (mesh.positions[v as usize], normals[v as usize]);
+        out.positions.push(p - nv * inner);
+    }
+    for &[a, b, c] in &local {
+        out.triangles.push([a, b, c]);
+        out.triangles.push([a + n, c + n, b + n]);
+    }
+    for (u, v) in boundary {
+        out.triangles.push([v, u, u + n]);
+        out.triangles.push([v, u + n, v + n]);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tube_is_a_closed_cylinder_of_the_right_volume() {
+        let points: Vec<DVec3> = (0..=10).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+        let ups = vec![DVec3::Z; points.len()];
+        let m = tube(&points, &ups, 0.5, 64);
+        let c = m.check();
+        assert!(c.is_closed_manifold(), "{c:?}");
+        assert_eq!(c.genera(), vec![Some(0)]);
+        let exact = std::f64::consts::PI * 0.25 * 10.0;
+        assert!(c.volume > 0.0 && (c.volume - exact).abs() / exact < 0.01, "{}", c.volume);
+    }
+
+    #[test]
+    fn tiles_are_closed_balls() {
+        let s = DecoratedSurface::cube(3);
+        let normals = s.mesh.vertex_normals();
+        for f in 0..6 {
+            let c = tile(&s, &normals, f, 0.05, 0.05).check();
+            assert!(c.is_closed_manifold(), "{c:?}");
+            assert_eq!(c.genera(), vec![Some(0)]);
+            assert!(c.volume > 0.0);
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! Fabrication end to end on the genus-0 and genus-1 maps with the preview profile.
+
+use regmap::decorated::DecoratedSurface;
+use regmap::fabricate::bodies::fabricate;
+use regmap::fabricate::profile::{Profile, Style};
+use regmap::fabricate::report::FabricationReport;
+
+fn build(name: &str, style: Style) -> FabricationReport {
+    let profile = Profile::load("preview").unwrap();
+    let surface =
+        DecoratedSurface::for_map(name, profile.tessellation.face_subdivision).unwrap();
+    let f = fabricate(&surface, &profile, Some(style)).unwrap();
+    let r = FabricationReport::of(&f);
+    let bb = r.union.bounding_box.unwrap();
+    let longest = (0..3).map(|i| bb.max[i] - bb.min[i]).fold(0.0, f64::max);
+    assert!(longest <= profile.print.size + 1e-6, "{name}: {longest}");
+    assert!(longest > 0.9 * profile.print.size, "{name}: {longest}");
+    r
+}
+
+fn assert_passed(r: &FabricationReport) {
+    for b in r.bodies.iter().chain([&r.union]) {
+        assert!(b.passed(), "{}: {b:#?}", b.name);
+        assert!((b.volume - b.manifold_volume).abs() < 1e-6 * b.volume.max(1.0), "{}", b.name);
+    }
+    assert!(r.passed, "overlap {}", r.overlap_volume);
+}
+
+#[test]
+fn cube_shell_has_tiles_frame_and_a_two_sided_union() {
+    let r = build("cube", Style::Shell);
+    assert_passed(&r);
+    // Three colours of two opposite faces each, and the frame of genus E − V + 1 = 5.
+    assert_eq!(r.bodies.len(), 4);
+    for tiles in &r.bodies[..3] {
+        assert_eq!(tiles.genus_measured, vec![0, 0]);
+    }
+    assert_eq!(r.bodies[3].genus_measured, vec![5]);
+    assert_eq!(r.union.genus_measured, vec![0, 0]);
+}
+
+#[test]
+fn torus_shell_and_wire() {
+    let r = build("T44-4-0", Style::Shell);
+    assert_passed(&r);
+    assert_eq!(r.bodies.len(), 3);
+    assert_eq!(r.bodies[0].genus_measured, vec![0; 8]);
+    assert_eq!(r.bodies[2].genus_measured, vec![17]);
+    assert_eq!(r.union.genus_measured, vec![1, 1]);
+
+    let r = build("T44-3-0", Style::Wire);
+    assert_passed(&r);
+    assert_eq!(r.union.genus_measured, vec![10]);
+}
+
+#[test]
+fn cube_solid_has_a_core() {
+    let r = build("cube", Style::Solid);
+    assert_passed(&r);
+    assert!(r.bodies.iter().any(|b| b.name == "core" && b.genus_measured == vec![0]));
+    assert_eq!(r.union.genus_measured, vec![0]);
+}
