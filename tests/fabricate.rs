@@ -7,8 +7,7 @@ use regmap::fabricate::report::FabricationReport;
 
 fn build(name: &str, style: Style) -> FabricationReport {
     let profile = Profile::load("preview").unwrap();
-    let surface =
-        DecoratedSurface::for_map(name, profile.tessellation.face_subdivision).unwrap();
+    let surface = DecoratedSurface::for_map(name, profile.tessellation.face_subdivision).unwrap();
     let f = fabricate(&surface, &profile, Some(style)).unwrap();
     let r = FabricationReport::of(&f);
     let bb = r.union.bounding_box.unwrap();
@@ -21,7 +20,11 @@ fn build(name: &str, style: Style) -> FabricationReport {
 fn assert_passed(r: &FabricationReport) {
     for b in r.bodies.iter().chain([&r.union]) {
         assert!(b.passed(), "{}: {b:#?}", b.name);
-        assert!((b.volume - b.manifold_volume).abs() < 1e-6 * b.volume.max(1.0), "{}", b.name);
+        assert!(
+            (b.volume - b.manifold_volume).abs() < 1e-6 * b.volume.max(1.0),
+            "{}",
+            b.name
+        );
     }
     assert!(r.passed, "overlap {}", r.overlap_volume);
 }
@@ -57,6 +60,10 @@ fn torus_shell_and_wire() {
 fn cube_solid_has_a_core() {
     let r = build("cube", Style::Solid);
     assert_passed(&r);
-    assert!(r.bodies.iter().any(|b| b.name == "core" && b.genus_measured == vec![0]));
+    assert!(
+        r.bodies
+            .iter()
+            .any(|b| b.name == "core" && b.genus_measured == vec![0])
+    );
     assert_eq!(r.union.genus_measured, vec![0]);
 }

@@ -3,6 +3,7 @@
 
 mod bench;
 mod bench_peers;
+mod build;
 mod info;
 mod list;
 
@@ -30,6 +31,7 @@ enum Command {
     List(list::ListArgs),
     Info(info::InfoArgs),
     Bench(bench::BenchArgs),
+    Build(build::BuildArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -74,6 +76,7 @@ pub fn run() -> ExitCode {
         Command::List(args) => list::run(args),
         Command::Info(args) => info::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Build(args) => build::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -14,10 +14,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum FabricateError {
     #[error("Manifold refused {what}: {error}")]
-    Manifold {
-        what: String,
-        error: ManifoldError,
-    },
+    Manifold { what: String, error: ManifoldError },
     #[error("{0}")]
     Input(String),
 }
@@ -109,7 +106,8 @@ pub fn fabricate(
                 .iter()
                 .map(|&f| {
                     let tile = tile(&surface, &normals, f, outer, inner);
-                    Manifold::from_mesh(&tile).map_err(manifold_err(format!("the tile of face {f}")))
+                    Manifold::from_mesh(&tile)
+                        .map_err(manifold_err(format!("the tile of face {f}")))
                 })
                 .collect::<Result<_, _>>()?;
             let tiles = Manifold::union_all(&tiles)
@@ -191,7 +189,8 @@ pub fn fabricate(
             let (skin, ids) = Manifold::from_labelled_mesh(&mesh, &labels)
                 .map_err(manifold_err("the thickened surface"))?;
             body_of_id.extend(ids.into_iter().map(|(id, c)| (id, c as usize)));
-            skin.union(&frame_original).map_err(manifold_err("the union"))?
+            skin.union(&frame_original)
+                .map_err(manifold_err("the union"))?
         }
     };
     let out = union.to_mesh();
@@ -239,7 +238,9 @@ fn frame(
             .collect();
         let ups: Vec<DVec3> = line.iter().map(|&v| normals[v as usize]).collect();
         let mesh = tube(&points, &ups, r_tube, segments);
-        parts.push(Manifold::from_mesh(&mesh).map_err(manifold_err(format!("the tube of edge {k}")))?);
+        parts.push(
+            Manifold::from_mesh(&mesh).map_err(manifold_err(format!("the tube of edge {k}")))?,
+        );
     }
     for &v in &surface.vertices {
         parts.push(Manifold::sphere(
@@ -258,8 +259,16 @@ pub fn tube(points: &[DVec3], ups: &[DVec3], r: f64, segments: u32) -> TriMesh {
     let s = segments.max(3);
     let mut mesh = TriMesh::default();
     for i in 0..m {
-        let back = if i > 0 { (points[i] - points[i - 1]).normalize_or_zero() } else { DVec3::ZERO };
-        let ahead = if i + 1 < m { (points[i + 1] - points[i]).normalize_or_zero() } else { DVec3::ZERO };
+        let back = if i > 0 {
+            (points[i] - points[i - 1]).normalize_or_zero()
+        } else {
+            DVec3::ZERO
+        };
+        let ahead = if i + 1 < m {
+            (points[i + 1] - points[i]).normalize_or_zero()
+        } else {
+            DVec3::ZERO
+        };
         let t = (back + ahead).normalize_or_zero();
         let mut u = ups[i] - t * ups[i].dot(t);
         if u.length_squared() < 1e-12 {
@@ -269,7 +278,11 @@ pub fn tube(points: &[DVec3], ups: &[DVec3], r: f64, segments: u32) -> TriMesh {
         let w = t.cross(u);
         // In a corner the ring is stretched across the bend so the tube keeps its radius.
         let cos_half = back.dot(t).max(ahead.dot(t)).clamp(0.3, 1.0);
-        let across = if i > 0 && i + 1 < m { (ahead - back).normalize_or_zero() } else { DVec3::ZERO };
+        let across = if i > 0 && i + 1 < m {
+            (ahead - back).normalize_or_zero()
+        } else {
+            DVec3::ZERO
+        };
         for j in 0..s {
             let theta = TAU * j as f64 / s as f64;
             let d = u * theta.cos() + w * theta.sin();
@@ -285,7 +298,12 @@ pub fn tube(points: &[DVec3], ups: &[DVec3], r: f64, segments: u32) -> TriMesh {
     let ring = |i: usize, j: u32| (i as u32) * s + (j % s);
     for i in 0..m - 1 {
         for j in 0..s {
-            let (a, b, c, d) = (ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j));
+            let (a, b, c, d) = (
+                ring(i, j),
+                ring(i, j + 1),
+                ring(i + 1, j + 1),
+                ring(i + 1, j),
+            );
             mesh.triangles.push([a, b, c]);
             mesh.triangles.push([a, c, d]);
         }
@@ -295,7 +313,8 @@ pub fn tube(points: &[DVec3], ups: &[DVec3], r: f64, segments: u32) -> TriMesh {
     mesh.positions.push(points[m - 1]);
     for j in 0..s {
         mesh.triangles.push([start, ring(0, j + 1), ring(0, j)]);
-        mesh.triangles.push([start + 1, ring(m - 1, j), ring(m - 1, j + 1)]);
+        mesh.triangles
+            .push([start + 1, ring(m - 1, j), ring(m - 1, j + 1)]);
     }
     mesh
 }
@@ -390,7 +409,11 @@ mod tests {
         assert!(c.is_closed_manifold(), "{c:?}");
         assert_eq!(c.genera(), vec![Some(0)]);
         let exact = std::f64::consts::PI * 0.25 * 10.0;
-        assert!(c.volume > 0.0 && (c.volume - exact).abs() / exact < 0.01, "{}", c.volume);
+        assert!(
+            c.volume > 0.0 && (c.volume - exact).abs() / exact < 0.01,
+            "{}",
+            c.volume
+        );
     }
 
     #[test]

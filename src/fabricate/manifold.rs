@@ -62,6 +62,7 @@ impl ManifoldError {
             sys::ManifoldError_MANIFOLD_FACE_ID_WRONG_LENGTH => FaceIdWrongLength,
             sys::ManifoldError_MANIFOLD_INVALID_CONSTRUCTION => InvalidConstruction,
             sys::ManifoldError_MANIFOLD_RESULT_TOO_LARGE => ResultTooLarge,
+            #[allow(clippy::unnecessary_cast)] // the enum's C type differs by platform
             other => Unknown(other as u32),
         })
     }
@@ -470,7 +471,9 @@ mod tests {
         let labels: Vec<u32> = (0..12).map(|t| (t / 2 % 2) as u32 + 7).collect();
         let (a, ids) = Manifold::from_labelled_mesh(&cube, &labels).unwrap();
         assert_eq!(ids.iter().map(|p| p.1).collect::<Vec<_>>(), vec![7, 8]);
-        let b = Manifold::from_mesh(&cube_mesh(1.0, 3.0)).unwrap().as_original();
+        let b = Manifold::from_mesh(&cube_mesh(1.0, 3.0))
+            .unwrap()
+            .as_original();
         let out = a.difference(&b).unwrap().to_mesh();
         let label = |id: u32| ids.iter().find(|p| p.0 == id).map(|p| p.1);
         let from_a: f64 = out
@@ -478,7 +481,11 @@ mod tests {
             .submesh(|t| label(out.original_id[t]).is_some())
             .area();
         assert!((from_a - 21.0).abs() < 1e-9, "{from_a}");
-        assert!(out.original_id.iter().all(|&id| label(id).is_some() || id == b.original_id().unwrap()));
+        assert!(
+            out.original_id
+                .iter()
+                .all(|&id| label(id).is_some() || id == b.original_id().unwrap())
+        );
     }
 
     #[test]

@@ -257,11 +257,9 @@ impl MeshCheck {
                 used[v as usize] = true;
             }
         }
-        for v in 0..n {
-            if used[v] {
-                let k = comp_of(uf.find(v), &mut comps);
-                comps[k].1 += 1;
-            }
+        for (v, _) in used.iter().enumerate().filter(|(_, u)| **u) {
+            let k = comp_of(uf.find(v), &mut comps);
+            comps[k].1 += 1;
         }
         for &(u, _) in undirected.keys() {
             let k = comp_of(uf.find(u as usize), &mut comps);

@@ -143,7 +143,7 @@ fn verify(table: &CosetTable, relators: &[Word]) -> Result<(), EnumerationError>
 fn primitive_root_len(word: &[Gen]) -> usize {
     let n = word.len();
     (1..=n)
-        .find(|&d| n % d == 0 && (d..n).all(|i| word[i] == word[i - d]))
+        .find(|&d| n.is_multiple_of(d) && (d..n).all(|i| word[i] == word[i - d]))
         .unwrap_or(n)
 }
 
@@ -288,17 +288,17 @@ impl Enumerator {
         let mut closed: Vec<Vec<bool>> = vec![Vec::new(); self.relators.len()];
         let mut c = 0u32;
         while (c as usize) < self.forward.len() {
-            for r in 0..self.relators.len() {
+            for (r, marks) in closed.iter_mut().enumerate() {
                 if !self.is_live(c) {
                     break;
                 }
                 let periodic = self.root_len[r] < self.relators[r].len();
-                if periodic && closed[r].get(c as usize) == Some(&true) {
+                if periodic && marks.get(c as usize) == Some(&true) {
                     continue;
                 }
                 self.close_relator(c, r)?;
                 if periodic && self.is_live(c) {
-                    self.mark_cycle(&mut closed[r], c, r);
+                    self.mark_cycle(marks, c, r);
                 }
             }
             for s in 0..self.gens as Gen {

@@ -188,7 +188,7 @@ pub fn invariants_from_orders(orders: &[u64]) -> Vec<u64> {
         let mut pk = 1u64;
         loop {
             pk *= p;
-            let count = orders.iter().filter(|&&o| pk % o == 0).count() as u64;
+            let count = orders.iter().filter(|&&o| pk.is_multiple_of(o)).count() as u64;
             ranks.push(log(p, count));
             if count == sylow {
                 break;
@@ -209,7 +209,7 @@ pub fn invariants_from_orders(orders: &[u64]) -> Vec<u64> {
 
 fn p_part(mut n: u64, p: u64) -> u64 {
     let mut part = 1;
-    while n % p == 0 {
+    while n.is_multiple_of(p) {
         n /= p;
         part *= p;
     }
@@ -229,9 +229,9 @@ fn prime_factors(mut n: u64) -> Vec<u64> {
     let mut primes = Vec::new();
     let mut d = 2;
     while d * d <= n {
-        if n % d == 0 {
+        if n.is_multiple_of(d) {
             primes.push(d);
-            while n % d == 0 {
+            while n.is_multiple_of(d) {
                 n /= d;
             }
         }

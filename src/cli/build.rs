@@ -1,0 +1,88 @@
+//! `regmap build NAME`: the printable solids of a map, checked and exported into `DIR/NAME/`.
+
+use super::CliError;
+use regmap::catalog::Catalogue;
+use regmap::decorated::DecoratedSurface;
+use regmap::fabricate::bodies::fabricate;
+use regmap::fabricate::package::{BuildReport, Timings, write_print};
+use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
+use regmap::fabricate::report::FabricationReport;
+use regmap::regular::RegularMap;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Build the printable model of a map: STL, OBJ + MTL, 3MF and a report of every check.
+#[derive(clap::Args)]
+pub struct BuildArgs {
+    /// Map name (so far the maps with a space model: cube, T44-b-0).
+    name: String,
+    /// Print profile: fdm-0.4mm (default), resin, sls-pa12, preview, or a path to a .toml file.
+    #[arg(long, default_value = DEFAULT_PROFILE)]
+    profile: String,
+    /// Body style, overriding the profile's: shell, solid or wire.
+    #[arg(long)]
+    style: Option<String>,
+    /// Output folder; the files go to OUT/NAME/.
+    #[arg(long, default_value = "output")]
+    out: PathBuf,
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+pub fn run(args: BuildArgs) -> Result<(), CliError> {
+    let profile = Profile::load(&args.profile).map_err(|e| CliError::input(e.to_string()))?;
+    let style = match &args.style {
+        None => None,
+        Some(s) => Some(Style::parse(s).ok_or_else(|| {
+            CliError::input(format!("--style {s:?}: allowed shell, solid, wire"))
+        })?),
+    };
+    let mut timings = Timings::default();
+    let started = Instant::now();
+    let map = Catalogue::shipped().find(&args.name)?;
+    let facts = RegularMap::build(map)?.facts();
+    timings.group_ms = ms(started);
+
+    let started = Instant::now();
+    let surface = DecoratedSurface::for_map(&facts.name, profile.tessellation.face_subdivision)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    timings.surface_ms = ms(started);
+
+    let started = Instant::now();
+    let fabrication =
+        fabricate(&surface, &profile, style).map_err(|e| CliError::failure(e.to_string()))?;
+    timings.bodies_ms = ms(started);
+
+    let started = Instant::now();
+    let checks = FabricationReport::of(&fabrication);
+    timings.checks_ms = ms(started);
+
+    let passed = checks.passed;
+    let mut report = BuildReport {
+        map: facts,
+        profile,
+        checks,
+        timings,
+        files: Vec::new(),
+    };
+    let name = report.map.name.clone();
+    let dir = write_print(&args.out, &name, &fabrication, &mut report, Instant::now())
+        .map_err(|e| CliError::failure(format!("cannot write {}: {e}", args.out.display())))?;
+    for b in report.checks.bodies.iter().chain([&report.checks.union]) {
+        println!(
+            "{:<16} {:>8} triangles  watertight {:<5}  genus {:?} (expected {:?})  {:.1} mm³",
+            b.name, b.triangles, b.watertight, b.genus_measured, b.genus_expected, b.volume
+        );
+    }
+    println!("wrote {}", dir.display());
+    if passed {
+        Ok(())
+    } else {
+        Err(CliError::failure(format!(
+            "checks failed; see {}",
+            dir.join("report.md").display()
+        )))
+    }
+}

@@ -1,0 +1,222 @@
+//! Exports: binary STL, OBJ + MTL with one `usemtl` group per colour, and 3MF with per-triangle
+//! colour for slicers (`paint_color` for Bambu Studio and OrcaSlicer,
+//! `slic3rpe:mmu_segmentation` for PrusaSlicer) and for viewers (`m:colorgroup` with `p1`).
+
+use crate::decorated::Colour;
+use crate::fabricate::mesh::TriMesh;
+use std::fmt::Write as _;
+use std::io::{self, Write};
+use zip::write::SimpleFileOptions;
+
+/// Most colours a slicer's paint encoding takes (extruders 1..=16).
+pub const MAX_PAINT_COLOURS: usize = 16;
+
+/// A mesh with a colour per triangle (indices into `colours`).
+pub struct ColouredMesh<'a> {
+    pub mesh: &'a TriMesh,
+    pub colour_of_triangle: &'a [usize],
+    pub colours: &'a [Colour],
+}
+
+/// Binary STL (positions as f32, normals from the triangles).
+pub fn write_stl(out: &mut impl Write, mesh: &TriMesh) -> io::Result<()> {
+    let triangles: Vec<stl_io::Triangle> = (0..mesh.triangles.len())
+        .map(|t| {
+            let [a, b, c] = mesh.corners(t);
+            let n = (b - a).cross(c - a).normalize_or_zero();
+            let v = |p: glam::DVec3| stl_io::Vertex::new(p.as_vec3().to_array());
+            stl_io::Triangle {
+                normal: stl_io::Normal::new(n.as_vec3().to_array()),
+                vertices: [v(a), v(b), v(c)],
+            }
+        })
+        .collect();
+    stl_io::write_stl(out, triangles.iter())
+}
+
+/// A file-safe material name for a colour.
+fn material_name(c: &Colour) -> String {
+    c.name
+        .chars()
+        .map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' })
+        .collect()
+}
+
+/// OBJ text (referring to `mtl_name`) and MTL text, one material and group per colour used.
+pub fn obj_and_mtl(m: &ColouredMesh, mtl_name: &str) -> (String, String) {
+    let mut obj = String::new();
+    let _ = writeln!(
+        obj,
+        "# regmap: {} triangles, units mm",
+        m.mesh.triangles.len()
+    );
+    let _ = writeln!(obj, "mtllib {mtl_name}");
+    for p in &m.mesh.positions {
+        let _ = writeln!(obj, "v {:.6} {:.6} {:.6}", p.x, p.y, p.z);
+    }
+    let mut mtl = String::from("# regmap colours\n");
+    for (c, colour) in m.colours.iter().enumerate() {
+        let tris: Vec<&[u32; 3]> = m
+            .mesh
+            .triangles
+            .iter()
+            .zip(m.colour_of_triangle)
+            .filter(|(_, k)| **k == c)
+            .map(|(t, _)| t)
+            .collect();
+        if tris.is_empty() {
+            continue;
+        }
+        let name = material_name(colour);
+        let [r, g, b] = colour.linear();
+        let _ = writeln!(
+            mtl,
+            "\nnewmtl {name}\nKd {r:.4} {g:.4} {b:.4}\nKa 0 0 0\nd 1\nillum 1"
+        );
+        let _ = writeln!(obj, "g {name}\nusemtl {name}");
+        for t in tris {
+            let _ = writeln!(obj, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
+        }
+    }
+    (obj, mtl)
+}
+
+/// The per-triangle paint code of PrusaSlicer, Bambu Studio and OrcaSlicer for a whole
+/// (unsplit) triangle painted with extruder `extruder` (1-based): the bit stream of the
+/// triangle-selector state (2 bits of split sides = 0, then the state: 2 bits if below 3, else
+/// `11` and 4 bits of state − 3), written as hex nibbles, last nibble first.
+pub fn paint_code(extruder: usize) -> String {
+    assert!(
+        (1..=MAX_PAINT_COLOURS).contains(&extruder),
+        "extruder {extruder}"
+    );
+    if extruder < 3 {
+        format!("{:X}", extruder << 2)
+    } else {
+        format!("{:X}C", extruder - 3)
+    }
+}
+
+/// The inverse of [`paint_code`] for whole triangles.
+pub fn extruder_of_paint_code(code: &str) -> Option<usize> {
+    let nibbles: Vec<u32> = code
+        .chars()
+        .rev()
+        .map(|c| c.to_digit(16))
+        .collect::<Option<_>>()?;
+    match nibbles.as_slice() {
+        [first] if first & 0b11 == 0 && first >> 2 != 3 && first >> 2 != 0 => {
+            Some((first >> 2) as usize)
+        }
+        [0b1100, state] => Some(*state as usize + 3),
+        _ => None,
+    }
+}
+
+fn xml_escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The 3MF model part (3D/3dmodel.model): one object, per-triangle colour in all three forms.
+pub fn threemf_model(m: &ColouredMesh, title: &str) -> String {
+    let paint = m.colours.len() <= MAX_PAINT_COLOURS;
+    let mut x = String::with_capacity(64 * m.mesh.triangles.len() + 64 * m.mesh.positions.len());
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    x.push_str(
+        "<model unit=\"millimeter\" xml:lang=\"en-US\" \
+         xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\" \
+         xmlns:m=\"http://schemas.microsoft.com/3dmanufacturing/material/2015/02\" \
+         xmlns:slic3rpe=\"http://schemas.slic3r.org/3mf/2017/06\">\n",
+    );
+    let _ = writeln!(
+        x,
+        " <metadata name=\"Title\">{}</metadata>",
+        xml_escape(title)
+    );
+    x.push_str(" <metadata name=\"Application\">regmap</metadata>\n <resources>\n");
+    x.push_str("  <m:colorgroup id=\"1\">\n");
+    for c in m.colours {
+        let _ = writeln!(x, "   <m:color color=\"{}FF\"/>", c.hex());
+    }
+    x.push_str("  </m:colorgroup>\n");
+    let _ = writeln!(
+        x,
+        "  <object id=\"2\" type=\"model\" name=\"{}\" pid=\"1\" pindex=\"0\">\n   <mesh>\n    <vertices>",
+        xml_escape(title)
+    );
+    for p in &m.mesh.positions {
+        let _ = writeln!(
+            x,
+            "     <vertex x=\"{:.5}\" y=\"{:.5}\" z=\"{:.5}\"/>",
+            p.x, p.y, p.z
+        );
+    }
+    x.push_str("    </vertices>\n    <triangles>\n");
+    for (t, &[a, b, c]) in m.mesh.triangles.iter().enumerate() {
+        let k = m.colour_of_triangle[t];
+        let _ = write!(
+            x,
+            "     <triangle v1=\"{a}\" v2=\"{b}\" v3=\"{c}\" pid=\"1\" p1=\"{k}\""
+        );
+        if paint {
+            let code = paint_code(k + 1);
+            let _ = write!(
+                x,
+                " paint_color=\"{code}\" slic3rpe:mmu_segmentation=\"{code}\""
+            );
+        }
+        x.push_str("/>\n");
+    }
+    x.push_str("    </triangles>\n   </mesh>\n  </object>\n </resources>\n");
+    x.push_str(" <build>\n  <item objectid=\"2\"/>\n </build>\n</model>\n");
+    x
+}
+
+const CONTENT_TYPES: &str = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+<Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\">\n \
+<Default Extension=\"rels\" ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/>\n \
+<Default Extension=\"model\" ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/>\n\
+</Types>\n";
+
+const RELS: &str = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+<Relationships xmlns=\"http://schemas.openxmlformats.org/package/2006/relationships\">\n \
+<Relationship Target=\"/3D/3dmodel.model\" Id=\"rel0\" \
+Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/>\n\
+</Relationships>\n";
+
+/// A 3MF package (zip) holding [`threemf_model`].
+pub fn write_3mf(out: impl Write + io::Seek, m: &ColouredMesh, title: &str) -> io::Result<()> {
+    let mut zip = zip::ZipWriter::new(out);
+    let options = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let parts = [
+        ("[Content_Types].xml", CONTENT_TYPES.to_string()),
+        ("_rels/.rels", RELS.to_string()),
+        ("3D/3dmodel.model", threemf_model(m, title)),
+    ];
+    for (name, text) in parts {
+        zip.start_file(name, options).map_err(io::Error::other)?;
+        zip.write_all(text.as_bytes())?;
+    }
+    zip.finish().map_err(io::Error::other)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paint_codes_match_the_slicers_encoding() {
+        let codes: Vec<String> = (1..=6).map(paint_code).collect();
+        assert_eq!(codes, ["4", "8", "0C", "1C", "2C", "3C"]);
+        assert_eq!(paint_code(16), "DC");
+        for k in 1..=16 {
+            assert_eq!(extruder_of_paint_code(&paint_code(k)), Some(k));
+        }
+        assert_eq!(extruder_of_paint_code("C"), None);
+        assert_eq!(extruder_of_paint_code(""), None);
+    }
+}

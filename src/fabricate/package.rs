@@ -1,0 +1,209 @@
+//! Writing one print's files into `DIR/NAME/`: built in a temporary folder beside it and renamed
+//! into place, so a reader never sees half a print.
+
+use crate::decorated::Colour;
+use crate::fabricate::bodies::Fabrication;
+use crate::fabricate::export::{ColouredMesh, obj_and_mtl, write_3mf, write_stl};
+use crate::fabricate::profile::Profile;
+use crate::fabricate::report::FabricationReport;
+use crate::regular::MapFacts;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::fs;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Milliseconds spent per stage.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Timings {
+    pub group_ms: f64,
+    pub surface_ms: f64,
+    pub bodies_ms: f64,
+    pub checks_ms: f64,
+    pub export_ms: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FileEntry {
+    pub name: String,
+    pub bytes: u64,
+}
+
+/// Everything `report.json` holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct BuildReport {
+    pub map: MapFacts,
+    pub profile: Profile,
+    #[serde(flatten)]
+    pub checks: FabricationReport,
+    pub timings: Timings,
+    pub files: Vec<FileEntry>,
+}
+
+/// The union's colours: the distinct colours of the bodies, and each triangle's index into them.
+pub fn union_colours(f: &Fabrication) -> (Vec<Colour>, Vec<usize>) {
+    let mut colours: Vec<Colour> = Vec::new();
+    let body_colour: Vec<usize> = f
+        .bodies
+        .iter()
+        .map(|b| match colours.iter().position(|c| c == &b.colour) {
+            Some(k) => k,
+            None => {
+                colours.push(b.colour.clone());
+                colours.len() - 1
+            }
+        })
+        .collect();
+    let per_triangle = f
+        .union_body_of_triangle
+        .iter()
+        .map(|&b| body_colour[b])
+        .collect();
+    (colours, per_triangle)
+}
+
+/// The file stem of a body: `model_<colour>` for tiles, `model_<name>` otherwise.
+fn body_file(name: &str) -> String {
+    format!("model_{}.stl", name.strip_prefix("tiles_").unwrap_or(name))
+}
+
+fn write_file(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,
+) -> io::Result<()> {
+    let mut out = BufWriter::new(fs::File::create(path)?);
+    write(&mut out)?;
+    out.flush()
+}
+
+/// Writes the model files and the reports; returns the final folder. `report.files` is filled
+/// in here.
+pub fn write_print(
+    out_dir: &Path,
+    name: &str,
+    f: &Fabrication,
+    report: &mut BuildReport,
+    export_started: std::time::Instant,
+) -> io::Result<PathBuf> {
+    fs::create_dir_all(out_dir)?;
+    let target = out_dir.join(name);
+    let tmp = out_dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    if tmp.exists() {
+        fs::remove_dir_all(&tmp)?;
+    }
+    fs::create_dir_all(&tmp)?;
+    let result = (|| {
+        let (colours, per_triangle) = union_colours(f);
+        let coloured = ColouredMesh {
+            mesh: &f.union.mesh,
+            colour_of_triangle: &per_triangle,
+            colours: &colours,
+        };
+        write_file(&tmp.join("model.stl"), |w| write_stl(w, &f.union.mesh))?;
+        for body in &f.bodies {
+            write_file(&tmp.join(body_file(&body.name)), |w| {
+                write_stl(w, &body.mesh)
+            })?;
+        }
+        let (obj, mtl) = obj_and_mtl(&coloured, "model.mtl");
+        fs::write(tmp.join("model.obj"), obj)?;
+        fs::write(tmp.join("model.mtl"), mtl)?;
+        write_3mf(fs::File::create(tmp.join("model.3mf"))?, &coloured, name)?;
+        report.timings.export_ms = export_started.elapsed().as_secs_f64() * 1e3;
+        let mut files = Vec::new();
+        let mut names: Vec<String> = fs::read_dir(&tmp)?
+            .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()))
+            .collect::<io::Result<_>>()?;
+        names.sort();
+        for n in names {
+            let bytes = fs::metadata(tmp.join(&n))?.len();
+            files.push(FileEntry { name: n, bytes });
+        }
+        report.files = files;
+        let json = serde_json::to_string_pretty(report).map_err(io::Error::other)?;
+        fs::write(tmp.join("report.json"), json + "\n")?;
+        fs::write(tmp.join("report.md"), markdown(report))?;
+        Ok(())
+    })();
+    if let Err(e) = result {
+        let _ = fs::remove_dir_all(&tmp);
+        return Err(e);
+    }
+    if target.exists() {
+        fs::remove_dir_all(&target)?;
+    }
+    fs::rename(&tmp, &target)?;
+    Ok(target)
+}
+
+fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "**no**" }
+}
+
+/// The human-readable report.
+pub fn markdown(r: &BuildReport) -> String {
+    let mut s = String::new();
+    let m = &r.map;
+    let _ = writeln!(
+        s,
+        "# {} — {{{},{}}}, genus {}: V = {}, E = {}, F = {}\n",
+        m.name, m.p, m.q, m.genus, m.vertices, m.edges, m.faces
+    );
+    let _ = writeln!(
+        s,
+        "Profile `{}` ({}), style `{}`, size {} mm, shell {} mm, tubes r = {} mm, balls r = {} mm.\n",
+        r.profile.name,
+        r.profile.description,
+        r.checks.style,
+        r.profile.print.size,
+        r.profile.shell.thickness,
+        r.profile.wire.tube_radius,
+        r.profile.wire.ball_radius
+    );
+    let _ = writeln!(
+        s,
+        "**Checks: {}.** Overlap between bodies (Σ volumes − union volume): {:.4} mm³.\n",
+        if r.checks.passed { "passed" } else { "FAILED" },
+        r.checks.overlap_volume
+    );
+    s.push_str(
+        "| body | colour | triangles | Manifold | watertight | 2-manifold | oriented | genus expected | genus measured | volume mm³ | area mm² | size mm |\n\
+         |---|---|---:|---|---|---|---|---|---|---:|---:|---|\n",
+    );
+    for b in r.checks.bodies.iter().chain([&r.checks.union]) {
+        let size = b
+            .bounding_box
+            .map(|bb| {
+                let d = bb.size();
+                format!("{:.1} × {:.1} × {:.1}", d[0], d[1], d[2])
+            })
+            .unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {:?} | {:?} | {:.1} | {:.1} | {} |",
+            b.name,
+            b.colour,
+            b.triangles,
+            b.manifold_status,
+            yes(b.watertight),
+            yes(b.two_manifold),
+            yes(b.oriented),
+            b.genus_expected,
+            b.genus_measured,
+            b.volume,
+            b.area,
+            size
+        );
+    }
+    let t = &r.timings;
+    let _ = writeln!(
+        s,
+        "\nTimings: group {:.0} ms, surface {:.0} ms, bodies {:.0} ms, checks {:.0} ms, export {:.0} ms.\n",
+        t.group_ms, t.surface_ms, t.bodies_ms, t.checks_ms, t.export_ms
+    );
+    s.push_str("| file | bytes |\n|---|---:|\n");
+    for file in &r.files {
+        let _ = writeln!(s, "| {} | {} |", file.name, file.bytes);
+    }
+    s
+}
