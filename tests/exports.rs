@@ -122,8 +122,8 @@ fn obj_reads_back_with_one_material_per_colour() {
             .unwrap()
             .diffuse
             .unwrap();
-        for i in 0..3 {
-            assert!((kd[i] as f64 - c.linear()[i]).abs() < 1e-3);
+        for (read, written) in kd.iter().zip(c.linear()) {
+            assert!((*read as f64 - written).abs() < 1e-3);
         }
     }
     std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
