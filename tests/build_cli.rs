@@ -1,0 +1,77 @@
+//! `regmap build` as a user runs it.
+
+use std::process::Command;
+
+fn regmap(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_regmap"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn build_writes_the_print_folder() {
+    let out = std::env::temp_dir().join(format!("regmap-build-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let dir = out.to_str().unwrap();
+    let (code, stdout, stderr) = regmap(&[
+        "build",
+        "T44-3-0",
+        "--profile",
+        "preview",
+        "--style",
+        "wire",
+        "--out",
+        dir,
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("frame") && stdout.contains("genus [10] (expected [10])"),
+        "{stdout}"
+    );
+    let mut files: Vec<String> = std::fs::read_dir(out.join("T44-3-0"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(
+        files,
+        [
+            "model.3mf",
+            "model.mtl",
+            "model.obj",
+            "model.stl",
+            "model_frame.stl",
+            "report.json",
+            "report.md"
+        ]
+    );
+    // Building again replaces the folder; no temporary folder is left behind.
+    let (code, _, stderr) = regmap(&["build", "T44-3-0", "--profile", "preview", "--out", dir]);
+    assert_eq!(code, 0, "{stderr}");
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["T44-3-0"]);
+    assert!(out.join("T44-3-0/model_red.stl").exists());
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn maps_without_a_space_model_and_bad_options_are_clear_errors() {
+    let (code, _, stderr) = regmap(&["build", "R7.1"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("no space model yet for R7.1"), "{stderr}");
+    let (code, _, stderr) = regmap(&["build", "cube", "--profile", "laser"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("no profile named \"laser\""), "{stderr}");
+    let (code, _, stderr) = regmap(&["build", "cube", "--style", "lattice"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("allowed shell, solid, wire"), "{stderr}");
+}
