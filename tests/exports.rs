@@ -28,10 +28,11 @@ fn build(name: &str, style: Style, tag: &str) -> (Fabrication, PathBuf, BuildRep
     let facts = RegularMap::build(map).unwrap().facts();
     let surface = DecoratedSurface::for_map(name, profile.tessellation.face_subdivision).unwrap();
     let f = fabricate(&surface, &profile, Some(style)).unwrap();
+    let checks = FabricationReport::of(&f, &profile);
     let mut report = BuildReport {
         map: facts,
         profile,
-        checks: FabricationReport::of(&f),
+        checks,
         timings: Timings::default(),
         files: Vec::new(),
     };

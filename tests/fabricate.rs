@@ -9,7 +9,7 @@ fn build(name: &str, style: Style) -> FabricationReport {
     let profile = Profile::load("preview").unwrap();
     let surface = DecoratedSurface::for_map(name, profile.tessellation.face_subdivision).unwrap();
     let f = fabricate(&surface, &profile, Some(style)).unwrap();
-    let r = FabricationReport::of(&f);
+    let r = FabricationReport::of(&f, &profile);
     let bb = r.union.bounding_box.unwrap();
     let longest = (0..3).map(|i| bb.max[i] - bb.min[i]).fold(0.0, f64::max);
     assert!(longest <= profile.print.size + 1e-6, "{name}: {longest}");
@@ -26,6 +26,7 @@ fn assert_passed(r: &FabricationReport) {
             b.name
         );
     }
+    assert!(r.union.walls_ok(), "{:?}", r.union.wall);
     assert!(r.passed, "overlap {}", r.overlap_volume);
 }
 

@@ -56,7 +56,7 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     timings.bodies_ms = ms(started);
 
     let started = Instant::now();
-    let checks = FabricationReport::of(&fabrication);
+    let checks = FabricationReport::of(&fabrication, &profile);
     timings.checks_ms = ms(started);
 
     let passed = checks.passed;

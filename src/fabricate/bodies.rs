@@ -92,9 +92,11 @@ pub fn fabricate(
     };
     let mut solids = Vec::new();
     let mut bodies = Vec::new();
+    // Tiles reach half the thickness to each side of the surface (shell), or only inward over
+    // the core (solid); the tubes, thicker than that, cut them apart.
     let (outer, inner) = match style {
         Style::Shell => (t / 2.0, t / 2.0),
-        _ => (0.0, t),
+        _ => (0.0, t / 2.0),
     };
     if style != Style::Wire {
         for (c, colour) in surface.palette.iter().enumerate() {

@@ -3,6 +3,7 @@
 
 pub mod bodies;
 pub mod export;
+pub mod inspect;
 pub mod manifold;
 pub mod mesh;
 pub mod package;

@@ -162,13 +162,15 @@ pub fn markdown(r: &BuildReport) -> String {
     );
     let _ = writeln!(
         s,
-        "**Checks: {}.** Overlap between bodies (Σ volumes − union volume): {:.4} mm³.\n",
+        "**Checks: {}.** Overlap between bodies (Σ volumes − union volume): {:.4} mm³. \
+         Walls are judged on the union and the frame; tiles end in thin wedges against the tubes \
+         they are printed fused to.\n",
         if r.checks.passed { "passed" } else { "FAILED" },
         r.checks.overlap_volume
     );
     s.push_str(
-        "| body | colour | triangles | Manifold | watertight | 2-manifold | oriented | genus expected | genus measured | volume mm³ | area mm² | size mm |\n\
-         |---|---|---:|---|---|---|---|---|---|---:|---:|---|\n",
+        "| body | colour | triangles | Manifold | watertight | 2-manifold | oriented | genus expected | genus measured | self-intersections | min wall mm (thin area) | volume mm³ | area mm² | size mm |\n\
+         |---|---|---:|---|---|---|---|---|---|---:|---|---:|---:|---|\n",
     );
     for b in r.checks.bodies.iter().chain([&r.checks.union]) {
         let size = b
@@ -178,9 +180,17 @@ pub fn markdown(r: &BuildReport) -> String {
                 format!("{:.1} × {:.1} × {:.1}", d[0], d[1], d[2])
             })
             .unwrap_or_default();
+        let wall = match b.wall.min {
+            Some(w) => format!(
+                "{w:.2} ({:.1} % < {})",
+                100.0 * b.wall.thin_area_fraction,
+                b.wall.limit
+            ),
+            None => "–".to_string(),
+        };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {:?} | {:?} | {:.1} | {:.1} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {:?} | {:?} | {} | {} | {:.1} | {:.1} | {} |",
             b.name,
             b.colour,
             b.triangles,
@@ -190,6 +200,8 @@ pub fn markdown(r: &BuildReport) -> String {
             yes(b.oriented),
             b.genus_expected,
             b.genus_measured,
+            b.self_intersections,
+            wall,
             b.volume,
             b.area,
             size

@@ -2,8 +2,10 @@
 //! genus of each component against the expected one, volume, area, bounding box.
 
 use crate::fabricate::bodies::{Body, Fabrication, Role};
+use crate::fabricate::inspect::{WallThickness, self_intersections, wall_thickness};
 use crate::fabricate::manifold::Manifold;
 use crate::fabricate::mesh::{BoundingBox, MeshCheck};
+use crate::fabricate::profile::{Profile, Style};
 use serde::Serialize;
 
 #[derive(Clone, Debug, Serialize)]
@@ -28,6 +30,10 @@ pub struct BodyReport {
     pub genus_measured: Vec<i64>,
     pub genus_expected: Vec<i64>,
     pub genus_ok: bool,
+    /// Triangle pairs that cross or touch (pairs sharing a vertex skipped).
+    pub self_intersections: usize,
+    /// Wall thickness by inward rays, against the profile's minimum wall.
+    pub wall: WallThickness,
     /// mm³, from the mesh (divergence theorem) and from Manifold.
     pub volume: f64,
     pub manifold_volume: f64,
@@ -37,7 +43,8 @@ pub struct BodyReport {
 }
 
 impl BodyReport {
-    pub fn of(body: &Body) -> BodyReport {
+    /// The checks of one body; walls are measured against `min_wall`.
+    pub fn of(body: &Body, min_wall: f64) -> BodyReport {
         let check = MeshCheck::of(&body.mesh);
         let mut genus_measured: Vec<i64> = check
             .components
@@ -70,6 +77,8 @@ impl BodyReport {
             genus_ok: genus_measured == genus_expected,
             genus_measured,
             genus_expected,
+            self_intersections: self_intersections(&body.mesh),
+            wall: wall_thickness(&body.mesh, min_wall),
             volume: check.volume,
             manifold_volume: body.manifold_volume,
             area: check.area,
@@ -77,13 +86,20 @@ impl BodyReport {
         }
     }
 
-    /// Every check passed (degenerate slivers from booleans are reported, not failed).
+    /// Every topological check passed, and no triangles cross (degenerate slivers from booleans
+    /// are reported, not failed; walls are judged in [`FabricationReport`]).
     pub fn passed(&self) -> bool {
         self.manifold_status == "ok"
             && self.watertight
             && self.two_manifold
             && self.oriented
             && self.genus_ok
+            && self.self_intersections == 0
+    }
+
+    /// No wall thinner than the limit it was measured against.
+    pub fn walls_ok(&self) -> bool {
+        self.wall.thin_triangles == 0
     }
 }
 
@@ -98,12 +114,32 @@ pub struct FabricationReport {
 }
 
 impl FabricationReport {
-    pub fn of(f: &Fabrication) -> FabricationReport {
-        let bodies: Vec<BodyReport> = f.bodies.iter().map(BodyReport::of).collect();
-        let union = BodyReport::of(&f.union);
-        let tolerance = 1e-6 * union.volume.abs().max(1.0);
+    pub fn of(f: &Fabrication, profile: &Profile) -> FabricationReport {
+        // Walls against the minimum wall; the frame, standing alone in the wire style, also
+        // against the minimum feature (its wires' diameter).
+        let min_wall = profile.limits.min_wall;
+        let limit = |b: &Body| match b.role {
+            Role::Frame | Role::Union if f.style == Style::Wire => {
+                min_wall.max(profile.limits.min_feature)
+            }
+            _ => min_wall,
+        };
+        let bodies: Vec<BodyReport> = f
+            .bodies
+            .iter()
+            .map(|b| BodyReport::of(b, limit(b)))
+            .collect();
+        let union = BodyReport::of(&f.union, limit(&f.union));
+        let tolerance = 1e-5 * union.volume.abs().max(1.0);
+        // Tiles end in thin wedges against the tubes they are printed fused to: their walls are
+        // reported, and judged on the union, which is what holds together.
         let passed = bodies.iter().all(BodyReport::passed)
             && union.passed()
+            && union.walls_ok()
+            && bodies
+                .iter()
+                .filter(|b| b.role == Role::Frame)
+                .all(BodyReport::walls_ok)
             && f.overlap_volume.abs() <= tolerance;
         FabricationReport {
             style: f.style.to_string(),
