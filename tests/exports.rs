@@ -78,6 +78,24 @@ fn stl_files_read_back_with_their_triangles_and_volumes() {
         assert_eq!(back.triangles.len(), body.mesh.triangles.len(), "{file}");
         assert!(close(back.volume(), body.mesh.volume(), 1e-5), "{file}");
     }
+    // The preview shows the print in its colours.
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(dir.join("preview.png")).unwrap(),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), (960, 720));
+    let pixels: Vec<&[u8]> = buf[..info.buffer_size()].chunks(3).collect();
+    let reddish = pixels
+        .iter()
+        .filter(|p| p[0] > 100 && p[1] < 80 && p[2] < 80)
+        .count();
+    let background = pixels.iter().filter(|p| p == &&[0xEE, 0xEE, 0xEA]).count();
+    assert!(
+        reddish > 1000 && background > pixels.len() / 4,
+        "{reddish} {background}"
+    );
     // The reports are there and agree.
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();

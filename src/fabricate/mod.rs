@@ -8,4 +8,5 @@ pub mod manifold;
 pub mod mesh;
 pub mod package;
 pub mod profile;
+pub mod render;
 pub mod report;

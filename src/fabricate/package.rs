@@ -5,6 +5,7 @@ use crate::decorated::Colour;
 use crate::fabricate::bodies::Fabrication;
 use crate::fabricate::export::{ColouredMesh, obj_and_mtl, write_3mf, write_stl};
 use crate::fabricate::profile::Profile;
+use crate::fabricate::render::{render, write_png};
 use crate::fabricate::report::FabricationReport;
 use crate::regular::MapFacts;
 use serde::Serialize;
@@ -109,6 +110,8 @@ pub fn write_print(
         fs::write(tmp.join("model.obj"), obj)?;
         fs::write(tmp.join("model.mtl"), mtl)?;
         write_3mf(fs::File::create(tmp.join("model.3mf"))?, &coloured, name)?;
+        let image = render(&f.union.mesh, |t| colours[per_triangle[t]].rgb, 960, 720);
+        write_file(&tmp.join("preview.png"), |w| write_png(w, &image))?;
         report.timings.export_ms = export_started.elapsed().as_secs_f64() * 1e3;
         let mut files = Vec::new();
         let mut names: Vec<String> = fs::read_dir(&tmp)?
