@@ -114,10 +114,12 @@ impl DecoratedSurface {
     }
 
     /// The map {4,4}_(b,0): a b×b grid of faces on a torus of revolution (major radius 2,
-    /// minor radius 1), each face cut into n×n quads of two triangles.
+    /// minor radius 1), each face cut into n×n quads of two triangles (n raised so that there
+    /// are at least 16 cells around).
     pub fn torus_44(b: u32, n: u32) -> DecoratedSurface {
-        // At least three grid lines each way, or quads would repeat vertices.
-        let n = n.max(3u32.div_ceil(b.max(1)));
+        // At least 16 cells around each way, so that the torus is round enough to thicken
+        // along its normals (and quads never repeat vertices).
+        let n = n.max(16u32.div_ceil(b.max(1)));
         let grid = b * n;
         let (major, minor) = (2.0, 1.0);
         let index = |i: u32, j: u32| (i % grid) * grid + (j % grid);

@@ -12,8 +12,12 @@ fn build(name: &str, style: Style) -> FabricationReport {
     let r = FabricationReport::of(&f, &profile);
     let bb = r.union.bounding_box.unwrap();
     let longest = (0..3).map(|i| bb.max[i] - bb.min[i]).fold(0.0, f64::max);
-    assert!(longest <= profile.print.size + 1e-6, "{name}: {longest}");
-    assert!(longest > 0.9 * profile.print.size, "{name}: {longest}");
+    // The print size, up to the tessellation of balls and tubes.
+    assert!(
+        (longest / profile.print.size - 1.0).abs() < 2e-3,
+        "{name}: {longest}"
+    );
+    assert_eq!(bb.min[2], 0.0, "{name}: on the bed");
     r
 }
 

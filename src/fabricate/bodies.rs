@@ -78,9 +78,26 @@ pub fn fabricate(
     let r_tube = profile.wire.tube_radius;
     let r_ball = profile.wire.ball_radius;
     let t = profile.shell.thickness;
-    let margin = r_ball.max(r_tube).max(t / 2.0);
-    surface.fit(profile.print.size - 2.0 * margin, margin);
+    // Tiles reach half the thickness to each side of the surface (shell), or only inward over
+    // the core (solid); the tubes, thicker than that, cut them apart.
+    let (outer, inner) = match style {
+        Style::Shell => (t / 2.0, t / 2.0),
+        _ => (0.0, t / 2.0),
+    };
     let normals = surface.mesh.vertex_normals();
+    let skin = if style == Style::Wire {
+        None
+    } else {
+        Some(outer)
+    };
+    fit_print(
+        &mut surface,
+        &normals,
+        profile.print.size,
+        skin,
+        r_tube,
+        r_ball,
+    );
     let segments = profile.tessellation.circle_segments;
 
     let frame = frame(&surface, &normals, r_tube, r_ball, segments)?;
@@ -92,12 +109,6 @@ pub fn fabricate(
     };
     let mut solids = Vec::new();
     let mut bodies = Vec::new();
-    // Tiles reach half the thickness to each side of the surface (shell), or only inward over
-    // the core (solid); the tubes, thicker than that, cut them apart.
-    let (outer, inner) = match style {
-        Style::Shell => (t / 2.0, t / 2.0),
-        _ => (0.0, t / 2.0),
-    };
     if style != Style::Wire {
         for (c, colour) in surface.palette.iter().enumerate() {
             let faces: BTreeSet<u32> = (0..surface.mesh.triangles.len())
@@ -215,6 +226,19 @@ pub fn fabricate(
         },
         manifold_volume: union_volume,
     };
+    // Exactly on the bed and centred, as the tessellated balls and tubes came out.
+    let mut bodies = bodies;
+    let mut union = union;
+    if let Some(bb) = union.mesh.bounding_box() {
+        let shift = DVec3::new(
+            -(bb.min[0] + bb.max[0]) / 2.0,
+            -(bb.min[1] + bb.max[1]) / 2.0,
+            -bb.min[2],
+        );
+        for b in bodies.iter_mut().chain([&mut union]) {
+            b.mesh.transform(1.0, shift);
+        }
+    }
     Ok(Fabrication {
         style,
         bodies,
@@ -222,6 +246,61 @@ pub fn fabricate(
         union_body_of_triangle,
         overlap_volume,
     })
+}
+
+/// Scales the surface so that the finished print's bounding box has `size` as its longest side
+/// (offsets, tubes and balls keep their sizes in mm, so the scale is found by bisection), centred
+/// on the origin in x and y and standing on z = 0. `skin` is the outward offset of the tiles.
+fn fit_print(
+    surface: &mut DecoratedSurface,
+    normals: &[DVec3],
+    size: f64,
+    skin: Option<f64>,
+    r_tube: f64,
+    r_ball: f64,
+) {
+    let on_edges: BTreeSet<u32> = surface.edges.iter().flatten().copied().collect();
+    let balls: BTreeSet<u32> = surface.vertices.iter().copied().collect();
+    let extent = |s: f64| {
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = DVec3::splat(f64::NEG_INFINITY);
+        let mut include = |p: DVec3| {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        };
+        for (v, (&p, &n)) in surface.mesh.positions.iter().zip(normals).enumerate() {
+            let p = p * s;
+            if let Some(out) = skin {
+                include(p + n * out);
+            }
+            let v = v as u32;
+            let r = if balls.contains(&v) {
+                r_ball
+            } else if on_edges.contains(&v) {
+                r_tube
+            } else {
+                continue;
+            };
+            include(p - DVec3::splat(r));
+            include(p + DVec3::splat(r));
+        }
+        (lo, hi)
+    };
+    let longest = |s: f64| {
+        let (lo, hi) = extent(s);
+        (hi - lo).max_element()
+    };
+    let (mut a, mut b) = (0.0, 1.0);
+    while longest(b) < size && b < 1e12 {
+        b *= 2.0;
+    }
+    for _ in 0..60 {
+        let m = (a + b) / 2.0;
+        if longest(m) < size { a = m } else { b = m }
+    }
+    let (lo, hi) = extent(a);
+    let shift = DVec3::new(-(lo.x + hi.x) / 2.0, -(lo.y + hi.y) / 2.0, -lo.z);
+    surface.mesh.transform(a, shift);
 }
 
 /// The frame: a tube along every edge polyline and a ball at every map vertex, unioned.
