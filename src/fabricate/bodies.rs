@@ -214,7 +214,7 @@ pub fn fabricate(
         .collect();
     let union_volume = union.volume();
     let overlap_volume = bodies.iter().map(|b| b.manifold_volume).sum::<f64>() - union_volume;
-    let union = Body {
+    let mut union = Body {
         name: "union".into(),
         role: Role::Union,
         colour: edge_colour,
@@ -227,8 +227,7 @@ pub fn fabricate(
         manifold_volume: union_volume,
     };
     // Exactly on the bed and centred, as the tessellated balls and tubes came out.
-    let mut bodies = bodies;
-    let mut union = union;
+
     if let Some(bb) = union.mesh.bounding_box() {
         let shift = DVec3::new(
             -(bb.min[0] + bb.max[0]) / 2.0,
