@@ -47,6 +47,7 @@ fn build_writes_the_print_folder() {
             "model.obj",
             "model.stl",
             "model_frame.stl",
+            "model_parts.3mf",
             "preview.png",
             "report.json",
             "report.md"

@@ -227,3 +227,73 @@ fn threemf_reads_back_with_paint_and_colour_group() {
     }
     std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
 }
+
+#[test]
+fn threemf_parts_read_back_one_object_per_body_with_extruders() {
+    let (f, dir, _) = build("T44-4-0", Style::Shell, "parts");
+    let (colours, body_colour) = regmap::fabricate::package::body_colours(&f);
+    let mut archive =
+        zip::ZipArchive::new(std::fs::File::open(dir.join("model_parts.3mf")).unwrap()).unwrap();
+    let mut xml = String::new();
+    archive
+        .by_name("3D/3dmodel.model")
+        .unwrap()
+        .read_to_string(&mut xml)
+        .unwrap();
+    let mut reader = quick_xml::Reader::from_str(&xml);
+    // Per object: name, extruder, vertices, triangles; and the assembly's components.
+    let mut objects: Vec<(String, Option<usize>, Vec<DVec3>, Vec<[u32; 3]>)> = Vec::new();
+    let (mut components, mut in_extruder, mut group) = (0, false, 0);
+    loop {
+        match reader.read_event().unwrap() {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let attr = |k: &str| {
+                    e.try_get_attribute(k).unwrap().map(|a| {
+                        a.normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                            .unwrap()
+                            .into_owned()
+                    })
+                };
+                match e.name().as_ref() {
+                    "object" => objects.push((attr("name").unwrap(), None, Vec::new(), Vec::new())),
+                    "metadata" => in_extruder = attr("name").as_deref() == Some("cura:extruder_nr"),
+                    "m:color" => group += 1,
+                    "component" => components += 1,
+                    "vertex" => objects.last_mut().unwrap().2.push(DVec3::new(
+                        attr("x").unwrap().parse().unwrap(),
+                        attr("y").unwrap().parse().unwrap(),
+                        attr("z").unwrap().parse().unwrap(),
+                    )),
+                    "triangle" => {
+                        let v = |k: &str| attr(k).unwrap().parse::<u32>().unwrap();
+                        objects
+                            .last_mut()
+                            .unwrap()
+                            .3
+                            .push([v("v1"), v("v2"), v("v3")]);
+                    }
+                    _ => {}
+                }
+            }
+            Event::Text(t) if in_extruder => {
+                let text: &str = t.as_ref();
+                objects.last_mut().unwrap().1 = Some(text.trim().parse().unwrap());
+                in_extruder = false;
+            }
+            _ => {}
+        }
+    }
+    assert_eq!(group, colours.len());
+    assert_eq!(objects.len(), f.bodies.len() + 1);
+    assert_eq!(components, f.bodies.len());
+    for (k, body) in f.bodies.iter().enumerate() {
+        let (name, extruder, vertices, triangles) = &objects[k];
+        assert_eq!(name, &body.name);
+        assert_eq!(*extruder, Some(body_colour[k]));
+        assert_eq!(triangles.len(), body.mesh.triangles.len());
+        let back = TriMesh::new(vertices.clone(), triangles.clone());
+        assert!(close(back.volume(), body.mesh.volume(), 1e-5), "{name}");
+    }
+    std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
+}

@@ -175,6 +175,77 @@ pub fn threemf_model(m: &ColouredMesh, title: &str) -> String {
     x
 }
 
+/// One body of a multi-part print: its mesh and its colour index.
+pub struct Part<'a> {
+    pub name: &'a str,
+    pub mesh: &'a TriMesh,
+    pub colour: usize,
+}
+
+/// The 3MF model of a print as parts: one object per body, coloured through the colour group
+/// and assigned to extruder `colour` (0-based) with Cura's `cura:extruder_nr`, assembled as
+/// components of one object so that slicers keep the parts together. For Cura, and for more
+/// colours than the paint encoding takes.
+pub fn threemf_parts_model(parts: &[Part], colours: &[Colour], title: &str) -> String {
+    let mut x = String::new();
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    x.push_str(
+        "<model unit=\"millimeter\" xml:lang=\"en-US\" \
+         xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\" \
+         xmlns:m=\"http://schemas.microsoft.com/3dmanufacturing/material/2015/02\">\n",
+    );
+    let _ = writeln!(
+        x,
+        " <metadata name=\"Title\">{}</metadata>",
+        xml_escape(title)
+    );
+    x.push_str(" <metadata name=\"Application\">regmap</metadata>\n <resources>\n");
+    x.push_str("  <m:colorgroup id=\"1\">\n");
+    for c in colours {
+        let _ = writeln!(x, "   <m:color color=\"{}FF\"/>", c.hex());
+    }
+    x.push_str("  </m:colorgroup>\n");
+    for (k, part) in parts.iter().enumerate() {
+        let _ = writeln!(
+            x,
+            "  <object id=\"{}\" type=\"model\" name=\"{}\" pid=\"1\" pindex=\"{}\">\n   \
+             <metadatagroup>\n    <metadata name=\"cura:extruder_nr\">{}</metadata>\n   \
+             </metadatagroup>\n   <mesh>\n    <vertices>",
+            k + 2,
+            xml_escape(part.name),
+            part.colour,
+            part.colour
+        );
+        for p in &part.mesh.positions {
+            let _ = writeln!(
+                x,
+                "     <vertex x=\"{:.5}\" y=\"{:.5}\" z=\"{:.5}\"/>",
+                p.x, p.y, p.z
+            );
+        }
+        x.push_str("    </vertices>\n    <triangles>\n");
+        for &[a, b, c] in &part.mesh.triangles {
+            let _ = writeln!(x, "     <triangle v1=\"{a}\" v2=\"{b}\" v3=\"{c}\"/>");
+        }
+        x.push_str("    </triangles>\n   </mesh>\n  </object>\n");
+    }
+    let assembly = parts.len() + 2;
+    let _ = writeln!(
+        x,
+        "  <object id=\"{assembly}\" type=\"model\" name=\"{}\">\n   <components>",
+        xml_escape(title)
+    );
+    for k in 0..parts.len() {
+        let _ = writeln!(x, "    <component objectid=\"{}\"/>", k + 2);
+    }
+    x.push_str("   </components>\n  </object>\n </resources>\n");
+    let _ = writeln!(
+        x,
+        " <build>\n  <item objectid=\"{assembly}\"/>\n </build>\n</model>"
+    );
+    x
+}
+
 const CONTENT_TYPES: &str = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
 <Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\">\n \
 <Default Extension=\"rels\" ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/>\n \
@@ -189,12 +260,26 @@ Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/>\n\
 
 /// A 3MF package (zip) holding [`threemf_model`].
 pub fn write_3mf(out: impl Write + io::Seek, m: &ColouredMesh, title: &str) -> io::Result<()> {
+    write_3mf_package(out, threemf_model(m, title))
+}
+
+/// A 3MF package (zip) holding [`threemf_parts_model`].
+pub fn write_3mf_parts(
+    out: impl Write + io::Seek,
+    parts: &[Part],
+    colours: &[Colour],
+    title: &str,
+) -> io::Result<()> {
+    write_3mf_package(out, threemf_parts_model(parts, colours, title))
+}
+
+fn write_3mf_package(out: impl Write + io::Seek, model: String) -> io::Result<()> {
     let mut zip = zip::ZipWriter::new(out);
     let options = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let parts = [
         ("[Content_Types].xml", CONTENT_TYPES.to_string()),
         ("_rels/.rels", RELS.to_string()),
-        ("3D/3dmodel.model", threemf_model(m, title)),
+        ("3D/3dmodel.model", model),
     ];
     for (name, text) in parts {
         zip.start_file(name, options).map_err(io::Error::other)?;

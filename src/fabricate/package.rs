@@ -3,7 +3,9 @@
 
 use crate::decorated::Colour;
 use crate::fabricate::bodies::Fabrication;
-use crate::fabricate::export::{ColouredMesh, obj_and_mtl, write_3mf, write_stl};
+use crate::fabricate::export::{
+    ColouredMesh, Part, obj_and_mtl, write_3mf, write_3mf_parts, write_stl,
+};
 use crate::fabricate::profile::Profile;
 use crate::fabricate::render::{render, write_png};
 use crate::fabricate::report::FabricationReport;
@@ -41,8 +43,8 @@ pub struct BuildReport {
     pub files: Vec<FileEntry>,
 }
 
-/// The union's colours: the distinct colours of the bodies, and each triangle's index into them.
-pub fn union_colours(f: &Fabrication) -> (Vec<Colour>, Vec<usize>) {
+/// The distinct colours of the bodies, and each body's index into them.
+pub fn body_colours(f: &Fabrication) -> (Vec<Colour>, Vec<usize>) {
     let mut colours: Vec<Colour> = Vec::new();
     let body_colour: Vec<usize> = f
         .bodies
@@ -55,6 +57,12 @@ pub fn union_colours(f: &Fabrication) -> (Vec<Colour>, Vec<usize>) {
             }
         })
         .collect();
+    (colours, body_colour)
+}
+
+/// The union's colours: the distinct colours of the bodies, and each triangle's index into them.
+pub fn union_colours(f: &Fabrication) -> (Vec<Colour>, Vec<usize>) {
+    let (colours, body_colour) = body_colours(f);
     let per_triangle = f
         .union_body_of_triangle
         .iter()
@@ -110,6 +118,19 @@ pub fn write_print(
         fs::write(tmp.join("model.obj"), obj)?;
         fs::write(tmp.join("model.mtl"), mtl)?;
         write_3mf(fs::File::create(tmp.join("model.3mf"))?, &coloured, name)?;
+        let (_, body_colour) = body_colours(f);
+        let parts: Vec<Part> = f
+            .bodies
+            .iter()
+            .zip(&body_colour)
+            .map(|(b, &colour)| Part {
+                name: &b.name,
+                mesh: &b.mesh,
+                colour,
+            })
+            .collect();
+        let file = fs::File::create(tmp.join("model_parts.3mf"))?;
+        write_3mf_parts(file, &parts, &colours, name)?;
         let image = render(&f.union.mesh, |t| colours[per_triangle[t]].rgb, 960, 720);
         write_file(&tmp.join("preview.png"), |w| write_png(w, &image))?;
         report.timings.export_ms = export_started.elapsed().as_secs_f64() * 1e3;
