@@ -228,6 +228,9 @@ fn threemf_reads_back_with_paint_and_colour_group() {
     std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
 }
 
+/// An object read back: name, extruder, vertices, triangles.
+type PartRead = (String, Option<usize>, Vec<DVec3>, Vec<[u32; 3]>);
+
 #[test]
 fn threemf_parts_read_back_one_object_per_body_with_extruders() {
     let (f, dir, _) = build("T44-4-0", Style::Shell, "parts");
@@ -242,7 +245,7 @@ fn threemf_parts_read_back_one_object_per_body_with_extruders() {
         .unwrap();
     let mut reader = quick_xml::Reader::from_str(&xml);
     // Per object: name, extruder, vertices, triangles; and the assembly's components.
-    let mut objects: Vec<(String, Option<usize>, Vec<DVec3>, Vec<[u32; 3]>)> = Vec::new();
+    let mut objects: Vec<PartRead> = Vec::new();
     let (mut components, mut in_extruder, mut group) = (0, false, 0);
     loop {
         match reader.read_event().unwrap() {
