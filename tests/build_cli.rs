@@ -43,6 +43,7 @@ fn build_writes_the_print_folder() {
         files,
         [
             "model.3mf",
+            "model.glb",
             "model.mtl",
             "model.obj",
             "model.stl",

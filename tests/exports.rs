@@ -300,3 +300,37 @@ fn threemf_parts_read_back_one_object_per_body_with_extruders() {
     }
     std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
 }
+
+#[test]
+fn glb_reads_back_with_one_primitive_per_colour() {
+    let (f, dir, _) = build("cube", Style::Shell, "glb");
+    let (colours, per_triangle) = union_colours(&f);
+    let bytes = std::fs::read(dir.join("model.glb")).unwrap();
+    let gltf = gltf::Gltf::from_slice(&bytes).unwrap();
+    let blob = gltf.blob.clone().unwrap();
+    let mesh = gltf.document.meshes().next().unwrap();
+    let mut total = 0;
+    let mut volume = 0.0;
+    for (k, primitive) in mesh.primitives().enumerate() {
+        let reader = primitive.reader(|_| Some(&blob[..]));
+        let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
+        assert_eq!(positions.len(), f.union.mesh.positions.len());
+        let indices: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
+        let written = per_triangle.iter().filter(|&&c| c == k).count();
+        assert_eq!(indices.len(), 3 * written, "colour {k}");
+        total += indices.len() / 3;
+        // Back to mm and z up.
+        let p = |i: u32| {
+            let q = positions[i as usize];
+            DVec3::new(q[0] as f64, -q[2] as f64, q[1] as f64) * 1e3
+        };
+        for t in indices.chunks(3) {
+            volume += p(t[0]).dot(p(t[1]).cross(p(t[2]))) / 6.0;
+        }
+        let material = primitive.material();
+        assert_eq!(material.name(), Some(colours[k].name.as_str()));
+    }
+    assert_eq!(total, f.union.mesh.triangles.len());
+    assert!(close(volume, f.union.mesh.volume(), 1e-4), "{volume}");
+    std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
+}

@@ -1,4 +1,4 @@
-//! Exports: binary STL, OBJ + MTL with one `usemtl` group per colour, and 3MF with per-triangle
+//! Exports: binary STL, OBJ + MTL with one `usemtl` group per colour, GLB, and 3MF with per-triangle
 //! colour for slicers (`paint_color` for Bambu Studio and OrcaSlicer,
 //! `slic3rpe:mmu_segmentation` for PrusaSlicer) and for viewers (`m:colorgroup` with `p1`).
 
@@ -287,6 +287,104 @@ fn write_3mf_package(out: impl Write + io::Seek, model: String) -> io::Result<()
     }
     zip.finish().map_err(io::Error::other)?;
     Ok(())
+}
+
+/// Binary glTF 2.0 (GLB): one mesh, one primitive and one material per colour, positions in
+/// metres with y up (the print's z), normals left to the viewer (flat, as the spec says).
+pub fn glb(m: &ColouredMesh, title: &str) -> Vec<u8> {
+    let mut bin: Vec<u8> = Vec::new();
+    let to_gltf = |p: glam::DVec3| [p.x * 1e-3, p.z * 1e-3, -p.y * 1e-3].map(|c| c as f32);
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for &p in &m.mesh.positions {
+        let q = to_gltf(p);
+        for i in 0..3 {
+            lo[i] = lo[i].min(q[i]);
+            hi[i] = hi[i].max(q[i]);
+            bin.extend_from_slice(&q[i].to_le_bytes());
+        }
+    }
+    let positions_len = bin.len();
+    let mut views = vec![format!(
+        "{{\"buffer\":0,\"byteOffset\":0,\"byteLength\":{positions_len},\"target\":34962}}"
+    )];
+    let mut accessors = vec![format!(
+        "{{\"bufferView\":0,\"componentType\":5126,\"count\":{},\"type\":\"VEC3\",\
+         \"min\":[{},{},{}],\"max\":[{},{},{}]}}",
+        m.mesh.positions.len(),
+        lo[0],
+        lo[1],
+        lo[2],
+        hi[0],
+        hi[1],
+        hi[2]
+    )];
+    let (mut primitives, mut materials) = (Vec::new(), Vec::new());
+    for (c, colour) in m.colours.iter().enumerate() {
+        let start = bin.len();
+        let mut count = 0;
+        for (t, tri) in m.mesh.triangles.iter().enumerate() {
+            if m.colour_of_triangle[t] == c {
+                for v in tri {
+                    bin.extend_from_slice(&v.to_le_bytes());
+                }
+                count += 3;
+            }
+        }
+        if count == 0 {
+            continue;
+        }
+        views.push(format!(
+            "{{\"buffer\":0,\"byteOffset\":{start},\"byteLength\":{},\"target\":34963}}",
+            bin.len() - start
+        ));
+        accessors.push(format!(
+            "{{\"bufferView\":{},\"componentType\":5125,\"count\":{count},\"type\":\"SCALAR\"}}",
+            views.len() - 1
+        ));
+        let linear = colour.linear().map(|s| s.powf(2.2));
+        materials.push(format!(
+            "{{\"name\":\"{}\",\"pbrMetallicRoughness\":{{\"baseColorFactor\":[{:.4},{:.4},{:.4},1],\
+             \"metallicFactor\":0,\"roughnessFactor\":0.6}}}}",
+            material_name(colour), linear[0], linear[1], linear[2]
+        ));
+        primitives.push(format!(
+            "{{\"attributes\":{{\"POSITION\":0}},\"indices\":{},\"material\":{}}}",
+            accessors.len() - 1,
+            materials.len() - 1
+        ));
+    }
+    let json = format!(
+        "{{\"asset\":{{\"version\":\"2.0\",\"generator\":\"regmap\"}},\"scene\":0,\
+         \"scenes\":[{{\"nodes\":[0]}}],\"nodes\":[{{\"mesh\":0,\"name\":{}}}],\
+         \"meshes\":[{{\"primitives\":[{}]}}],\"materials\":[{}],\"accessors\":[{}],\
+         \"bufferViews\":[{}],\"buffers\":[{{\"byteLength\":{}}}]}}",
+        serde_json::Value::String(title.to_string()),
+        primitives.join(","),
+        materials.join(","),
+        accessors.join(","),
+        views.join(","),
+        bin.len()
+    );
+    let mut json = json.into_bytes();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
 }
 
 #[cfg(test)]

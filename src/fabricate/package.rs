@@ -4,7 +4,7 @@
 use crate::decorated::Colour;
 use crate::fabricate::bodies::Fabrication;
 use crate::fabricate::export::{
-    ColouredMesh, Part, obj_and_mtl, write_3mf, write_3mf_parts, write_stl,
+    ColouredMesh, Part, glb, obj_and_mtl, write_3mf, write_3mf_parts, write_stl,
 };
 use crate::fabricate::profile::Profile;
 use crate::fabricate::render::{render, write_png};
@@ -131,6 +131,7 @@ pub fn write_print(
             .collect();
         let file = fs::File::create(tmp.join("model_parts.3mf"))?;
         write_3mf_parts(file, &parts, &colours, name)?;
+        fs::write(tmp.join("model.glb"), glb(&coloured, name))?;
         let image = render(&f.union.mesh, |t| colours[per_triangle[t]].rgb, 960, 720);
         write_file(&tmp.join("preview.png"), |w| write_png(w, &image))?;
         report.timings.export_ms = export_started.elapsed().as_secs_f64() * 1e3;
