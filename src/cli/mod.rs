@@ -4,6 +4,7 @@
 mod bench;
 mod bench_peers;
 mod build;
+mod check;
 mod info;
 mod list;
 
@@ -32,6 +33,7 @@ enum Command {
     Info(info::InfoArgs),
     Bench(bench::BenchArgs),
     Build(build::BuildArgs),
+    Check(check::CheckArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -77,6 +79,7 @@ pub fn run() -> ExitCode {
         Command::Info(args) => info::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Build(args) => build::run(args),
+        Command::Check(args) => check::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,6 +3,7 @@
 
 pub mod bodies;
 pub mod export;
+pub mod import;
 pub mod inspect;
 pub mod manifold;
 pub mod mesh;

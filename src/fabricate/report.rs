@@ -150,3 +150,131 @@ impl FabricationReport {
         }
     }
 }
+
+/// The checks of one mesh object a user brings (`regmap check`): the same numbers as for a
+/// body, without an expected genus.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectReport {
+    pub file: String,
+    pub object: String,
+    pub triangles: usize,
+    pub vertices: usize,
+    pub manifold_status: String,
+    pub watertight: bool,
+    pub two_manifold: bool,
+    pub oriented: bool,
+    pub boundary_edges: usize,
+    pub nonmanifold_edges: usize,
+    pub misoriented_edges: usize,
+    pub nonmanifold_vertices: usize,
+    pub degenerate_triangles: usize,
+    pub components: usize,
+    pub genus: Vec<i64>,
+    pub self_intersections: usize,
+    pub wall: WallThickness,
+    pub volume: f64,
+    pub area: f64,
+    pub bounding_box: Option<BoundingBox>,
+    /// Closed, 2-manifold, oriented, accepted by Manifold, no crossings, walls thick enough.
+    pub passed: bool,
+}
+
+impl ObjectReport {
+    pub fn of(
+        file: &str,
+        object: &str,
+        mesh: &crate::fabricate::mesh::TriMesh,
+        min_wall: f64,
+    ) -> ObjectReport {
+        let check = MeshCheck::of(mesh);
+        let manifold_status = match Manifold::from_mesh(mesh) {
+            Ok(_) => "ok".to_string(),
+            Err(e) => e.to_string(),
+        };
+        let mut genus: Vec<i64> = check
+            .components
+            .iter()
+            .map(|c| c.genus.unwrap_or(-1))
+            .collect();
+        genus.sort_unstable();
+        let self_intersections = self_intersections(mesh);
+        let wall = wall_thickness(mesh, min_wall);
+        let passed = check.is_closed_manifold()
+            && manifold_status == "ok"
+            && self_intersections == 0
+            && wall.thin_triangles == 0;
+        ObjectReport {
+            file: file.to_string(),
+            object: object.to_string(),
+            triangles: check.triangles,
+            vertices: check.vertices,
+            manifold_status,
+            watertight: check.watertight,
+            two_manifold: check.two_manifold,
+            oriented: check.oriented,
+            boundary_edges: check.boundary_edges,
+            nonmanifold_edges: check.nonmanifold_edges,
+            misoriented_edges: check.misoriented_edges,
+            nonmanifold_vertices: check.nonmanifold_vertices,
+            degenerate_triangles: check.degenerate_triangles,
+            components: check.components.len(),
+            genus,
+            self_intersections,
+            wall,
+            volume: check.volume,
+            area: check.area,
+            bounding_box: check.bounding_box,
+            passed,
+        }
+    }
+
+    /// What is wrong, in words (empty when it passed).
+    pub fn diagnosis(&self) -> Vec<String> {
+        let mut d = Vec::new();
+        if self.boundary_edges > 0 {
+            d.push(format!(
+                "not watertight: {} edges border one triangle (holes)",
+                self.boundary_edges
+            ));
+        }
+        if self.nonmanifold_edges > 0 {
+            d.push(format!(
+                "{} edges border more than two triangles",
+                self.nonmanifold_edges
+            ));
+        }
+        if self.misoriented_edges > 0 {
+            d.push(format!(
+                "{} edges between triangles facing opposite ways (flipped normals)",
+                self.misoriented_edges
+            ));
+        }
+        if self.nonmanifold_vertices > 0 {
+            d.push(format!(
+                "{} vertices where the surface pinches",
+                self.nonmanifold_vertices
+            ));
+        }
+        if self.watertight && self.oriented && self.volume < 0.0 {
+            d.push("inside out: the volume is negative".to_string());
+        }
+        if self.manifold_status != "ok" {
+            d.push(format!("Manifold refuses it: {}", self.manifold_status));
+        }
+        if self.self_intersections > 0 {
+            d.push(format!(
+                "{} pairs of triangles cross each other",
+                self.self_intersections
+            ));
+        }
+        if self.wall.thin_triangles > 0 {
+            d.push(format!(
+                "walls thinner than {} mm under {:.1} % of the surface (thinnest {:.3} mm)",
+                self.wall.limit,
+                100.0 * self.wall.thin_area_fraction,
+                self.wall.min.unwrap_or(0.0)
+            ));
+        }
+        d
+    }
+}
