@@ -4,7 +4,7 @@ use super::CliError;
 use regmap::catalog::Catalogue;
 use regmap::decorated::DecoratedSurface;
 use regmap::fabricate::bodies::fabricate;
-use regmap::fabricate::package::{BuildReport, Timings, write_print};
+use regmap::fabricate::package::{BuildReport, Timings, peak_memory_mib, write_print};
 use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
 use regmap::fabricate::report::FabricationReport;
 use regmap::regular::RegularMap;
@@ -44,20 +44,24 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.name)?;
     let facts = RegularMap::build(map)?.facts();
     timings.group_ms = ms(started);
+    timings.peak_memory_mib.group = peak_memory_mib();
 
     let started = Instant::now();
     let surface = DecoratedSurface::for_map(&facts.name, profile.tessellation.face_subdivision)
         .map_err(|e| CliError::input(e.to_string()))?;
     timings.surface_ms = ms(started);
+    timings.peak_memory_mib.surface = peak_memory_mib();
 
     let started = Instant::now();
     let fabrication =
         fabricate(&surface, &profile, style).map_err(|e| CliError::failure(e.to_string()))?;
     timings.bodies_ms = ms(started);
+    timings.peak_memory_mib.bodies = peak_memory_mib();
 
     let started = Instant::now();
     let checks = FabricationReport::of(&fabrication, &profile);
     timings.checks_ms = ms(started);
+    timings.peak_memory_mib.checks = peak_memory_mib();
 
     let passed = checks.passed;
     let mut report = BuildReport {
@@ -70,10 +74,21 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let name = report.map.name.clone();
     let dir = write_print(&args.out, &name, &fabrication, &mut report, Instant::now())
         .map_err(|e| CliError::failure(format!("cannot write {}: {e}", args.out.display())))?;
+    // One line per body: the watertightness table CI prints.
     for b in report.checks.bodies.iter().chain([&report.checks.union]) {
         println!(
-            "{:<16} {:>8} triangles  watertight {:<5}  genus {:?} (expected {:?})  {:.1} mm³",
-            b.name, b.triangles, b.watertight, b.genus_measured, b.genus_expected, b.volume
+            "{:<10} {:<6} {:<14} {:>8} triangles  watertight {:<5} genus {:?} (expected {:?})  \
+             self-intersections {}  min wall {}  {:.1} mm³",
+            report.map.name,
+            report.checks.style,
+            b.name,
+            b.triangles,
+            b.watertight && b.two_manifold && b.oriented,
+            b.genus_measured,
+            b.genus_expected,
+            b.self_intersections,
+            b.wall.min.map_or("–".to_string(), |w| format!("{w:.2} mm")),
+            b.volume
         );
     }
     println!("wrote {}", dir.display());

@@ -24,6 +24,29 @@ pub struct Timings {
     pub bodies_ms: f64,
     pub checks_ms: f64,
     pub export_ms: f64,
+    /// Peak resident memory of the process after each stage, MiB (Linux; 0 elsewhere).
+    pub peak_memory_mib: PeakMemory,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct PeakMemory {
+    pub group: f64,
+    pub surface: f64,
+    pub bodies: f64,
+    pub checks: f64,
+    pub export: f64,
+}
+
+/// The process's peak resident memory so far, MiB (`VmHWM` of /proc/self/status).
+pub fn peak_memory_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+            let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+            Some(kb / 1024.0)
+        })
+        .unwrap_or(0.0)
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -135,6 +158,7 @@ pub fn write_print(
         let image = render(&f.union.mesh, |t| colours[per_triangle[t]].rgb, 960, 720);
         write_file(&tmp.join("preview.png"), |w| write_png(w, &image))?;
         report.timings.export_ms = export_started.elapsed().as_secs_f64() * 1e3;
+        report.timings.peak_memory_mib.export = peak_memory_mib();
         let mut files = Vec::new();
         let mut names: Vec<String> = fs::read_dir(&tmp)?
             .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()))
@@ -235,8 +259,9 @@ pub fn markdown(r: &BuildReport) -> String {
     let t = &r.timings;
     let _ = writeln!(
         s,
-        "\nTimings: group {:.0} ms, surface {:.0} ms, bodies {:.0} ms, checks {:.0} ms, export {:.0} ms.\n",
-        t.group_ms, t.surface_ms, t.bodies_ms, t.checks_ms, t.export_ms
+        "\nTimings: group {:.0} ms, surface {:.0} ms, bodies {:.0} ms, checks {:.0} ms, export {:.0} ms; \
+         peak memory {:.0} MiB.\n",
+        t.group_ms, t.surface_ms, t.bodies_ms, t.checks_ms, t.export_ms, t.peak_memory_mib.export
     );
     s.push_str("| file | bytes |\n|---|---:|\n");
     for file in &r.files {

@@ -61,7 +61,11 @@ impl BodyReport {
         BodyReport {
             name: body.name.clone(),
             role: body.role,
-            colour: body.colour.hex(),
+            colour: if body.role == Role::Union {
+                "per triangle".to_string()
+            } else {
+                body.colour.hex()
+            },
             triangles: check.triangles,
             vertices: check.vertices,
             manifold_status,
