@@ -263,7 +263,7 @@ impl DecoratedSurface {
             edges,
             vertices,
         };
-        s.colour_faces_greedily(PALETTE.len());
+        s.colour_faces(PALETTE.len());
         s
     }
 
@@ -294,9 +294,10 @@ impl DecoratedSurface {
             .collect()
     }
 
-    /// Colours faces so that faces across an edge differ, greedily in face order, using at most
-    /// `limit` colours (beyond that, neighbours may share a colour).
-    pub fn colour_faces_greedily(&mut self, limit: usize) {
+    /// Colours faces so that faces across an edge differ, with as few colours as a bounded
+    /// backtracking search finds (at most `limit`; beyond that, greedily, and neighbours may
+    /// then share a colour).
+    pub fn colour_faces(&mut self, limit: usize) {
         let faces = self.face_count();
         let mut neighbours = vec![BTreeSet::new(); faces];
         for (l, r) in self.edge_sides().into_iter().flatten() {
@@ -305,12 +306,21 @@ impl DecoratedSurface {
                 neighbours[r as usize].insert(l as usize);
             }
         }
+        let neighbours: Vec<Vec<usize>> = neighbours
+            .into_iter()
+            .map(|n| n.into_iter().collect())
+            .collect();
         let limit = limit.clamp(1, PALETTE.len());
-        let mut colour: Vec<usize> = vec![usize::MAX; faces];
-        for f in 0..faces {
-            let taken: BTreeSet<usize> = neighbours[f].iter().map(|&g| colour[g]).collect();
-            colour[f] = (0..limit).find(|c| !taken.contains(c)).unwrap_or(f % limit);
-        }
+        let colour = (1..=limit)
+            .find_map(|k| colour_with(&neighbours, k, 200_000))
+            .unwrap_or_else(|| {
+                let mut colour: Vec<usize> = vec![usize::MAX; faces];
+                for f in 0..faces {
+                    let taken: BTreeSet<usize> = neighbours[f].iter().map(|&g| colour[g]).collect();
+                    colour[f] = (0..limit).find(|c| !taken.contains(c)).unwrap_or(f % limit);
+                }
+                colour
+            });
         let used = colour.iter().copied().max().map_or(0, |m| m + 1);
         self.palette = PALETTE[..used]
             .iter()
@@ -455,6 +465,38 @@ impl DecoratedSurface {
     }
 }
 
+/// A proper colouring with `k` colours by backtracking in face order (colour 0 first), or `None`
+/// when there is none or the search takes more than `budget` steps.
+fn colour_with(neighbours: &[Vec<usize>], k: usize, budget: usize) -> Option<Vec<usize>> {
+    let n = neighbours.len();
+    let mut colour = vec![usize::MAX; n];
+    let mut steps = 0;
+    let mut f = 0;
+    while f < n {
+        steps += 1;
+        if steps > budget {
+            return None;
+        }
+        let start = if colour[f] == usize::MAX {
+            0
+        } else {
+            colour[f] + 1
+        };
+        let free = (start..k).find(|&c| neighbours[f].iter().all(|&g| g >= f || colour[g] != c));
+        match free {
+            Some(c) => {
+                colour[f] = c;
+                f += 1;
+            }
+            None => {
+                colour[f] = usize::MAX;
+                f = f.checked_sub(1)?;
+            }
+        }
+    }
+    Some(colour)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -512,8 +554,13 @@ mod tests {
     }
 
     #[test]
-    fn even_torus_grid_is_two_coloured() {
+    fn torus_grids_get_the_fewest_colours() {
         assert_eq!(DecoratedSurface::torus_44(4, 2).palette.len(), 2);
+        assert_eq!(DecoratedSurface::torus_44(3, 2).palette.len(), 3);
+        assert_eq!(DecoratedSurface::torus_44(5, 2).palette.len(), 3);
+        let mut s = DecoratedSurface::torus_44(3, 2);
+        s.colour_faces(1);
+        assert_eq!(s.palette.len(), 1);
     }
 
     #[test]

@@ -15,8 +15,8 @@ fn regmap(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-fn scratch() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("regmap-check-cli-{}", std::process::id()));
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("regmap-check-cli-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -33,7 +33,7 @@ fn write(dir: &Path, name: &str, text: &[u8]) -> String {
 
 #[test]
 fn every_export_of_a_build_passes() {
-    let dir = scratch();
+    let dir = scratch("exports");
     let out = dir.to_str().unwrap();
     let (code, _, stderr) = regmap(&["build", "cube", "--profile", "preview", "--out", out]);
     assert_eq!(code, 0, "{stderr}");
@@ -58,7 +58,7 @@ fn every_export_of_a_build_passes() {
 
 #[test]
 fn broken_meshes_get_a_diagnosis() {
-    let dir = scratch();
+    let dir = scratch("broken");
     let good = write(&dir, "tetra.obj", TETRA_OBJ.as_bytes());
     let holed = write(
         &dir,
@@ -88,7 +88,7 @@ fn broken_meshes_get_a_diagnosis() {
 
 #[test]
 fn unreadable_files_are_errors_not_panics() {
-    let dir = scratch();
+    let dir = scratch("unreadable");
     let not_zip = write(&dir, "fake.3mf", b"this is not a zip");
     let empty = write(&dir, "empty.stl", &[0u8; 84]);
     let mut header = vec![0u8; 80];

@@ -74,7 +74,7 @@ pub fn fabricate(
     surface
         .validate()
         .map_err(|e| FabricateError::Input(e.to_string()))?;
-    surface.colour_faces_greedily(profile.colours.limit as usize);
+    surface.colour_faces(profile.colours.limit as usize);
     let r_tube = profile.wire.tube_radius;
     let r_ball = profile.wire.ball_radius;
     let t = profile.shell.thickness;
