@@ -381,7 +381,9 @@ impl Manifold {
             // Vertices split for properties or at run boundaries are merged back into one.
             let mut to: Vec<u32> = (0..props.len() / num_prop).map(|v| v as u32).collect();
             for (&from, &target) in merge_from.iter().zip(&merge_to) {
-                to[from as usize] = target as u32;
+                if let Some(slot) = to.get_mut(from as usize) {
+                    *slot = target as u32;
+                }
             }
             let triangles: Vec<[u32; 3]> = tris
                 .chunks_exact(3)
@@ -389,8 +391,9 @@ impl Manifold {
                 .collect();
             let mut original_id = vec![u32::MAX; triangles.len()];
             for (r, &id) in ids.iter().enumerate() {
-                let (from, to) = (runs[r] as usize / 3, runs[r + 1] as usize / 3);
-                original_id[from..to.min(triangles.len())].fill(id);
+                let end = |k: usize| runs.get(k).map_or(triangles.len(), |&x| x as usize / 3);
+                let (from, to) = (end(r).min(triangles.len()), end(r + 1).min(triangles.len()));
+                original_id[from..to.max(from)].fill(id);
             }
             MeshOut {
                 mesh: TriMesh::new(positions, triangles),
