@@ -1,5 +1,15 @@
 //! Fabrication (DESIGN.md §10): from a decorated surface and a print profile to checked solids
 //! in millimetres and the files a slicer reads.
+//!
+//! - [`profile`]: `profiles/*.toml`, range-checked;
+//! - [`manifold`]: the safe wrapper over Manifold's C API (the crate's only `unsafe` code);
+//! - [`bodies`]: frame (tubes and balls), face tiles minus the frame, core, and their union
+//!   with each triangle's body through Manifold's original IDs;
+//! - [`mesh`], [`inspect`], [`report`]: watertight / 2-manifold / oriented / genus checks,
+//!   self-intersections and wall thickness (parry3d), as numbers per body;
+//! - [`export`], [`render`], [`package`]: STL, OBJ + MTL, 3MF, GLB, preview.png and the
+//!   reports, written into `DIR/NAME/` through a temporary folder;
+//! - [`import`]: reading STL, OBJ, 3MF and GLB back, for `regmap check` and the tests.
 
 pub mod bodies;
 pub mod export;
