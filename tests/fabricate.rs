@@ -72,3 +72,13 @@ fn cube_solid_has_a_core() {
     );
     assert_eq!(r.union.genus_measured, vec![0]);
 }
+
+#[test]
+fn a_face_on_both_sides_of_its_edges_is_cut_open_into_one_tile() {
+    // {4,4}_(1,0): one vertex, two loops, one face bordering itself along both.
+    let r = build("T44-1-0", Style::Shell);
+    assert_passed(&r);
+    assert_eq!(r.bodies[0].genus_measured, vec![0]);
+    assert_eq!(r.bodies[1].genus_measured, vec![2]);
+    assert_eq!(r.union.genus_measured, vec![1, 1]);
+}
