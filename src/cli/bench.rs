@@ -101,10 +101,7 @@ fn run_enumerate(args: EnumerateArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    println!(
-        "{} presentations (Conder's list, full groups over a, b, c)",
-        report.presentations
-    );
+    println!("{} presentations (Conder's list, full groups over a, b, c)", report.presentations);
     println!(
         "  regmap            {:>9.3} s   ({} cosets defined, peak memory {} MiB)",
         report.regmap_seconds,

@@ -5,9 +5,15 @@
 use crate::fabricate::mesh::TriMesh;
 use glam::DVec3;
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry3d_f64::math::Vector;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d_f64::query::{Ray, RayCast};
 use serde::Serialize;
+
+/// The same point in parry's vector type (parry builds on a newer glam than the crate's).
+fn pv(p: DVec3) -> Vector {
+    Vector::new(p.x, p.y, p.z)
+}
 
 /// Triangle pairs that cross (see [`triangles_intersect`]), other than pairs sharing a vertex.
 pub fn self_intersections(mesh: &TriMesh) -> usize {
@@ -19,7 +25,7 @@ pub fn intersecting_pairs(mesh: &TriMesh) -> Vec<(u32, u32)> {
     let aabbs: Vec<Aabb> = (0..mesh.triangles.len())
         .map(|t| {
             let [a, b, c] = mesh.corners(t);
-            Aabb::new(a.min(b).min(c), a.max(b).max(c))
+            Aabb::new(pv(a.min(b).min(c)), pv(a.max(b).max(c)))
         })
         .collect();
     if aabbs.is_empty() {
@@ -95,9 +101,10 @@ pub fn wall_thickness(mesh: &TriMesh, limit: f64) -> WallThickness {
         thin_triangles: 0,
         limit,
     };
-    let Ok(shape) =
-        parry3d_f64::shape::TriMesh::new(mesh.positions.clone(), mesh.triangles.clone())
-    else {
+    let Ok(shape) = parry3d_f64::shape::TriMesh::new(
+        mesh.positions.iter().map(|&p| pv(p)).collect(),
+        mesh.triangles.clone(),
+    ) else {
         return out;
     };
     let reach = mesh.bounding_box().map_or(1.0, |b| b.longest_side()) * 2.0;
@@ -113,7 +120,7 @@ pub fn wall_thickness(mesh: &TriMesh, limit: f64) -> WallThickness {
         }
         let n = cross.normalize();
         let centre = (a + b + c) / 3.0;
-        let ray = Ray::new(centre - n * eps, -n);
+        let ray = Ray::new(pv(centre - n * eps), pv(-n));
         let hit = shape.cast_local_ray(&ray, reach, false);
         if let Some(toi) = hit {
             let d = toi + eps;
