@@ -15,12 +15,17 @@
 //! - [`embed`]: genus-0 and genus-1 maps on the sphere and a torus of revolution;
 //! - [`target_mesh`]: doubled, chopped base maps as closed 3D meshes (the target surfaces);
 //! - [`align`]: target regions placed in a map's hyperbolic plane, proven by an isomorphism;
-//! - [`verify`]: proof from a space-model file alone that it carries the named map.
+//! - [`mapping`]: the aligned target mesh cut along the map and copied to every face;
+//! - [`verify`]: proof from a space-model file alone that it carries the named map;
+//! - [`decorated`]: a closed mesh carrying a map (faces, colours, edge polylines, vertices);
+//! - [`fabricate`]: print profiles, solids through Manifold, checks and exports.
 
 pub mod align;
 pub mod catalog;
 pub mod colouring;
+pub mod decorated;
 pub mod embed;
+pub mod fabricate;
 pub mod factor;
 pub mod geometry;
 pub mod group;

@@ -3,6 +3,8 @@
 
 mod bench;
 mod bench_peers;
+mod build;
+mod check;
 mod info;
 mod list;
 mod model;
@@ -45,6 +47,8 @@ enum Command {
     Plane(plane::PlaneArgs),
     Targets(targets::TargetsArgs),
     Target(target::TargetArgs),
+    Build(build::BuildArgs),
+    Check(check::CheckArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -95,6 +99,8 @@ pub fn run() -> ExitCode {
         Command::Plane(args) => plane::run(args),
         Command::Targets(args) => targets::run(args),
         Command::Target(args) => target::run(args),
+        Command::Build(args) => build::run(args),
+        Command::Check(args) => check::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,271 @@
+//! Writing one print's files into `DIR/NAME/`: built in a temporary folder beside it and renamed
+//! into place, so a reader never sees half a print.
+
+use crate::decorated::Colour;
+use crate::fabricate::bodies::Fabrication;
+use crate::fabricate::export::{
+    ColouredMesh, Part, glb, obj_and_mtl, write_3mf, write_3mf_parts, write_stl,
+};
+use crate::fabricate::profile::Profile;
+use crate::fabricate::render::{render, write_png};
+use crate::fabricate::report::FabricationReport;
+use crate::regular::MapFacts;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::fs;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Milliseconds spent per stage.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Timings {
+    pub group_ms: f64,
+    pub surface_ms: f64,
+    pub bodies_ms: f64,
+    pub checks_ms: f64,
+    pub export_ms: f64,
+    /// Peak resident memory of the process after each stage, MiB (Linux; 0 elsewhere).
+    pub peak_memory_mib: PeakMemory,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct PeakMemory {
+    pub group: f64,
+    pub surface: f64,
+    pub bodies: f64,
+    pub checks: f64,
+    pub export: f64,
+}
+
+/// The process's peak resident memory so far, MiB (`VmHWM` of /proc/self/status).
+pub fn peak_memory_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+            let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+            Some(kb / 1024.0)
+        })
+        .unwrap_or(0.0)
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FileEntry {
+    pub name: String,
+    pub bytes: u64,
+}
+
+/// Everything `report.json` holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct BuildReport {
+    pub map: MapFacts,
+    pub profile: Profile,
+    #[serde(flatten)]
+    pub checks: FabricationReport,
+    pub timings: Timings,
+    pub files: Vec<FileEntry>,
+}
+
+/// The distinct colours of the bodies, and each body's index into them.
+pub fn body_colours(f: &Fabrication) -> (Vec<Colour>, Vec<usize>) {
+    let mut colours: Vec<Colour> = Vec::new();
+    let body_colour: Vec<usize> = f
+        .bodies
+        .iter()
+        .map(|b| match colours.iter().position(|c| c == &b.colour) {
+            Some(k) => k,
+            None => {
+                colours.push(b.colour.clone());
+                colours.len() - 1
+            }
+        })
+        .collect();
+    (colours, body_colour)
+}
+
+/// The union's colours: the distinct colours of the bodies, and each triangle's index into them.
+pub fn union_colours(f: &Fabrication) -> (Vec<Colour>, Vec<usize>) {
+    let (colours, body_colour) = body_colours(f);
+    let per_triangle = f
+        .union_body_of_triangle
+        .iter()
+        .map(|&b| body_colour[b])
+        .collect();
+    (colours, per_triangle)
+}
+
+/// The file stem of a body: `model_<colour>` for tiles, `model_<name>` otherwise.
+fn body_file(name: &str) -> String {
+    format!("model_{}.stl", name.strip_prefix("tiles_").unwrap_or(name))
+}
+
+fn write_file(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,
+) -> io::Result<()> {
+    let mut out = BufWriter::new(fs::File::create(path)?);
+    write(&mut out)?;
+    out.flush()
+}
+
+/// Writes the model files and the reports; returns the final folder. `report.files` is filled
+/// in here.
+pub fn write_print(
+    out_dir: &Path,
+    name: &str,
+    f: &Fabrication,
+    report: &mut BuildReport,
+    export_started: std::time::Instant,
+) -> io::Result<PathBuf> {
+    fs::create_dir_all(out_dir)?;
+    let target = out_dir.join(name);
+    let tmp = out_dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    if tmp.exists() {
+        fs::remove_dir_all(&tmp)?;
+    }
+    fs::create_dir_all(&tmp)?;
+    let result = (|| {
+        let (colours, per_triangle) = union_colours(f);
+        let coloured = ColouredMesh {
+            mesh: &f.union.mesh,
+            colour_of_triangle: &per_triangle,
+            colours: &colours,
+        };
+        write_file(&tmp.join("model.stl"), |w| write_stl(w, &f.union.mesh))?;
+        for body in &f.bodies {
+            write_file(&tmp.join(body_file(&body.name)), |w| {
+                write_stl(w, &body.mesh)
+            })?;
+        }
+        let (obj, mtl) = obj_and_mtl(&coloured, "model.mtl");
+        fs::write(tmp.join("model.obj"), obj)?;
+        fs::write(tmp.join("model.mtl"), mtl)?;
+        write_3mf(fs::File::create(tmp.join("model.3mf"))?, &coloured, name)?;
+        let (_, body_colour) = body_colours(f);
+        let parts: Vec<Part> = f
+            .bodies
+            .iter()
+            .zip(&body_colour)
+            .map(|(b, &colour)| Part {
+                name: &b.name,
+                mesh: &b.mesh,
+                colour,
+            })
+            .collect();
+        let file = fs::File::create(tmp.join("model_parts.3mf"))?;
+        write_3mf_parts(file, &parts, &colours, name)?;
+        fs::write(tmp.join("model.glb"), glb(&coloured, name))?;
+        let image = render(&f.union.mesh, |t| colours[per_triangle[t]].rgb, 960, 720);
+        write_file(&tmp.join("preview.png"), |w| write_png(w, &image))?;
+        report.timings.export_ms = export_started.elapsed().as_secs_f64() * 1e3;
+        report.timings.peak_memory_mib.export = peak_memory_mib();
+        let mut files = Vec::new();
+        let mut names: Vec<String> = fs::read_dir(&tmp)?
+            .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()))
+            .collect::<io::Result<_>>()?;
+        names.sort();
+        for n in names {
+            let bytes = fs::metadata(tmp.join(&n))?.len();
+            files.push(FileEntry { name: n, bytes });
+        }
+        report.files = files;
+        let json = serde_json::to_string_pretty(report).map_err(io::Error::other)?;
+        fs::write(tmp.join("report.json"), json + "\n")?;
+        fs::write(tmp.join("report.md"), markdown(report))?;
+        Ok(())
+    })();
+    if let Err(e) = result {
+        let _ = fs::remove_dir_all(&tmp);
+        return Err(e);
+    }
+    if target.exists() {
+        fs::remove_dir_all(&target)?;
+    }
+    fs::rename(&tmp, &target)?;
+    Ok(target)
+}
+
+fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "**no**" }
+}
+
+/// The human-readable report.
+pub fn markdown(r: &BuildReport) -> String {
+    let mut s = String::new();
+    let m = &r.map;
+    let _ = writeln!(
+        s,
+        "# {} — {{{},{}}}, genus {}: V = {}, E = {}, F = {}\n",
+        m.name, m.p, m.q, m.genus, m.vertices, m.edges, m.faces
+    );
+    let _ = writeln!(
+        s,
+        "Profile `{}` ({}), style `{}`, size {} mm, shell {} mm, tubes r = {} mm, balls r = {} mm.\n",
+        r.profile.name,
+        r.profile.description,
+        r.checks.style,
+        r.profile.print.size,
+        r.profile.shell.thickness,
+        r.profile.wire.tube_radius,
+        r.profile.wire.ball_radius
+    );
+    let _ = writeln!(
+        s,
+        "**Checks: {}.** Overlap between bodies (Σ volumes − union volume): {:.4} mm³. \
+         Walls are judged on the union and the frame; tiles end in thin wedges against the tubes \
+         they are printed fused to.\n",
+        if r.checks.passed { "passed" } else { "FAILED" },
+        r.checks.overlap_volume
+    );
+    s.push_str(
+        "| body | colour | triangles | Manifold | watertight | 2-manifold | oriented | genus expected | genus measured | self-intersections | min wall mm (thin area) | volume mm³ | area mm² | size mm |\n\
+         |---|---|---:|---|---|---|---|---|---|---:|---|---:|---:|---|\n",
+    );
+    for b in r.checks.bodies.iter().chain([&r.checks.union]) {
+        let size = b
+            .bounding_box
+            .map(|bb| {
+                let d = bb.size();
+                format!("{:.1} × {:.1} × {:.1}", d[0], d[1], d[2])
+            })
+            .unwrap_or_default();
+        let wall = match b.wall.min {
+            Some(w) => format!(
+                "{w:.2} ({:.1} % < {})",
+                100.0 * b.wall.thin_area_fraction,
+                b.wall.limit
+            ),
+            None => "–".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {:?} | {:?} | {} | {} | {:.1} | {:.1} | {} |",
+            b.name,
+            b.colour,
+            b.triangles,
+            b.manifold_status,
+            yes(b.watertight),
+            yes(b.two_manifold),
+            yes(b.oriented),
+            b.genus_expected,
+            b.genus_measured,
+            b.self_intersections,
+            wall,
+            b.volume,
+            b.area,
+            size
+        );
+    }
+    let t = &r.timings;
+    let _ = writeln!(
+        s,
+        "\nTimings: group {:.0} ms, surface {:.0} ms, bodies {:.0} ms, checks {:.0} ms, export {:.0} ms; \
+         peak memory {:.0} MiB.\n",
+        t.group_ms, t.surface_ms, t.bodies_ms, t.checks_ms, t.export_ms, t.peak_memory_mib.export
+    );
+    s.push_str("| file | bytes |\n|---|---:|\n");
+    for file in &r.files {
+        let _ = writeln!(s, "| {} | {} |", file.name, file.bytes);
+    }
+    s
+}

@@ -1,0 +1,284 @@
+//! The checks of every body as numbers: Manifold status, watertight, 2-manifold, oriented,
+//! genus of each component against the expected one, volume, area, bounding box.
+
+use crate::fabricate::bodies::{Body, Fabrication, Role};
+use crate::fabricate::inspect::{WallThickness, self_intersections, wall_thickness};
+use crate::fabricate::manifold::Manifold;
+use crate::fabricate::mesh::{BoundingBox, MeshCheck};
+use crate::fabricate::profile::{Profile, Style};
+use serde::Serialize;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct BodyReport {
+    pub name: String,
+    pub role: Role,
+    pub colour: String,
+    pub triangles: usize,
+    pub vertices: usize,
+    /// "ok", or Manifold's error when the exported mesh is read back into Manifold.
+    pub manifold_status: String,
+    pub watertight: bool,
+    pub two_manifold: bool,
+    pub oriented: bool,
+    pub boundary_edges: usize,
+    pub nonmanifold_edges: usize,
+    pub misoriented_edges: usize,
+    pub nonmanifold_vertices: usize,
+    pub degenerate_triangles: usize,
+    pub components: usize,
+    /// Genus of each component, sorted (−1 for a component that is not closed).
+    pub genus_measured: Vec<i64>,
+    pub genus_expected: Vec<i64>,
+    pub genus_ok: bool,
+    /// Triangle pairs that cross or touch (pairs sharing a vertex skipped).
+    pub self_intersections: usize,
+    /// Wall thickness by inward rays, against the profile's minimum wall.
+    pub wall: WallThickness,
+    /// mm³, from the mesh (divergence theorem) and from Manifold.
+    pub volume: f64,
+    pub manifold_volume: f64,
+    /// mm².
+    pub area: f64,
+    pub bounding_box: Option<BoundingBox>,
+}
+
+impl BodyReport {
+    /// The checks of one body; walls are measured against `min_wall`.
+    pub fn of(body: &Body, min_wall: f64) -> BodyReport {
+        let check = MeshCheck::of(&body.mesh);
+        let mut genus_measured: Vec<i64> = check
+            .components
+            .iter()
+            .map(|c| c.genus.unwrap_or(-1))
+            .collect();
+        genus_measured.sort_unstable();
+        let mut genus_expected = body.expected_genus.clone();
+        genus_expected.sort_unstable();
+        let manifold_status = match Manifold::from_mesh(&body.mesh) {
+            Ok(_) => "ok".to_string(),
+            Err(e) => e.to_string(),
+        };
+        BodyReport {
+            name: body.name.clone(),
+            role: body.role,
+            colour: if body.role == Role::Union {
+                "per triangle".to_string()
+            } else {
+                body.colour.hex()
+            },
+            triangles: check.triangles,
+            vertices: check.vertices,
+            manifold_status,
+            watertight: check.watertight,
+            two_manifold: check.two_manifold,
+            oriented: check.oriented,
+            boundary_edges: check.boundary_edges,
+            nonmanifold_edges: check.nonmanifold_edges,
+            misoriented_edges: check.misoriented_edges,
+            nonmanifold_vertices: check.nonmanifold_vertices,
+            degenerate_triangles: check.degenerate_triangles,
+            components: check.components.len(),
+            genus_ok: genus_measured == genus_expected,
+            genus_measured,
+            genus_expected,
+            self_intersections: self_intersections(&body.mesh),
+            wall: wall_thickness(&body.mesh, min_wall),
+            volume: check.volume,
+            manifold_volume: body.manifold_volume,
+            area: check.area,
+            bounding_box: check.bounding_box,
+        }
+    }
+
+    /// Every topological check passed, and no triangles cross (degenerate slivers from booleans
+    /// are reported, not failed; walls are judged in [`FabricationReport`]).
+    pub fn passed(&self) -> bool {
+        self.manifold_status == "ok"
+            && self.watertight
+            && self.two_manifold
+            && self.oriented
+            && self.genus_ok
+            && self.self_intersections == 0
+    }
+
+    /// No wall thinner than the limit it was measured against.
+    pub fn walls_ok(&self) -> bool {
+        self.wall.thin_triangles == 0
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FabricationReport {
+    pub style: String,
+    pub bodies: Vec<BodyReport>,
+    pub union: BodyReport,
+    /// Σ body volumes − union volume, mm³ (zero when colour bodies do not overlap).
+    pub overlap_volume: f64,
+    pub passed: bool,
+}
+
+impl FabricationReport {
+    pub fn of(f: &Fabrication, profile: &Profile) -> FabricationReport {
+        // Walls against the minimum wall; the frame, standing alone in the wire style, also
+        // against the minimum feature (its wires' diameter).
+        let min_wall = profile.limits.min_wall;
+        let limit = |b: &Body| match b.role {
+            Role::Frame | Role::Union if f.style == Style::Wire => {
+                min_wall.max(profile.limits.min_feature)
+            }
+            _ => min_wall,
+        };
+        let bodies: Vec<BodyReport> = f
+            .bodies
+            .iter()
+            .map(|b| BodyReport::of(b, limit(b)))
+            .collect();
+        let union = BodyReport::of(&f.union, limit(&f.union));
+        let tolerance = 1e-5 * union.volume.abs().max(1.0);
+        // Tiles end in thin wedges against the tubes they are printed fused to: their walls are
+        // reported, and judged on the union, which is what holds together.
+        let passed = bodies.iter().all(BodyReport::passed)
+            && union.passed()
+            && union.walls_ok()
+            && bodies
+                .iter()
+                .filter(|b| b.role == Role::Frame)
+                .all(BodyReport::walls_ok)
+            && f.overlap_volume.abs() <= tolerance;
+        FabricationReport {
+            style: f.style.to_string(),
+            bodies,
+            union,
+            overlap_volume: f.overlap_volume,
+            passed,
+        }
+    }
+}
+
+/// The checks of one mesh object a user brings (`regmap check`): the same numbers as for a
+/// body, without an expected genus.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectReport {
+    pub file: String,
+    pub object: String,
+    pub triangles: usize,
+    pub vertices: usize,
+    pub manifold_status: String,
+    pub watertight: bool,
+    pub two_manifold: bool,
+    pub oriented: bool,
+    pub boundary_edges: usize,
+    pub nonmanifold_edges: usize,
+    pub misoriented_edges: usize,
+    pub nonmanifold_vertices: usize,
+    pub degenerate_triangles: usize,
+    pub components: usize,
+    pub genus: Vec<i64>,
+    pub self_intersections: usize,
+    pub wall: WallThickness,
+    pub volume: f64,
+    pub area: f64,
+    pub bounding_box: Option<BoundingBox>,
+    /// Closed, 2-manifold, oriented, accepted by Manifold, no crossings, walls thick enough.
+    pub passed: bool,
+}
+
+impl ObjectReport {
+    pub fn of(
+        file: &str,
+        object: &str,
+        mesh: &crate::fabricate::mesh::TriMesh,
+        min_wall: f64,
+    ) -> ObjectReport {
+        let check = MeshCheck::of(mesh);
+        let manifold_status = match Manifold::from_mesh(mesh) {
+            Ok(_) => "ok".to_string(),
+            Err(e) => e.to_string(),
+        };
+        let mut genus: Vec<i64> = check
+            .components
+            .iter()
+            .map(|c| c.genus.unwrap_or(-1))
+            .collect();
+        genus.sort_unstable();
+        let self_intersections = self_intersections(mesh);
+        let wall = wall_thickness(mesh, min_wall);
+        let passed = check.is_closed_manifold()
+            && manifold_status == "ok"
+            && self_intersections == 0
+            && wall.thin_triangles == 0;
+        ObjectReport {
+            file: file.to_string(),
+            object: object.to_string(),
+            triangles: check.triangles,
+            vertices: check.vertices,
+            manifold_status,
+            watertight: check.watertight,
+            two_manifold: check.two_manifold,
+            oriented: check.oriented,
+            boundary_edges: check.boundary_edges,
+            nonmanifold_edges: check.nonmanifold_edges,
+            misoriented_edges: check.misoriented_edges,
+            nonmanifold_vertices: check.nonmanifold_vertices,
+            degenerate_triangles: check.degenerate_triangles,
+            components: check.components.len(),
+            genus,
+            self_intersections,
+            wall,
+            volume: check.volume,
+            area: check.area,
+            bounding_box: check.bounding_box,
+            passed,
+        }
+    }
+
+    /// What is wrong, in words (empty when it passed).
+    pub fn diagnosis(&self) -> Vec<String> {
+        let mut d = Vec::new();
+        if self.boundary_edges > 0 {
+            d.push(format!(
+                "not watertight: {} edges border one triangle (holes)",
+                self.boundary_edges
+            ));
+        }
+        if self.nonmanifold_edges > 0 {
+            d.push(format!(
+                "{} edges border more than two triangles",
+                self.nonmanifold_edges
+            ));
+        }
+        if self.misoriented_edges > 0 {
+            d.push(format!(
+                "{} edges between triangles facing opposite ways (flipped normals)",
+                self.misoriented_edges
+            ));
+        }
+        if self.nonmanifold_vertices > 0 {
+            d.push(format!(
+                "{} vertices where the surface pinches",
+                self.nonmanifold_vertices
+            ));
+        }
+        if self.watertight && self.oriented && self.volume < 0.0 {
+            d.push("inside out: the volume is negative".to_string());
+        }
+        if self.manifold_status != "ok" {
+            d.push(format!("Manifold refuses it: {}", self.manifold_status));
+        }
+        if self.self_intersections > 0 {
+            d.push(format!(
+                "{} pairs of triangles cross each other",
+                self.self_intersections
+            ));
+        }
+        if self.wall.thin_triangles > 0 {
+            d.push(format!(
+                "walls thinner than {} mm under {:.1} % of the surface (thinnest {:.3} mm)",
+                self.wall.limit,
+                100.0 * self.wall.thin_area_fraction,
+                self.wall.min.unwrap_or(0.0)
+            ));
+        }
+        d
+    }
+}
