@@ -237,3 +237,38 @@ pub fn chain(surface: &Surface, h: &Subgroup, region: &[Element]) -> Result<Chai
     }
     Err(ChainError::NotAChain)
 }
+
+/// A cone vector read off any region, chain or not: one boundary copy of each cone point, in
+/// counter-clockwise boundary order from boundary cone vertex `start`, with the rotations about
+/// those copies. Arcs from a point inside the region to the chosen copies are disjoint and leave
+/// it in that order, so they form a standard generating system of the quotient orbifold and
+/// h₁⋯h_n = 1 (checked). Braid moves relate the vectors of different choices.
+pub fn star_vector(
+    surface: &Surface,
+    h: &Subgroup,
+    boundary: &Boundary,
+    start: usize,
+) -> Option<(Vec<Element>, Vec<u32>)> {
+    let group = &surface.group;
+    let cones: Vec<usize> = (0..boundary.vertices.len())
+        .filter(|&i| boundary.vertices[i].cone_order > 1)
+        .collect();
+    if cones.is_empty() {
+        return None;
+    }
+    let mut seen = Vec::new();
+    let mut rotations = Vec::new();
+    let mut orders = Vec::new();
+    for j in 0..cones.len() {
+        let v = &boundary.vertices[cones[(start + j) % cones.len()]];
+        if seen.contains(&v.orbit) {
+            continue;
+        }
+        seen.push(v.orbit);
+        orders.push(v.cone_order);
+        rotations.push(rotation(surface, v.tile, v.corner, v.cone_order));
+    }
+    let product = rotations.iter().fold(0, |x, &y| group.mul(x, y));
+    let generated = group.subgroup(&rotations).order() == h.order();
+    (product == 0 && generated).then_some((rotations, orders))
+}

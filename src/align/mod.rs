@@ -2,7 +2,9 @@
 //! map, proven by an explicit isomorphism of the subgroups.
 
 pub mod chain;
+pub mod driver;
 pub mod isomorphism;
+pub mod matching;
 pub mod search;
 
 pub use search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};

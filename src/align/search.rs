@@ -95,6 +95,130 @@ pub struct Alignment {
     pub stats: SearchStats,
 }
 
+impl Alignment {
+    /// The region polygon as disk points.
+    pub fn polygon_points(&self) -> Vec<Complex> {
+        self.polygon
+            .iter()
+            .map(|&[x, y]| Complex::new(x, y))
+            .collect()
+    }
+
+    /// The side pairings P_k = y₁⋯y_k (k = 1 … n−1): P_k maps the side B_k B_{k+1} onto
+    /// B′_k B′_{k+1} (B′₁ = B₁, B′_n = B_n).
+    pub fn pairings(&self) -> Vec<Isometry> {
+        let mut out = Vec::new();
+        let Some(first) = self.cones.first() else {
+            return out;
+        };
+        let mut prefix = first.rotation;
+        for cone in &self.cones[1..] {
+            out.push(prefix);
+            prefix = prefix.compose(&cone.rotation);
+        }
+        out
+    }
+
+    /// The isometries taking the region to its neighbours: across each side (P_k and P_k⁻¹)
+    /// and around each cone point (the powers of y_k), each once, the identity left out.
+    pub fn neighbour_transforms(&self) -> Vec<Isometry> {
+        let mut out: Vec<Isometry> = Vec::new();
+        let Some(first) = self.cones.first() else {
+            return out;
+        };
+        let geometry = first.rotation.geometry;
+        let identity = Isometry::identity(geometry);
+        let add = |t: Isometry, out: &mut Vec<Isometry>| {
+            if !t.approx_eq(&identity, 1e-7) && !out.iter().any(|u| u.approx_eq(&t, 1e-7)) {
+                out.push(t);
+            }
+        };
+        for p in self.pairings() {
+            add(p, &mut out);
+            add(p.inverse(), &mut out);
+        }
+        for cone in &self.cones {
+            let mut power = cone.rotation;
+            for _ in 1..cone.order {
+                add(power, &mut out);
+                power = power.compose(&cone.rotation);
+            }
+        }
+        out
+    }
+
+    /// Sample points strictly inside the region and each of its neighbours: how many lie inside
+    /// two copies at once (0 when the copies tile a neighbourhood without overlap), of how many.
+    pub fn overlapping_samples(&self, per_copy: usize) -> (usize, usize) {
+        let polygon = self.polygon_points();
+        let klein_polygon: Vec<(f64, f64)> = polygon.iter().map(|&z| klein(z)).collect();
+        let samples = interior_samples(&klein_polygon, per_copy);
+        let mut copies = vec![Isometry::identity(match self.cones.first() {
+            Some(c) => c.rotation.geometry,
+            None => return (0, 0),
+        })];
+        copies.extend(self.neighbour_transforms());
+        let inverses: Vec<Isometry> = copies.iter().map(|t| t.inverse()).collect();
+        let mut overlapping = 0;
+        let mut total = 0;
+        for (i, t) in copies.iter().enumerate() {
+            for &s in &samples {
+                let z = t.apply(s);
+                total += 1;
+                let elsewhere = inverses
+                    .iter()
+                    .enumerate()
+                    .any(|(j, u)| j != i && strictly_inside(&klein_polygon, klein(u.apply(z))));
+                if elsewhere {
+                    overlapping += 1;
+                }
+            }
+        }
+        (overlapping, total)
+    }
+}
+
+/// Points strictly inside a convex Klein polygon (as disk points): weighted averages of its
+/// corners pulled a little towards the centroid, with weights from a fixed pseudo-random walk.
+fn interior_samples(klein_polygon: &[(f64, f64)], count: usize) -> Vec<Complex> {
+    let n = klein_polygon.len() as f64;
+    let centroid = klein_polygon
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        ((state >> 11) as f64) / ((1u64 << 53) as f64)
+    };
+    (0..count)
+        .map(|_| {
+            let weights: Vec<f64> = klein_polygon.iter().map(|_| next().powi(3)).collect();
+            let sum: f64 = weights.iter().sum::<f64>().max(1e-300);
+            let (mut x, mut y) = (0.0, 0.0);
+            for (w, p) in weights.iter().zip(klein_polygon) {
+                x += w / sum * p.0;
+                y += w / sum * p.1;
+            }
+            // 2% towards the centroid: off the boundary, so "strictly inside" stays decidable.
+            let (x, y) = (0.98 * x + 0.02 * centroid.0, 0.98 * y + 0.02 * centroid.1);
+            let r2 = x * x + y * y;
+            Complex::new(x, y).scale(1.0 / (1.0 + (1.0 - r2).max(0.0).sqrt()))
+        })
+        .collect()
+}
+
+/// A Klein point strictly inside a counter-clockwise convex polygon (by a small margin).
+fn strictly_inside(polygon: &[(f64, f64)], z: (f64, f64)) -> bool {
+    let n = polygon.len();
+    (0..n).all(|i| {
+        let (p, q) = (polygon[i], polygon[(i + 1) % n]);
+        let length = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
+        cross(p, q, z) > 1e-9 * length.max(1e-12)
+    })
+}
+
 /// Why no alignment was found, with how far the search got.
 #[derive(Clone, Debug, Serialize)]
 pub struct AlignFailure {

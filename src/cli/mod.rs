@@ -1,10 +1,12 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file and only turns library
 //! results into text, JSON or files.
 
+mod align;
 mod bench;
 mod bench_peers;
 mod info;
 mod list;
+mod matches;
 mod plane;
 mod targets;
 mod verify;
@@ -36,6 +38,8 @@ enum Command {
     Bench(bench::BenchArgs),
     Plane(plane::PlaneArgs),
     Targets(targets::TargetsArgs),
+    Match(matches::MatchArgs),
+    Align(align::AlignArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -83,6 +87,8 @@ pub fn run() -> ExitCode {
         Command::Bench(args) => bench::run(args),
         Command::Plane(args) => plane::run(args),
         Command::Targets(args) => targets::run(args),
+        Command::Match(args) => matches::run(args),
+        Command::Align(args) => align::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

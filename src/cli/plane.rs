@@ -107,7 +107,7 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
 
 /// Writes to a temporary file beside the target, then renames it over the target, so a reader
 /// never sees half a file.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+pub(super) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     let fail =
         |e: std::io::Error| CliError::failure(format!("cannot write {}: {e}", path.display()));
     let dir = path

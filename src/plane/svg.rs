@@ -218,12 +218,41 @@ fn escape(text: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// A geodesic polygon drawn over the model (an aligned region and its copies).
+#[derive(Clone, Debug)]
+pub struct OverlayPolygon {
+    pub corners: Vec<Complex>,
+    pub fill: String,
+    pub fill_opacity: f64,
+    pub stroke: String,
+    /// Stroke width as a fraction of the picture's size.
+    pub stroke_width: f64,
+}
+
+/// What is drawn over a plane model: polygons (in order, later ones on top) and labelled points.
+#[derive(Clone, Debug, Default)]
+pub struct Overlay {
+    pub polygons: Vec<OverlayPolygon>,
+    pub points: Vec<(Complex, String)>,
+}
+
 /// The picture of a plane model with a face colouring.
 pub fn plane_svg(
     model: &PlaneModel,
     colouring: &FaceColouring,
     group: &Group,
     options: &SvgOptions,
+) -> String {
+    plane_svg_with(model, colouring, group, options, &Overlay::default())
+}
+
+/// The picture of a plane model with a face colouring and an overlay on top.
+pub fn plane_svg_with(
+    model: &PlaneModel,
+    colouring: &FaceColouring,
+    group: &Group,
+    options: &SvgOptions,
+    overlay: &Overlay,
 ) -> String {
     let size = options.size;
     let view = View::of(model, size);
@@ -326,8 +355,40 @@ pub fn plane_svg(
     if options.pairings {
         draw_pairings(&mut out, model, &view);
     }
+    draw_overlay(&mut out, &view, overlay, size);
     out.push_str("</svg>\n");
     out
+}
+
+fn draw_overlay(out: &mut String, view: &View, overlay: &Overlay, size: f64) {
+    for p in &overlay.polygons {
+        let mut d = String::new();
+        view.polygon(&mut d, &p.corners);
+        let _ = writeln!(
+            out,
+            r#"<path d="{d}" fill="{}" fill-opacity="{:.3}" stroke="{}" stroke-width="{:.3}" stroke-linejoin="round" class="overlay"/>"#,
+            p.fill,
+            p.fill_opacity,
+            p.stroke,
+            p.stroke_width * size
+        );
+    }
+    let radius = size / 220.0;
+    for (z, label) in &overlay.points {
+        let (x, y) = view.page(*z);
+        let _ = writeln!(
+            out,
+            r##"<circle cx="{x:.3}" cy="{y:.3}" r="{radius:.3}" fill="#000000" class="cone"/>"##
+        );
+        let _ = writeln!(
+            out,
+            r##"<text x="{:.3}" y="{:.3}" font-family="DejaVu Sans, sans-serif" font-size="{:.1}" fill="#000000">{}</text>"##,
+            x + 1.5 * radius,
+            y - 1.5 * radius,
+            4.0 * radius,
+            escape(label)
+        );
+    }
 }
 
 fn quantise(w: f64) -> f64 {

@@ -1,0 +1,512 @@
+//! Aligning a map on a matched target: which cone vectors to hand the search, and in what order.
+//!
+//! A target region read as a chain gives a cone vector (h₁ … h_n) of H_T, but a map realises only
+//! some vectors as convex chains in its plane. Two actions of H with one signature are the same
+//! up to homeomorphism exactly when their vectors lie in one orbit of the braid (Hurwitz) moves
+//! σ_i: (h_i, h_{i+1}) ↦ (h_{i+1}, h_{i+1}⁻¹ h_i h_{i+1}) and of Aut(H). So the driver reads the
+//! map's own genus-0 subgroup H_S as a chain too (which the map always realises, around its own
+//! region), looks for a braid of the target's vector that extends to an isomorphism onto the
+//! map's vector, and hands the braided vector to the search — which proves the alignment
+//! independently. When the orbit holds no such vector the actions differ and no alignment exists;
+//! when a region is no chain, the target's vectors go to the search directly.
+
+use super::chain::{boundary, chain, star_vector};
+use super::isomorphism::extend;
+use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
+use crate::factor::{RegionLimits, regions_where};
+use crate::group::{Element, Group, Subgroup};
+use crate::surface::Surface;
+use crate::target::{Target, TargetSurface};
+use serde::Serialize;
+use std::collections::HashMap;
+use std::time::Instant;
+
+/// How much to try per target.
+#[derive(Clone, Copy, Debug)]
+pub struct DriverLimits {
+    /// Per search of one cone vector.
+    pub search: SearchLimits,
+    /// Chain regions read on each side (target and map).
+    pub regions: usize,
+    /// Take-or-leave steps per region enumeration.
+    pub region_steps: u64,
+    /// Vectors visited in one braid orbit.
+    pub braid_states: usize,
+}
+
+impl Default for DriverLimits {
+    fn default() -> Self {
+        DriverLimits {
+            search: SearchLimits {
+                radius: 4.0,
+                max_nodes: 300_000,
+            },
+            regions: 4,
+            region_steps: 300_000,
+            braid_states: 200_000,
+        }
+    }
+}
+
+/// An alignment on a target, with the cone vector that was used.
+#[derive(Clone, Debug, Serialize)]
+pub struct TargetAlignment {
+    pub target: String,
+    pub h_order: usize,
+    pub signature: String,
+    /// The target's cone vector handed to the search, words in a, b, c, d (the chain region's
+    /// vector moved by `braid`).
+    pub vector: Vec<String>,
+    pub orders: Vec<u32>,
+    /// The braid applied to the region's chain vector: i for σ_i, −i for σ_i⁻¹ (1-based), left
+    /// to right. Empty: the stored region's own vector.
+    pub braid: Vec<i32>,
+    /// The target's chain region (tiles as words) whose vector was braided.
+    pub region: Vec<String>,
+    /// "braid" (matched to the map's own vector) or "direct".
+    pub method: &'static str,
+    pub alignment: Alignment,
+    #[serde(skip)]
+    pub rotations: Vec<Element>,
+}
+
+/// Why a target did not align, with what was tried.
+#[derive(Clone, Debug, Serialize)]
+pub struct TargetFailure {
+    pub target: String,
+    pub reason: FailureReason,
+    pub detail: String,
+    /// Searches run and their summed statistics.
+    pub searches: usize,
+    pub nodes: u64,
+    pub candidates: usize,
+    pub backtracks: u64,
+    pub closed: u64,
+    pub not_convex: u64,
+    pub isomorphism_failures: u64,
+    pub braid_states: usize,
+    pub seconds: f64,
+}
+
+/// A cone vector read off a chain region.
+#[derive(Clone, Debug)]
+pub struct ChainVector {
+    pub rotations: Vec<Element>,
+    pub orders: Vec<u32>,
+    pub region: Vec<Element>,
+    /// Read as a chain polygon (which the surface realises convexly around its own region),
+    /// else as a star from inside any region.
+    pub chain: bool,
+}
+
+/// The cone vectors of up to `limits.regions` chain regions of H (allowed tiles only), the
+/// given region first if it is one; each vector once.
+pub fn chain_vectors(
+    surface: &Surface,
+    h: &Subgroup,
+    first: Option<&[Element]>,
+    allowed: Option<&[bool]>,
+    limits: &DriverLimits,
+) -> Vec<ChainVector> {
+    let mut out: Vec<ChainVector> = Vec::new();
+    let push = |region: &[Element], out: &mut Vec<ChainVector>| {
+        if let Ok(c) = chain(surface, h, region)
+            && !out.iter().any(|v| v.rotations == c.rotations)
+        {
+            out.push(ChainVector {
+                rotations: c.rotations,
+                orders: c.orders,
+                region: region.to_vec(),
+                chain: true,
+            });
+        }
+    };
+    if let Some(r) = first {
+        push(r, &mut out);
+    }
+    let accept = |tiles: &[Element]| chain(surface, h, tiles).is_ok();
+    let search = regions_where(
+        surface,
+        h,
+        allowed,
+        RegionLimits {
+            max_regions: limits.regions,
+            max_steps: limits.region_steps,
+        },
+        &accept,
+    );
+    for r in &search.regions {
+        if out.len() >= limits.regions {
+            break;
+        }
+        push(&r.tiles, &mut out);
+    }
+    out
+}
+
+/// Standard generating vectors read off any region (chain or not), one per starting cone
+/// vertex of its boundary: the given region first, then the first regions found.
+pub fn star_vectors(
+    surface: &Surface,
+    h: &Subgroup,
+    first: Option<&[Element]>,
+    allowed: Option<&[bool]>,
+    limits: &DriverLimits,
+) -> Vec<ChainVector> {
+    let mut regions: Vec<Vec<Element>> = first.map(|r| vec![r.to_vec()]).unwrap_or_default();
+    if regions.is_empty() {
+        let found = regions_where(
+            surface,
+            h,
+            allowed,
+            RegionLimits {
+                max_regions: 1,
+                max_steps: limits.region_steps,
+            },
+            &|_| true,
+        );
+        regions.extend(found.regions.into_iter().map(|r| r.tiles));
+    }
+    let mut out: Vec<ChainVector> = Vec::new();
+    for region in regions {
+        let Ok(b) = boundary(surface, h, &region) else {
+            continue;
+        };
+        let cones = b.vertices.iter().filter(|v| v.cone_order > 1).count();
+        for start in 0..cones {
+            if let Some((rotations, orders)) = star_vector(surface, h, &b, start)
+                && !out.iter().any(|v| v.rotations == rotations)
+            {
+                out.push(ChainVector {
+                    rotations,
+                    orders,
+                    region: region.clone(),
+                    chain: false,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// One braid move on a vector: σ_i (positive) or σ_i⁻¹, i 0-based.
+fn braid_move(group: &Group, v: &mut [Element], orders: &mut [u32], i: usize, inverse: bool) {
+    let (x, y) = (v[i], v[i + 1]);
+    if inverse {
+        // (x, y) ↦ (x y x⁻¹, x)
+        v[i] = group.conjugate(y, x);
+        v[i + 1] = x;
+    } else {
+        // (x, y) ↦ (y, y⁻¹ x y)
+        v[i] = y;
+        v[i + 1] = group.conjugate(x, group.inverse(y));
+    }
+    orders.swap(i, i + 1);
+}
+
+/// The result of a walk over a braid orbit.
+pub struct BraidSearch {
+    pub found: Option<(Vec<Element>, Vec<u32>, Vec<i32>)>,
+    pub states: usize,
+    pub exhausted: bool,
+}
+
+/// Breadth first over the braid orbit of `h` (in `source`), for a vector w whose entries extend
+/// to an isomorphism w_k ↦ v_k onto the map's vector `v` (in `target`).
+pub fn braid_to(
+    source: &Group,
+    h: &[Element],
+    h_orders: &[u32],
+    target: &Group,
+    v: &[Element],
+    v_orders: &[u32],
+    max_states: usize,
+) -> BraidSearch {
+    let n = h.len();
+    if n != v.len() {
+        return BraidSearch {
+            found: None,
+            states: 0,
+            exhausted: true,
+        };
+    }
+    let mut sorted_h = h_orders.to_vec();
+    let mut sorted_v = v_orders.to_vec();
+    sorted_h.sort_unstable();
+    sorted_v.sort_unstable();
+    if sorted_h != sorted_v {
+        return BraidSearch {
+            found: None,
+            states: 0,
+            exhausted: true,
+        };
+    }
+    let mut states: Vec<(Vec<Element>, Vec<u32>, usize, i32)> =
+        vec![(h.to_vec(), h_orders.to_vec(), usize::MAX, 0)];
+    let mut seen: HashMap<Vec<Element>, ()> = HashMap::from([(h.to_vec(), ())]);
+    let mut head = 0;
+    while head < states.len() {
+        let (w, orders) = (states[head].0.clone(), states[head].1.clone());
+        if orders == v_orders && extend(source, &w, target, v).is_ok() {
+            let mut braid = Vec::new();
+            let mut at = head;
+            while states[at].2 != usize::MAX {
+                braid.push(states[at].3);
+                at = states[at].2;
+            }
+            braid.reverse();
+            return BraidSearch {
+                found: Some((w, orders, braid)),
+                states: states.len(),
+                exhausted: false,
+            };
+        }
+        for i in 0..n - 1 {
+            for inverse in [false, true] {
+                if states.len() >= max_states {
+                    break;
+                }
+                let mut next = w.clone();
+                let mut next_orders = orders.clone();
+                braid_move(source, &mut next, &mut next_orders, i, inverse);
+                if seen.insert(next.clone(), ()).is_none() {
+                    let mv = if inverse {
+                        -(i as i32 + 1)
+                    } else {
+                        i as i32 + 1
+                    };
+                    states.push((next, next_orders, head, mv));
+                }
+            }
+        }
+        head += 1;
+    }
+    BraidSearch {
+        found: None,
+        exhausted: states.len() < max_states,
+        states: states.len(),
+    }
+}
+
+/// The map side of an alignment: its surface and the genus-0 subgroups that match the target.
+pub struct MapSide<'a> {
+    pub surface: &'a Surface,
+    pub p: u32,
+    pub q: u32,
+}
+
+/// Aligns a map on one target: braided target vectors matched to the map's own chain vectors of
+/// each matching H_S first, then the target's chain vectors as they are.
+pub fn align_on_target(
+    map: &MapSide,
+    subgroups: &[Subgroup],
+    ts: &TargetSurface,
+    target: &Target,
+    limits: &DriverLimits,
+) -> Result<TargetAlignment, TargetFailure> {
+    let start = Instant::now();
+    let tg = &ts.surface.group;
+    let sg = &map.surface.group;
+    let outer: Vec<bool> = ts.wall.iter().map(|&w| w == 0).collect();
+    let mut target_vectors = chain_vectors(
+        &ts.surface,
+        &target.subgroup,
+        Some(&target.region_tiles),
+        Some(&outer),
+        limits,
+    );
+    target_vectors.extend(star_vectors(
+        &ts.surface,
+        &target.subgroup,
+        Some(&target.region_tiles),
+        Some(&outer),
+        limits,
+    ));
+    let mut failure = TargetFailure {
+        target: target.id.clone(),
+        reason: FailureReason::NoCandidatePoint,
+        detail: String::new(),
+        searches: 0,
+        nodes: 0,
+        candidates: 0,
+        backtracks: 0,
+        closed: 0,
+        not_convex: 0,
+        isomorphism_failures: 0,
+        braid_states: 0,
+        seconds: 0.0,
+    };
+    if target_vectors.is_empty() {
+        failure.reason = FailureReason::RelationsNeverClosed;
+        failure.detail = "the target's region gave no cone vector".to_string();
+        failure.seconds = start.elapsed().as_secs_f64();
+        return Err(failure);
+    }
+    let success = |v: &ChainVector,
+                   rotations: Vec<Element>,
+                   orders: Vec<u32>,
+                   braid: Vec<i32>,
+                   method,
+                   alignment: Alignment| TargetAlignment {
+        target: target.id.clone(),
+        h_order: target.h_order,
+        signature: target.signature.clone(),
+        vector: rotations.iter().map(|&x| tg.word(x).to_string()).collect(),
+        orders,
+        braid,
+        region: v.region.iter().map(|&t| tg.word(t).to_string()).collect(),
+        method,
+        alignment,
+        rotations,
+    };
+    let record = |f: &AlignFailure, failure: &mut TargetFailure| {
+        failure.searches += 1;
+        failure.nodes += f.stats.nodes;
+        failure.candidates = failure.candidates.max(f.stats.candidates);
+        failure.backtracks += f.stats.backtracks;
+        failure.closed += f.stats.closed;
+        failure.not_convex += f.stats.not_convex;
+        failure.isomorphism_failures += f.stats.isomorphism_failures;
+        failure.reason = f.reason;
+    };
+    // Braid the target's vector onto the map's own vector of each matching class: a chain
+    // vector (realised convexly around the map's own region) when there is one.
+    let h0 = &target_vectors[0];
+    let mut inequivalent_classes = 0;
+    for h_s in subgroups {
+        let mut map_vectors = chain_vectors(map.surface, h_s, None, None, limits);
+        map_vectors.extend(star_vectors(map.surface, h_s, None, None, limits));
+        for mv in &map_vectors {
+            let walk = braid_to(
+                tg,
+                &h0.rotations,
+                &h0.orders,
+                sg,
+                &mv.rotations,
+                &mv.orders,
+                limits.braid_states,
+            );
+            failure.braid_states += walk.states;
+            let Some((w, orders, braid)) = walk.found else {
+                if walk.exhausted {
+                    // every standard vector of one action lies in one braid orbit
+                    inequivalent_classes += 1;
+                    break;
+                }
+                continue;
+            };
+            let cone = ConeVector {
+                group: tg,
+                rotations: w.clone(),
+                orders: orders.clone(),
+            };
+            match align(sg, map.p, map.q, &cone, limits.search) {
+                Ok(a) => return Ok(success(h0, w, orders, braid, "braid", a)),
+                Err(f) => record(&f, &mut failure),
+            }
+        }
+    }
+    if inequivalent_classes == subgroups.len() {
+        failure.reason = FailureReason::NoIsomorphism;
+        failure.detail = format!(
+            "the target's cone vector and the map's, for each of the {} matching class(es) of \
+             H_S, lie in different braid orbits: the actions of H differ topologically, so no \
+             alignment exists",
+            subgroups.len()
+        );
+        failure.seconds = start.elapsed().as_secs_f64();
+        return Err(failure);
+    }
+    for v in &target_vectors {
+        let cone = ConeVector {
+            group: tg,
+            rotations: v.rotations.clone(),
+            orders: v.orders.clone(),
+        };
+        match align(sg, map.p, map.q, &cone, limits.search) {
+            Ok(a) => {
+                return Ok(success(
+                    v,
+                    v.rotations.clone(),
+                    v.orders.clone(),
+                    Vec::new(),
+                    "direct",
+                    a,
+                ));
+            }
+            Err(f) => record(&f, &mut failure),
+        }
+    }
+    failure.detail = format!(
+        "{} target cone vector(s) searched directly; {} of {} matching class(es) of H_S proven \
+         to act differently",
+        target_vectors.len(),
+        inequivalent_classes,
+        subgroups.len()
+    );
+    failure.seconds = start.elapsed().as_secs_f64();
+    Err(failure)
+}
+
+/// Every matched target tried in turn (fewest cone points first, then largest H): the first
+/// alignment, and why the targets before it failed.
+pub struct MapAttempts {
+    pub found: Option<TargetAlignment>,
+    pub failures: Vec<TargetFailure>,
+}
+
+/// Aligns a map on its matched targets (only `only` when given), stopping at the first success.
+pub fn align_on_matches(
+    catalogue: &crate::catalog::Catalogue,
+    map: &MapSide,
+    index: &super::matching::TargetIndex,
+    matches: &[super::matching::Match],
+    only: Option<&str>,
+    limits: &DriverLimits,
+) -> MapAttempts {
+    let mut by_target: Vec<(usize, Vec<Subgroup>)> = Vec::new();
+    for m in matches {
+        if only.is_some_and(|id| id != m.target) {
+            continue;
+        }
+        match by_target.iter_mut().find(|(i, _)| *i == m.target_index) {
+            Some((_, hs)) => hs.push(m.subgroup.clone()),
+            None => by_target.push((m.target_index, vec![m.subgroup.clone()])),
+        }
+    }
+    by_target.sort_by_key(|(i, _)| {
+        let t = &index.targets[*i];
+        (
+            t.cone_orders.len(),
+            std::cmp::Reverse(t.h_order),
+            t.id.clone(),
+        )
+    });
+    let mut surfaces: HashMap<(String, String), TargetSurface> = HashMap::new();
+    let mut failures = Vec::new();
+    for (i, subgroups) in by_target {
+        let target = &index.targets[i];
+        let key = (target.base.clone(), target.chops.clone());
+        if !surfaces.contains_key(&key) {
+            let base = catalogue
+                .find(&target.base)
+                .expect("a target's base is in the catalogue");
+            let chops = crate::target::Chops::parse(&target.chops).expect("stored chops parse");
+            let ts = TargetSurface::build(base, chops).expect("target surfaces enumerate");
+            surfaces.insert(key.clone(), ts);
+        }
+        match align_on_target(map, &subgroups, &surfaces[&key], target, limits) {
+            Ok(found) => {
+                return MapAttempts {
+                    found: Some(found),
+                    failures,
+                };
+            }
+            Err(f) => failures.push(f),
+        }
+    }
+    MapAttempts {
+        found: None,
+        failures,
+    }
+}

@@ -1,0 +1,57 @@
+//! `regmap match NAME`: the targets a map (or dual) could be drawn on, found by looking its
+//! genus-0 subgroups up in the index of targets of its genus.
+
+use super::{CliError, print_json};
+use regmap::align::matching::matches_of;
+use regmap::catalog::Catalogue;
+
+/// List the targets a map could be drawn on: target id, |H|, signature, structure of H.
+///
+/// A match means genus, |H|, the signature and the fingerprint of H agree between a subgroup H_S
+/// of the map's rotation group (up to conjugacy) and a target's H_T; `regmap align` proves it.
+#[derive(clap::Args)]
+pub struct MatchArgs {
+    /// Map name, e.g. R7.1, R3.1' (dual).
+    name: String,
+    /// Print a JSON array instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: MatchArgs) -> Result<(), CliError> {
+    let catalogue = Catalogue::shipped();
+    let map = catalogue.find(&args.name)?;
+    let (_, index, found) = matches_of(catalogue, map)?;
+    if args.json {
+        return print_json(&found);
+    }
+    println!(
+        "{:<34} {:>6}  {:<28} {:<16} H_S class",
+        "target", "|H|", "signature", "structure"
+    );
+    for m in &found {
+        let structure = m.structure.clone().unwrap_or_else(|| {
+            format!(
+                "orders {:?}, centre {}, derived {}",
+                m.fingerprint.element_orders, m.fingerprint.centre, m.fingerprint.derived
+            )
+        });
+        println!(
+            "{:<34} {:>6}  {:<28} {:<16} <{}> ({} conjugates)",
+            m.target,
+            m.h_order,
+            m.signature,
+            structure,
+            m.map_subgroup.join(", "),
+            m.conjugates
+        );
+    }
+    eprintln!(
+        "{} matches of {} among {} targets of genus {}",
+        found.len(),
+        map.name(),
+        index.targets.len(),
+        map.genus()
+    );
+    Ok(())
+}
