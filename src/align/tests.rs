@@ -150,3 +150,229 @@ fn r5_6_aligns_on_the_doubled_4_hosohedron_target() {
         SearchLimits::default(),
     );
 }
+
+use crate::align::driver::{
+    DriverLimits, MapSide, align_on_matches, align_on_target, braid_to, chain_vectors, star_vectors,
+};
+use crate::align::matching::{TargetIndex, genus_zero_classes, matches};
+use crate::catalog::MapRef;
+use crate::surface::Surface;
+
+/// Aligns a map on its matches (one target when given) and checks the proof and the tiling.
+fn drive(map: &str, only: Option<&str>) -> crate::align::driver::TargetAlignment {
+    let cat = Catalogue::shipped();
+    let m = cat.find(map).unwrap();
+    let surface = Surface::regular(m).unwrap();
+    let (p, q) = m.pq();
+    let index = TargetIndex::of_genus(cat, m.genus() as i64);
+    let found = matches(&surface, &index);
+    let side = MapSide {
+        surface: &surface,
+        p,
+        q,
+    };
+    let attempts = align_on_matches(cat, &side, &index, &found, only, &DriverLimits::default());
+    let aligned = attempts
+        .found
+        .unwrap_or_else(|| panic!("{map}: {:?}", attempts.failures));
+    // The proof, rebuilt from the reported rotations and images.
+    let target = index
+        .targets
+        .iter()
+        .find(|t| t.id == aligned.target)
+        .unwrap();
+    let ts = target_surface(&target.base, &target.chops);
+    let cone = ConeVector {
+        group: &ts.surface.group,
+        rotations: aligned.rotations.clone(),
+        orders: aligned.orders.clone(),
+    };
+    let images: Vec<_> = aligned.alignment.cones.iter().map(|c| c.element).collect();
+    let phi = extend(&ts.surface.group, &cone.rotations, &surface.group, &images).unwrap();
+    assert_eq!(phi.order(), target.h_order, "{map}");
+    assert_eq!(
+        ts.surface.group.subgroup(&cone.rotations).order(),
+        target.h_order
+    );
+    let (overlapping, samples) = aligned.alignment.overlapping_samples(100);
+    assert_eq!(overlapping, 0, "{map}: copies overlap ({samples} samples)");
+    assert!(samples >= 100 * (1 + 2 * (aligned.orders.len() - 1)));
+    aligned
+}
+
+#[test]
+fn the_must_show_maps_align_with_non_overlapping_copies() {
+    let cases = [
+        ("R5.6", Some("hosohedron-4+d/MN/16a")),
+        ("R3.1", Some("tetrahedron+d/M/24a")),
+        ("R7.1", None),
+        ("R4.2", None),
+        ("R4.2'", None),
+        ("R9.16", None),
+        ("R9.16'", None),
+        ("R19.3", None),
+        ("R19.3'", None),
+        ("R29.10", None),
+        ("R29.10'", None),
+    ];
+    for (map, only) in cases {
+        let a = drive(map, only);
+        if let Some(id) = only {
+            assert_eq!(a.target, id);
+        }
+    }
+}
+
+#[test]
+fn hurwitz_map_aligns_on_the_s3_torus_target_but_not_on_the_c2_cubed_ones() {
+    let a = drive("R7.1", None);
+    assert_eq!(a.target, "T36-1-1+d/M/6a");
+    assert_eq!(a.orders.len(), 7);
+    // The C2³ targets of genus 7 act differently: each involution of R7.1's C2³ fixes one
+    // orbit of edge midpoints, while these targets repeat involutions among their cone points.
+    let cat = Catalogue::shipped();
+    let m = cat.find("R7.1").unwrap();
+    let surface = Surface::regular(m).unwrap();
+    let index = TargetIndex::of_genus(cat, 7);
+    let found = matches(&surface, &index);
+    let side = MapSide {
+        surface: &surface,
+        p: 3,
+        q: 7,
+    };
+    let id = "hosohedron-8+d/M/8a";
+    let target = index.targets.iter().find(|t| t.id == id).unwrap();
+    let ts = target_surface("hosohedron-8", "M");
+    let subgroups: Vec<_> = found
+        .iter()
+        .filter(|x| x.target == id)
+        .map(|x| x.subgroup.clone())
+        .collect();
+    let failure = align_on_target(&side, &subgroups, &ts, target, &DriverLimits::default())
+        .expect_err("different actions cannot align");
+    assert_eq!(failure.reason, FailureReason::NoIsomorphism);
+    assert_eq!(failure.searches, 0, "proven before any search");
+}
+
+#[test]
+fn braid_moves_keep_the_product_and_the_group() {
+    let ts = target_surface("tetrahedron", "M");
+    let t = targets_on(&ts, &TargetLimits::default())
+        .targets
+        .into_iter()
+        .find(|t| t.id == "tetrahedron+d/M/24a")
+        .unwrap();
+    let g = &ts.surface.group;
+    let v = &chain_vectors(
+        &ts.surface,
+        &t.subgroup,
+        Some(&t.region_tiles),
+        None,
+        &DriverLimits::default(),
+    )[0];
+    // The orbit walk to its own vector finds it at once; to a conjugate it needs no move either
+    // (an inner automorphism), and every vector it visits keeps product 1 and generates H_T.
+    let found = braid_to(g, &v.rotations, &v.orders, g, &v.rotations, &v.orders, 10);
+    assert_eq!(found.found.unwrap().2, Vec::<i32>::new());
+    let rotated: Vec<_> = v.rotations[1..]
+        .iter()
+        .chain(&v.rotations[..1])
+        .copied()
+        .collect();
+    let orders: Vec<u32> = v.orders[1..]
+        .iter()
+        .chain(&v.orders[..1])
+        .copied()
+        .collect();
+    let walk = braid_to(g, &v.rotations, &v.orders, g, &rotated, &orders, 100_000);
+    let (w, w_orders, braid) = walk
+        .found
+        .expect("a cyclic shift is a braid up to conjugacy");
+    assert!(!braid.is_empty());
+    assert_eq!(w.iter().fold(0, |x, &y| g.mul(x, y)), 0);
+    assert_eq!(g.subgroup(&w).order(), 24);
+    for (&x, &m) in w.iter().zip(&w_orders) {
+        assert_eq!(g.element_order(x), m);
+    }
+}
+
+#[test]
+fn a_chain_region_read_as_a_star_gives_its_chain_vector() {
+    let ts = target_surface("hosohedron-4", "MN");
+    let t = targets_on(&ts, &TargetLimits::default())
+        .targets
+        .into_iter()
+        .find(|t| t.id == "hosohedron-4+d/MN/16a")
+        .unwrap();
+    let limits = DriverLimits::default();
+    let chains = chain_vectors(
+        &ts.surface,
+        &t.subgroup,
+        Some(&t.region_tiles),
+        None,
+        &limits,
+    );
+    let stars = star_vectors(
+        &ts.surface,
+        &t.subgroup,
+        Some(&t.region_tiles),
+        None,
+        &limits,
+    );
+    assert!(!stars.is_empty());
+    assert!(
+        stars.iter().any(|s| s.rotations == chains[0].rotations),
+        "the star from B₁ is the chain"
+    );
+}
+
+/// Maps of genus 2..=max_genus (and their duals), reflexible ones only.
+fn maps_up_to(max_genus: u32) -> Vec<MapRef<'static>> {
+    Catalogue::shipped()
+        .entries
+        .iter()
+        .filter(|e| (2..=max_genus).contains(&e.genus) && e.listed_reflexible)
+        .flat_map(|entry| {
+            [false, true]
+                .into_iter()
+                .map(move |dual| MapRef { entry, dual })
+        })
+        .collect()
+}
+
+#[test]
+fn every_small_map_aligns_on_itself_through_its_chain_regions() {
+    let limits = DriverLimits {
+        regions: 1,
+        region_steps: 20_000,
+        ..DriverLimits::default()
+    };
+    let mut cases = 0;
+    for map in maps_up_to(3) {
+        let surface = Surface::regular(map).unwrap();
+        let (p, q) = map.pq();
+        let whole = surface.tiles() / 2;
+        for (class, _) in genus_zero_classes(&surface, whole) {
+            let h = &class.subgroup;
+            let Some(v) = chain_vectors(&surface, h, None, None, &limits)
+                .into_iter()
+                .next()
+            else {
+                continue;
+            };
+            let cone = ConeVector {
+                group: &surface.group,
+                rotations: v.rotations.clone(),
+                orders: v.orders.clone(),
+            };
+            let found = align(&surface.group, p, q, &cone, limits.search)
+                .unwrap_or_else(|f| panic!("{}: |H| = {}: {:?}", map.name(), h.order(), f));
+            let images: Vec<_> = found.cones.iter().map(|c| c.element).collect();
+            let phi = extend(&surface.group, &v.rotations, &surface.group, &images).unwrap();
+            assert_eq!(phi.order(), h.order());
+            assert_eq!(found.overlapping_samples(20).0, 0, "{}", map.name());
+            cases += 1;
+        }
+    }
+    assert!(cases > 50, "only {cases} cases");
+}
