@@ -32,6 +32,8 @@ pub struct DriverLimits {
     pub region_steps: u64,
     /// Vectors visited in one braid orbit.
     pub braid_states: usize,
+    /// Target vectors searched as they are, when no braid reached the map's vector.
+    pub direct_vectors: usize,
 }
 
 impl Default for DriverLimits {
@@ -44,6 +46,7 @@ impl Default for DriverLimits {
             regions: 4,
             region_steps: 300_000,
             braid_states: 200_000,
+            direct_vectors: 4,
         }
     }
 }
@@ -303,7 +306,7 @@ pub fn align_on_target(
     ts: &TargetSurface,
     target: &Target,
     limits: &DriverLimits,
-) -> Result<TargetAlignment, TargetFailure> {
+) -> Result<TargetAlignment, Box<TargetFailure>> {
     let start = Instant::now();
     let tg = &ts.surface.group;
     let sg = &map.surface.group;
@@ -340,7 +343,7 @@ pub fn align_on_target(
         failure.reason = FailureReason::RelationsNeverClosed;
         failure.detail = "the target's region gave no cone vector".to_string();
         failure.seconds = start.elapsed().as_secs_f64();
-        return Err(failure);
+        return Err(Box::new(failure));
     }
     let success = |v: &ChainVector,
                    rotations: Vec<Element>,
@@ -415,9 +418,9 @@ pub fn align_on_target(
             subgroups.len()
         );
         failure.seconds = start.elapsed().as_secs_f64();
-        return Err(failure);
+        return Err(Box::new(failure));
     }
-    for v in &target_vectors {
+    for v in target_vectors.iter().take(limits.direct_vectors) {
         let cone = ConeVector {
             group: tg,
             rotations: v.rotations.clone(),
@@ -445,7 +448,7 @@ pub fn align_on_target(
         subgroups.len()
     );
     failure.seconds = start.elapsed().as_secs_f64();
-    Err(failure)
+    Err(Box::new(failure))
 }
 
 /// Every matched target tried in turn (fewest cone points first, then largest H): the first
@@ -502,7 +505,7 @@ pub fn align_on_matches(
                     failures,
                 };
             }
-            Err(f) => failures.push(f),
+            Err(f) => failures.push(*f),
         }
     }
     MapAttempts {
