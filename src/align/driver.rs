@@ -443,7 +443,7 @@ pub fn align_on_target(
     failure.detail = format!(
         "{} target cone vector(s) searched directly; {} of {} matching class(es) of H_S proven \
          to act differently",
-        target_vectors.len(),
+        target_vectors.len().min(limits.direct_vectors),
         inequivalent_classes,
         subgroups.len()
     );

@@ -32,6 +32,9 @@ pub struct AlignArgs {
     /// SVG file to write [default: output/NAME/align.svg, a dual's NAME ending in -dual].
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Also render the picture to this PNG file (1000 × 1000).
+    #[arg(long)]
+    png: Option<PathBuf>,
     /// Hyperbolic distance from the origin within which cone points are sought.
     #[arg(long, default_value_t = DriverLimits::default().search.radius)]
     radius: f64,
@@ -153,6 +156,10 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
     let model = PlaneModel::build(&regular.group)?;
     let svg = picture(&model, &regular, &aligned, map.name());
     write_atomically(&svg_path, svg.as_bytes())?;
+    if let Some(png_path) = &args.png {
+        let png = regmap::plane::png::render_png(&svg, 1000).map_err(CliError::failure)?;
+        write_atomically(png_path, &png)?;
+    }
     let (overlapping, samples) = aligned.alignment.overlapping_samples(200);
     let generators: Vec<Generator> = aligned
         .vector
