@@ -326,7 +326,8 @@ fn a_chain_region_read_as_a_star_gives_its_chain_vector() {
     );
 }
 
-/// Maps of genus 2..=max_genus (and their duals), reflexible ones only.
+/// Maps of genus 2..=max_genus (and their duals), reflexible ones only (392 genus-0 chain
+/// self-alignments up to genus 4).
 fn maps_up_to(max_genus: u32) -> Vec<MapRef<'static>> {
     Catalogue::shipped()
         .entries
@@ -348,7 +349,7 @@ fn every_small_map_aligns_on_itself_through_its_chain_regions() {
         ..DriverLimits::default()
     };
     let mut cases = 0;
-    for map in maps_up_to(3) {
+    for map in maps_up_to(4) {
         let surface = Surface::regular(map).unwrap();
         let (p, q) = map.pq();
         let whole = surface.tiles() / 2;
@@ -374,5 +375,5 @@ fn every_small_map_aligns_on_itself_through_its_chain_regions() {
             cases += 1;
         }
     }
-    assert!(cases > 50, "only {cases} cases");
+    assert!(cases > 300, "only {cases} cases");
 }
