@@ -296,7 +296,15 @@ pub fn corner_candidates(group: &Group, triangle: &Triangle, radius: f64) -> Vec
         }
     }
     let mut list: Vec<CornerPoint> = corners.into_values().collect();
-    list.sort_by(|a, b| a.distance.total_cmp(&b.distance).then(a.kind.cmp(&b.kind)));
+    // Position breaks the ties, so the search order (and its statistics) never depends on the
+    // hash map's iteration order.
+    list.sort_by(|a, b| {
+        a.distance
+            .total_cmp(&b.distance)
+            .then(a.kind.cmp(&b.kind))
+            .then(a.point.im.total_cmp(&b.point.im))
+            .then(a.point.re.total_cmp(&b.point.re))
+    });
     list
 }
 
