@@ -88,6 +88,8 @@ pub struct TargetFailure {
     pub not_convex: u64,
     pub isomorphism_failures: u64,
     pub braid_states: usize,
+    /// The braid orbits showed that the actions differ: no alignment exists at all.
+    pub proven_inequivalent: bool,
     pub seconds: f64,
 }
 
@@ -337,6 +339,7 @@ pub fn align_on_target(
         not_convex: 0,
         isomorphism_failures: 0,
         braid_states: 0,
+        proven_inequivalent: false,
         seconds: 0.0,
     };
     if target_vectors.is_empty() {
@@ -411,6 +414,7 @@ pub fn align_on_target(
     }
     if inequivalent_classes == subgroups.len() {
         failure.reason = FailureReason::NoIsomorphism;
+        failure.proven_inequivalent = true;
         failure.detail = format!(
             "the target's cone vector and the map's, for each of the {} matching class(es) of \
              H_S, lie in different braid orbits: the actions of H differ topologically, so no \

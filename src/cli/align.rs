@@ -41,6 +41,9 @@ pub struct AlignArgs {
     /// Search nodes per cone vector before giving up.
     #[arg(long, default_value_t = DriverLimits::default().search.max_nodes)]
     max_nodes: u64,
+    /// Take-or-leave steps per fundamental-region enumeration (target and map).
+    #[arg(long, default_value_t = DriverLimits::default().region_steps)]
+    region_steps: u64,
 }
 
 #[derive(Serialize)]
@@ -57,6 +60,8 @@ struct Report<'a> {
     found: &'a TargetAlignment,
     /// h_k ↦ π(y_k) on the target's cone rotations, as words.
     generators: Vec<Generator>,
+    /// π(P_k) = π(y₁⋯y_k) in the map's group, k = 1 … n−1: the side pairings as words.
+    pairings: Vec<String>,
     overlapping_samples: usize,
     samples: usize,
     svg: String,
@@ -107,6 +112,7 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
     let mut limits = DriverLimits::default();
     limits.search.radius = args.radius;
     limits.search.max_nodes = args.max_nodes;
+    limits.region_steps = args.region_steps;
     let side = MapSide {
         surface: &surface,
         p,
@@ -130,6 +136,13 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
             attempts.failures.len()
         );
         for f in &attempts.failures {
+            if f.proven_inequivalent {
+                message.push_str(&format!(
+                    "\n  {}: different actions — {} ({} braid vectors, {:.2} s)",
+                    f.target, f.detail, f.braid_states, f.seconds
+                ));
+                continue;
+            }
             message.push_str(&format!(
                 "\n  {}: {} — {}; {} search(es), {} nodes, {} backtracks, {} closed, {} not \
                  convex, {} isomorphism failures, {} braid vectors, {:.2} s",
@@ -171,10 +184,18 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
             order: c.order,
         })
         .collect();
+    let group = &regular.group;
+    let mut prefix = 0;
+    let mut pairings = Vec::new();
+    for c in &aligned.alignment.cones[..aligned.alignment.cones.len().saturating_sub(1)] {
+        prefix = group.mul(prefix, c.element);
+        pairings.push(group.word(prefix).to_string());
+    }
     let report = Report {
         map: map.name(),
         found: &aligned,
         generators,
+        pairings,
         overlapping_samples: overlapping,
         samples,
         svg: svg_path.display().to_string(),
@@ -190,7 +211,12 @@ fn print_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]
     let a = report.found;
     let s = &a.alignment.stats;
     for f in failures {
-        println!("  ({} did not align: {})", f.target, f.reason);
+        let why = if f.proven_inequivalent {
+            "the actions differ".to_string()
+        } else {
+            f.reason.to_string()
+        };
+        println!("  ({} did not align: {why})", f.target);
     }
     println!(
         "{} on {}  |H| = {}  {}",
@@ -227,10 +253,10 @@ fn print_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]
             g.map
         );
     }
-    println!(
-        "  pairings: P_k = y1⋯y_k maps side B_k B_(k+1) onto B'_k B'_(k+1), k = 1 … {}",
-        a.alignment.cones.len().saturating_sub(1)
-    );
+    println!("  pairings: P_k = y1⋯y_k maps side B_k B_(k+1) onto B'_k B'_(k+1):");
+    for (k, w) in report.pairings.iter().enumerate() {
+        println!("    P{} = {w}", k + 1);
+    }
     println!(
         "  isomorphism H_T → H_S: {} elements, checked on every edge of H_T's Cayley graph",
         a.alignment.isomorphism.order()
