@@ -1,12 +1,14 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file and only turns library
 //! results into text, JSON or files.
 
+mod align;
 mod bench;
 mod bench_peers;
 mod build;
 mod check;
 mod info;
 mod list;
+mod matches;
 mod model;
 mod plane;
 mod search;
@@ -49,6 +51,8 @@ enum Command {
     Target(target::TargetArgs),
     Build(build::BuildArgs),
     Check(check::CheckArgs),
+    Match(matches::MatchArgs),
+    Align(align::AlignArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -101,6 +105,8 @@ pub fn run() -> ExitCode {
         Command::Target(args) => target::run(args),
         Command::Build(args) => build::run(args),
         Command::Check(args) => check::run(args),
+        Command::Match(args) => matches::run(args),
+        Command::Align(args) => align::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
