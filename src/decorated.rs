@@ -113,6 +113,52 @@ impl DecoratedSurface {
         Ok(Self::torus_44(b, subdivision))
     }
 
+    /// A space model from the mapping stage as a decorated surface, its faces coloured with at
+    /// most `colours` colours (neighbours differ where the search manages).
+    pub fn from_space_model(
+        name: &str,
+        genus: u32,
+        (p, q): (u32, u32),
+        model: &crate::mapping::SpaceModel,
+        colours: usize,
+    ) -> DecoratedSurface {
+        let positions = model
+            .positions
+            .iter()
+            .map(|v| DVec3::new(v[0], v[1], v[2]))
+            .collect();
+        let mut vertices: Vec<u32> = model
+            .cells
+            .edges
+            .iter()
+            .flat_map(|e| [e[0], e[e.len() - 1]])
+            .collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        let mut surface = DecoratedSurface {
+            name: name.to_string(),
+            genus,
+            p,
+            q,
+            mesh: TriMesh {
+                positions,
+                triangles: model.cells.triangles.clone(),
+            },
+            face_of_triangle: model
+                .cells
+                .triangle_face
+                .iter()
+                .map(|f| f.unwrap_or(0))
+                .collect(),
+            colour_of_triangle: Vec::new(),
+            palette: Vec::new(),
+            edges: model.cells.edges.clone(),
+            vertices,
+        };
+        surface.colour_faces(colours);
+        surface
+    }
+
     /// The map {4,4}_(b,0): a b×b grid of faces on a torus of revolution (major radius 2,
     /// minor radius 1), each face cut into n×n quads of two triangles (n raised so that there
     /// are at least 16 cells around).

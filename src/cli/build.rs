@@ -1,12 +1,14 @@
 //! `regmap build NAME`: the printable solids of a map, checked and exported into `DIR/NAME/`.
 
 use super::CliError;
+use regmap::align::SearchLimits;
 use regmap::catalog::Catalogue;
 use regmap::decorated::DecoratedSurface;
 use regmap::fabricate::bodies::fabricate;
 use regmap::fabricate::package::{BuildReport, Timings, peak_memory_mib, write_print};
 use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
 use regmap::fabricate::report::FabricationReport;
+use regmap::mapping::model::{build_on_some_target, targets_of_genus};
 use regmap::regular::RegularMap;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -47,8 +49,24 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     timings.peak_memory_mib.group = peak_memory_mib();
 
     let started = Instant::now();
-    let surface = DecoratedSurface::for_map(&facts.name, profile.tessellation.face_subdivision)
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let surface =
+        match DecoratedSurface::for_map(&facts.name, profile.tessellation.face_subdivision) {
+            Ok(s) => s,
+            // Genus ≥ 2: the space model of the mapping stage, on the first target that works.
+            Err(e) if map.genus() >= 2 => {
+                let targets = targets_of_genus(map.genus() as i64);
+                let (built, _) = build_on_some_target(map, SearchLimits::default(), &targets)
+                    .map_err(|(err, _)| CliError::input(format!("{e}; {err}")))?;
+                DecoratedSurface::from_space_model(
+                    &facts.name,
+                    map.genus(),
+                    (facts.p, facts.q),
+                    &built.model,
+                    profile.colours.limit as usize,
+                )
+            }
+            Err(e) => return Err(CliError::input(e.to_string())),
+        };
     timings.surface_ms = ms(started);
     timings.peak_memory_mib.surface = peak_memory_mib();
 
