@@ -3,6 +3,8 @@
 
 use regmap::catalog::Catalogue;
 use regmap::embed::embed;
+use regmap::fabricate::inspect::self_intersections;
+use regmap::fabricate::mesh::TriMesh;
 use regmap::regular::RegularMap;
 use regmap::target::{Chops, TargetLimits, TargetSurface, targets};
 use regmap::target_mesh::{MeshParams, target_faces, target_mesh};
@@ -90,4 +92,47 @@ fn every_target_up_to_genus_10_is_a_closed_surface_with_its_faces() {
             assert_eq!(patches.len(), target.faces, "{}", target.id);
         }
     }
+}
+
+#[test]
+fn target_command_writes_obj_and_glb_that_read_back() {
+    let dir = std::env::temp_dir().join(format!("regmap-target-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (obj, glb) = (dir.join("tetrus.obj"), dir.join("tetrus.glb"));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_regmap"))
+        .args(["target", "tetrahedron+d/M/24a", "--resolution", "2"])
+        .args([
+            "--obj",
+            obj.to_str().unwrap(),
+            "--glb",
+            glb.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&obj).unwrap();
+    let surface = regmap::verify::obj::parse(&text, "tetrus.obj").unwrap();
+    Fans::new(surface.cells.vertex_count, &surface.cells.triangles, &[]).unwrap();
+    let mut faces: Vec<u32> = surface
+        .cells
+        .triangle_face
+        .iter()
+        .map(|f| f.unwrap())
+        .collect();
+    faces.sort_unstable();
+    faces.dedup();
+    assert_eq!(faces.len(), 24, "the tetrus carries 24 faces");
+    let objects = regmap::fabricate::import::read_objects(&glb).unwrap();
+    let triangles: usize = objects.iter().map(|o| o.mesh.triangles.len()).sum();
+    assert_eq!(triangles, surface.cells.triangles.len());
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_regmap"))
+        .args(["target", "tetrahedron+d/M/24a", "--chop", "1.5"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

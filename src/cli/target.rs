@@ -2,6 +2,9 @@
 
 use super::{CliError, write_atomically};
 use regmap::catalog::Catalogue;
+use regmap::decorated::{Colour, PALETTE};
+use regmap::fabricate::export::{ColouredMesh, glb};
+use regmap::fabricate::mesh::TriMesh;
 use regmap::plane::svg::shades;
 use regmap::target::{TargetLimits, target_by_id};
 use regmap::target_mesh::{MeshParams, target_model};
@@ -17,6 +20,9 @@ pub struct TargetArgs {
     /// Write OBJ (+ MTL beside it).
     #[arg(long)]
     obj: Option<PathBuf>,
+    /// Write binary glTF for any viewer.
+    #[arg(long)]
+    glb: Option<PathBuf>,
     /// Grid cells along each half side of a tile.
     #[arg(long, default_value_t = 3)]
     resolution: usize,
@@ -95,6 +101,32 @@ pub fn run(args: TargetArgs) -> Result<(), CliError> {
         }
         write_atomically(&mtl_name, mtl.as_bytes())?;
         println!("  OBJ → {}", path.display());
+    }
+    if let Some(path) = &args.glb {
+        let colours: Vec<Colour> = PALETTE
+            .iter()
+            .map(|(name, rgb)| Colour {
+                name: name.to_string(),
+                rgb: *rgb,
+            })
+            .collect();
+        let colour_of_triangle: Vec<usize> = model
+            .face_of_triangle
+            .iter()
+            .map(|&f| f as usize % colours.len())
+            .collect();
+        // The GLB writer takes millimetres; the target is in units of the unit sphere.
+        let mesh = TriMesh {
+            positions: model.mesh.positions.iter().map(|p| *p * 50.0).collect(),
+            triangles: model.mesh.triangles.clone(),
+        };
+        let coloured = ColouredMesh {
+            mesh: &mesh,
+            colour_of_triangle: &colour_of_triangle,
+            colours: &colours,
+        };
+        write_atomically(path, &glb(&coloured, &target.id))?;
+        println!("  GLB → {}", path.display());
     }
     Ok(())
 }
