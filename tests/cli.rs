@@ -161,3 +161,30 @@ fn every_command_has_help() {
             .contains("hosohedron-n")
     );
 }
+
+#[test]
+fn a_reader_that_stops_early_is_no_error() {
+    // The whole list with duals is far more than a pipe holds, so the writer meets the close.
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_regmap"))
+        .args(["list", "--duals"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child
+        .stdout
+        .as_mut()
+        .unwrap()
+        .read_exact(&mut first)
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}

@@ -38,6 +38,14 @@ fn models_written_by_the_command_are_proved_by_verify() {
             json["verification"]["problems"].as_array().unwrap().len(),
             0
         );
+        let glb =
+            regmap::fabricate::import::read_objects(&out.join(map).join("surface.glb")).unwrap();
+        let obj_text = std::fs::read_to_string(&obj).unwrap();
+        let triangles = obj_text.lines().filter(|l| l.starts_with("f ")).count();
+        assert_eq!(
+            glb.iter().map(|o| o.mesh.triangles.len()).sum::<usize>(),
+            triangles
+        );
         let mtl = std::fs::read_to_string(out.join(map).join("surface.mtl")).unwrap();
         assert!(mtl.matches("newmtl").count() >= 2);
         // The surface carries the map, not its dual.

@@ -1,6 +1,6 @@
 //! `regmap list`: one line per map, computed from each map's flag group.
 
-use super::{CliError, print_json};
+use super::{CliError, print_json, print_text};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use regmap::catalog::{Catalogue, MapRef};
@@ -89,8 +89,8 @@ pub fn run(args: ListArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&rows);
     }
-    println!(
-        "{:<16} {:>5} {:>9} {:>6} {:>6} {:>6} {:>6}  notes",
+    let mut table = format!(
+        "{:<16} {:>5} {:>9} {:>6} {:>6} {:>6} {:>6}  notes\n",
         "name", "genus", "type", "petrie", "V", "E", "F"
     );
     for f in &rows {
@@ -101,8 +101,8 @@ pub fn run(args: ListArgs) -> Result<(), CliError> {
         if f.self_dual {
             notes.push("self-dual");
         }
-        println!(
-            "{:<16} {:>5} {:>9} {:>6} {:>6} {:>6} {:>6}  {}",
+        table.push_str(&format!(
+            "{:<16} {:>5} {:>9} {:>6} {:>6} {:>6} {:>6}  {}\n",
             f.name,
             f.genus,
             format!("{{{},{}}}", f.p, f.q),
@@ -111,7 +111,7 @@ pub fn run(args: ListArgs) -> Result<(), CliError> {
             f.edges,
             f.faces,
             notes.join(" ")
-        );
+        ));
     }
-    Ok(())
+    print_text(&table)
 }

@@ -2,9 +2,13 @@
 //! its provenance in model.json, and proved by the same check `regmap verify` runs.
 
 use super::{CliError, print_json, write_atomically};
+use glam::DVec3;
 use regmap::align::SearchLimits;
 use regmap::catalog::Catalogue;
 use regmap::colouring::face_colouring;
+use regmap::decorated::Colour;
+use regmap::fabricate::export::{ColouredMesh, glb};
+use regmap::fabricate::mesh::TriMesh;
 use regmap::mapping::model::{BuiltModel, build_on_some_target, build_on_target, targets_of_genus};
 use regmap::plane::svg::shades;
 use regmap::regular::RegularMap;
@@ -14,8 +18,8 @@ use std::path::PathBuf;
 
 /// Build the space model of a map: align a target's region in the map's hyperbolic plane, map the
 /// target mesh onto it, and write DIR/NAME/surface.obj (triangles grouped `g face_<i>` with
-/// `usemtl` of the face colour, map edges as `l` polylines grouped `g edge_<j>`), surface.mtl and
-/// model.json. The model is verified before it is written.
+/// `usemtl` of the face colour, map edges as `l` polylines grouped `g edge_<j>`), surface.mtl,
+/// surface.glb (faces in their colours) and model.json. The model is verified before it is written.
 #[derive(clap::Args)]
 pub struct ModelArgs {
     /// Map name, e.g. R3.1, R5.6, R7.1'.
@@ -115,6 +119,10 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         ));
     }
     write_atomically(&dir.join("surface.mtl"), mtl.as_bytes())?;
+    write_atomically(
+        &dir.join("surface.glb"),
+        &surface_glb(&built, &colour_of_face, colouring.colours),
+    )?;
     let report = ModelReport {
         map: map.name(),
         genus: map.genus(),
@@ -153,6 +161,44 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// The surface as binary glTF, faces in their colours (the GLB writer takes millimetres: the
+/// model, about two units across, is drawn 100 mm wide).
+fn surface_glb(built: &BuiltModel, colour_of_face: &dyn Fn(u32) -> u32, colours: usize) -> Vec<u8> {
+    let mesh = TriMesh {
+        positions: built
+            .model
+            .positions
+            .iter()
+            .map(|p| DVec3::new(p[0], p[1], p[2]) * 50.0)
+            .collect(),
+        triangles: built.model.cells.triangles.clone(),
+    };
+    let colour_of_triangle: Vec<usize> = built
+        .model
+        .cells
+        .triangle_face
+        .iter()
+        .map(|f| colour_of_face(f.unwrap_or(0)) as usize)
+        .collect();
+    let palette: Vec<Colour> = (0..colours)
+        .map(|k| {
+            let rgb = hex_rgb(&shades(k, colours).1).map(|c| (c * 255.0).round() as u8);
+            Colour {
+                name: format!("colour_{k}"),
+                rgb,
+            }
+        })
+        .collect();
+    glb(
+        &ColouredMesh {
+            mesh: &mesh,
+            colour_of_triangle: &colour_of_triangle,
+            colours: &palette,
+        },
+        &built.target.id,
+    )
 }
 
 fn hex_rgb(hex: &str) -> [f64; 3] {
