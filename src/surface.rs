@@ -5,7 +5,7 @@
 //! target surfaces (DESIGN.md §6) are the 4-, 5- and 6-gons left by chopping corners.
 
 use crate::catalog::MapRef;
-use crate::group::{EnumerationError, EnumerationLimits, Gen, Group, Partition, Word};
+use crate::group::{EnumerationError, EnumerationLimits, Gen, Group, IDENTITY, Partition, Word};
 use crate::regular::{A, B, C};
 
 /// One corner of the polygon: between side `u` (before it, cyclically) and side `v` (after it).
@@ -116,6 +116,40 @@ impl Surface {
     /// when the group has one (every relator even).
     pub fn parity(&self, tile: crate::group::Element) -> u32 {
         self.group.length(tile) % 2
+    }
+
+    /// The rotations about the corner points of a surface: every power of every corner rotation uv,
+    /// closed under conjugation by the generators. A subgroup with a genus-0 quotient is generated
+    /// by such elements, so these suffice to find every candidate H_S.
+    pub fn rotations_about_points(&self) -> Vec<crate::group::Element> {
+        let group = &self.group;
+        let mut member = vec![false; group.order()];
+        let mut pool = Vec::new();
+        for corner in &self.polygon.corners {
+            let uv = group.eval(&Word(vec![corner.u, corner.v]));
+            let mut power = uv;
+            while power != IDENTITY {
+                if !member[power as usize] {
+                    member[power as usize] = true;
+                    pool.push(power);
+                }
+                power = group.mul(power, uv);
+            }
+        }
+        let mut head = 0;
+        while head < pool.len() {
+            let x = pool[head];
+            head += 1;
+            for s in 0..group.generators() as Gen {
+                let y = group.right(group.left(s, x), s);
+                if !member[y as usize] {
+                    member[y as usize] = true;
+                    pool.push(y);
+                }
+            }
+        }
+        pool.sort_unstable();
+        pool
     }
 
     /// The tiles around the point of corner `corner` at tile `tile`, in cyclic order: t, t·u,

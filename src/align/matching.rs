@@ -4,7 +4,7 @@
 
 use crate::catalog::{Catalogue, MapRef};
 use crate::factor::{self, SubgroupLimits, subgroup_classes};
-use crate::group::{EnumerationLimits, Fingerprint, Gen, Group, IDENTITY, Subgroup, Word};
+use crate::group::{EnumerationLimits, Fingerprint, Gen, Group, Subgroup, Word};
 use crate::surface::Surface;
 use crate::target::{self, Target, TargetLimits};
 use serde::Serialize;
@@ -72,47 +72,13 @@ pub struct Match {
     pub subgroup: Subgroup,
 }
 
-/// The rotations about the corner points of a surface: every power of every corner rotation uv,
-/// closed under conjugation by the generators. A subgroup with a genus-0 quotient is generated
-/// by such elements, so these suffice to find every candidate H_S.
-pub fn rotations_about_points(surface: &Surface) -> Vec<crate::group::Element> {
-    let group = &surface.group;
-    let mut member = vec![false; group.order()];
-    let mut pool = Vec::new();
-    for corner in &surface.polygon.corners {
-        let uv = group.eval(&Word(vec![corner.u, corner.v]));
-        let mut power = uv;
-        while power != IDENTITY {
-            if !member[power as usize] {
-                member[power as usize] = true;
-                pool.push(power);
-            }
-            power = group.mul(power, uv);
-        }
-    }
-    let mut head = 0;
-    while head < pool.len() {
-        let x = pool[head];
-        head += 1;
-        for s in 0..group.generators() as Gen {
-            let y = group.right(group.left(s, x), s);
-            if !member[y as usize] {
-                member[y as usize] = true;
-                pool.push(y);
-            }
-        }
-    }
-    pool.sort_unstable();
-    pool
-}
-
 /// The genus-0 subgroup classes of a map's G⁺ up to order `max_order`, with their signatures.
 pub fn genus_zero_classes(
     surface: &Surface,
     max_order: usize,
 ) -> Vec<(factor::SubgroupClass, factor::Signature)> {
     let group = &surface.group;
-    let pool = rotations_about_points(surface);
+    let pool = surface.rotations_about_points();
     // Conjugacy in G⁺: mirror-image subgroups are told apart (R3.1's two classes of S4).
     let conjugators: Vec<Word> = (1..group.generators() as Gen)
         .map(|s| Word(vec![0, s]))

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::factor::check_region;
-use crate::group::EnumerationLimits;
+use crate::group::{EnumerationLimits, IDENTITY};
 
 /// The fingerprint of the Coxeter group with corner orders (ab, bc, ca), built on its own.
 fn coxeter_fingerprint(orders: [usize; 3]) -> Fingerprint {
@@ -164,7 +164,7 @@ fn rotations_about_points_generate_every_subgroup_with_a_genus_0_quotient() {
         let everything = genus_0(&factor::rotation_group(&ts.surface).elements);
         assert!(!everything.is_empty());
         assert_eq!(
-            genus_0(&ts.rotations_about_points()),
+            genus_0(&ts.surface.rotations_about_points()),
             everything,
             "{base}/{chops}"
         );

@@ -61,12 +61,7 @@ pub fn parse(text: &str, file: &str) -> Result<ObjSurface, ObjError> {
                 };
             }
             "f" => {
-                let n = out.positions.len();
-                let ids = rest
-                    .iter()
-                    .map(|w| vertex_index(w, n))
-                    .collect::<Result<Vec<u32>, String>>()
-                    .map_err(err)?;
+                let ids = vertex_indices(&rest, out.positions.len()).map_err(err)?;
                 if ids.len() < 3 {
                     return Err(err(format!("a face needs 3 vertices, found {}", ids.len())));
                 }
@@ -76,12 +71,7 @@ pub fn parse(text: &str, file: &str) -> Result<ObjSurface, ObjError> {
                 }
             }
             "l" => {
-                let n = out.positions.len();
-                let ids = rest
-                    .iter()
-                    .map(|w| vertex_index(w, n))
-                    .collect::<Result<Vec<u32>, String>>()
-                    .map_err(err)?;
+                let ids = vertex_indices(&rest, out.positions.len()).map_err(err)?;
                 if ids.len() < 2 {
                     return Err(err("a polyline needs at least 2 vertices".to_string()));
                 }
@@ -93,6 +83,11 @@ pub fn parse(text: &str, file: &str) -> Result<ObjSurface, ObjError> {
     }
     out.cells.vertex_count = out.positions.len();
     Ok(out)
+}
+
+/// The vertex references of an `f` or `l` statement.
+fn vertex_indices(words: &[&str], count: usize) -> Result<Vec<u32>, String> {
+    words.iter().map(|w| vertex_index(w, count)).collect()
 }
 
 /// An OBJ vertex reference (`7`, `7/2`, `7//3`, or `-1` counting back), as a 0-based index.
