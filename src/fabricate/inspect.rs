@@ -140,28 +140,7 @@ mod tests {
     use super::*;
 
     fn box_mesh(lo: DVec3, hi: DVec3) -> TriMesh {
-        let p = |i: u32| {
-            DVec3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        };
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        TriMesh::new(
-            (0..8).map(p).collect(),
-            quads
-                .iter()
-                .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
-                .collect(),
-        )
+        TriMesh::cuboid(lo, hi)
     }
 
     #[test]

@@ -408,28 +408,7 @@ mod tests {
     use super::*;
 
     fn cube_mesh(lo: f64, hi: f64) -> TriMesh {
-        let p = |i: u32| {
-            DVec3::new(
-                if i & 1 == 0 { lo } else { hi },
-                if i & 2 == 0 { lo } else { hi },
-                if i & 4 == 0 { lo } else { hi },
-            )
-        };
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        TriMesh::new(
-            (0..8).map(p).collect(),
-            quads
-                .iter()
-                .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
-                .collect(),
-        )
+        TriMesh::cuboid(DVec3::splat(lo), DVec3::splat(hi))
     }
 
     #[test]

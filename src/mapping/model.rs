@@ -3,10 +3,10 @@
 
 use super::{MappingError, MappingInput, SpaceModel, map_onto_target};
 use crate::align::chain::{Chain, chain};
+use crate::align::driver::{DriverLimits, chain_vectors};
 use crate::align::{Alignment, SearchLimits, align};
 use crate::catalog::{Catalogue, MapRef};
 use crate::embed::embed;
-use crate::factor::{RegionLimits, regions_where};
 use crate::regular::RegularMap;
 use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
 use crate::target_mesh::{MeshParams, target_mesh};
@@ -89,24 +89,22 @@ pub fn build_with(
     times.groups = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
-    let accept = |tiles: &[u32]| chain(&surface.surface, &target.subgroup, tiles).is_ok();
-    let limits_r = RegionLimits {
-        max_regions: CHAIN_REGIONS,
-        max_steps: 2_000_000,
+    let region_limits = DriverLimits {
+        regions: CHAIN_REGIONS + 1,
+        region_steps: 2_000_000,
+        ..Default::default()
     };
-    let mut regions = vec![target.region_tiles.clone()];
-    regions.extend(
-        regions_where(
-            &surface.surface,
-            &target.subgroup,
-            Some(&outer),
-            limits_r,
-            &accept,
-        )
-        .regions
-        .into_iter()
-        .map(|r| r.tiles),
-    );
+    // The stored region first, then other chain regions; a cone vector seen once is tried once.
+    let regions: Vec<Vec<u32>> = chain_vectors(
+        &surface.surface,
+        &target.subgroup,
+        Some(&target.region_tiles),
+        Some(&outer),
+        &region_limits,
+    )
+    .into_iter()
+    .map(|v| v.region)
+    .collect();
     times.regions = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let (p, q) = map.pq();
