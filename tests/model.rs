@@ -16,6 +16,8 @@ fn models_written_by_the_command_are_proved_by_verify() {
     for (map, target) in [
         ("R3.1", "tetrahedron+d/M/24a"),
         ("R5.6", "hosohedron-4+d/MN/16a"),
+        // The genus-7 Hurwitz surface, on a region cut along a path through the quotient.
+        ("R7.1", "T36-1-1+d/M/6a"),
     ] {
         let made = regmap(&["model", map, "--target", target, "--out", dir]);
         assert!(

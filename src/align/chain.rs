@@ -140,6 +140,18 @@ pub fn boundary(
     if walk.len() != boundary_sides.len() {
         return Err(ChainError::NotADisk);
     }
+    // A closed disk meets each point of its boundary once; a region whose two boundary corners
+    // are one point of the surface is pinched there, and its polygon cannot be laid out.
+    let points: Vec<Partition> = corners
+        .iter()
+        .map(|c| group.generator_cosets(&[c.u, c.v]))
+        .collect();
+    let mut met = std::collections::HashSet::new();
+    for v in &vertices {
+        if !met.insert((v.corner, points[v.corner].class_of[v.tile as usize])) {
+            return Err(ChainError::NotADisk);
+        }
+    }
     Ok(Boundary {
         sides: walk,
         vertices,

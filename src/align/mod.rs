@@ -2,6 +2,7 @@
 //! map, proven by an explicit isomorphism of the subgroups.
 
 pub mod chain;
+pub mod cut;
 pub mod driver;
 pub mod isomorphism;
 pub mod matching;

@@ -3,6 +3,7 @@
 
 use super::{MappingError, MappingInput, SpaceModel, map_onto_target};
 use crate::align::chain::{Chain, chain};
+use crate::align::cut::{CutLimits, cut_chains};
 use crate::align::driver::{DriverLimits, chain_vectors};
 use crate::align::{Alignment, SearchLimits, align};
 use crate::catalog::{Catalogue, MapRef};
@@ -94,8 +95,10 @@ pub fn build_with(
         region_steps: 2_000_000,
         ..Default::default()
     };
-    // The stored region first, then other chain regions; a cone vector seen once is tried once.
-    let regions: Vec<Vec<u32>> = chain_vectors(
+    // The stored region first, then other convex chain regions on the outer wall, then chain
+    // regions cut along paths through the quotient (convex or not, on either wall): their cone
+    // vectors reach other parts of the braid orbit. A cone vector seen once is tried once.
+    let mut regions: Vec<Vec<u32>> = chain_vectors(
         &surface.surface,
         &target.subgroup,
         Some(&target.region_tiles),
@@ -105,6 +108,11 @@ pub fn build_with(
     .into_iter()
     .map(|v| v.region)
     .collect();
+    for (region, _) in cut_chains(&surface.surface, &target.subgroup, CutLimits::default()) {
+        if !regions.contains(&region) {
+            regions.push(region);
+        }
+    }
     times.regions = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let (p, q) = map.pq();

@@ -5,13 +5,14 @@
 //! share a vertex.
 
 use super::layout::{from_klein, to_klein};
-use crate::geometry::{Complex, Isometry, Triangle, locate};
+use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
 use crate::group::{Element, Group};
 use std::collections::HashMap;
 
 const EPS: f64 = 1e-9;
 
-/// A face polygon of the map's tiling in the Klein model, counter-clockwise: its corners alternate
+/// A face polygon of the map's tiling (Poincaré disk, cached; clipped in a local Klein frame),
+/// counter-clockwise: its corners alternate
 /// edge midpoints O and vertices N; `sides[i]` is the flag whose c-side runs from corner i to i+1.
 #[derive(Clone, Debug)]
 pub struct FacePolygon {
@@ -93,7 +94,7 @@ impl<'a> Tiling<'a> {
         let mut is_vertex = Vec::with_capacity(2 * p);
         // Around M: flags f, f·b, f·ba, …; each c-side joins its triangle's N and O.
         for i in 0..2 * p {
-            let (n, o) = (to_klein(tr.apply(tri.n)), to_klein(tr.apply(tri.o)));
+            let (n, o) = (tr.apply(tri.n), tr.apply(tri.o));
             // Even steps run O → N, odd steps N → O, so consecutive sides share a corner.
             if i % 2 == 0 {
                 corners.push(o);
@@ -108,7 +109,10 @@ impl<'a> Tiling<'a> {
             tr = tr.compose(&tri.reflection(s));
         }
         let area: f64 = (0..corners.len())
-            .map(|i| cross(Complex::ZERO, corners[i], corners[(i + 1) % corners.len()]))
+            .map(|i| {
+                let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
+                cross(Complex::ZERO, to_klein(a), to_klein(b))
+            })
             .sum();
         if area < 0.0 {
             // Reverse, keeping side i between corners i and i+1.
@@ -158,47 +162,79 @@ impl<'a> Tiling<'a> {
     }
 
     /// Clips a mesh triangle (vertex ids and Klein positions) against the faces near it.
-    pub fn split(&mut self, triangle: usize, ids: [u32; 3], klein: [Complex; 3]) -> Vec<Piece> {
+    ///
+    /// The clipping runs in a Klein frame centred on the triangle: near the disk's rim triangles
+    /// and faces shrink to a few 1e-5 in global Klein coordinates, where fixed tolerances would
+    /// let neighbouring faces overlap.
+    pub fn split(&mut self, triangle: usize, ids: [u32; 3], global: [Complex; 3]) -> Vec<Piece> {
         let mut candidates = Vec::new();
-        let centroid = (klein[0] + klein[1] + klein[2]).scale(1.0 / 3.0);
-        for z in [klein[0], klein[1], klein[2], centroid] {
+        let centroid = (global[0] + global[1] + global[2]).scale(1.0 / 3.0);
+        for z in [global[0], global[1], global[2], centroid] {
             for k in self.faces_near(from_klein(z)) {
                 if !candidates.contains(&k) {
                     candidates.push(k);
                 }
             }
         }
+        let to_local = Geometry::Hyperbolic.to_origin(from_klein(centroid));
+        let to_global = to_local.inverse();
+        let local = |disk: Complex| to_klein(to_local.apply(disk));
+        let klein = global.map(|k| local(from_klein(k)));
+        let back = |k: Complex| to_klein(to_global.apply(from_klein(k)));
         let orientation = cross(klein[0], klein[1], klein[2]).signum();
+        let whole = polygon_area(&klein).abs();
         let mut pieces = Vec::new();
-        for k in candidates {
-            let face = &self.faces[&k];
-            let mut poly: Vec<Complex> = if orientation > 0.0 {
-                klein.to_vec()
-            } else {
-                vec![klein[0], klein[2], klein[1]]
-            };
-            let n = face.corners.len();
-            for i in 0..n {
-                let (a, b) = (face.corners[i], face.corners[(i + 1) % n]);
-                poly = clip(&poly, a, b);
-                if poly.len() < 3 {
-                    break;
+        let mut covered = 0.0;
+        let mut tried: Vec<(i64, i64)> = Vec::new();
+        // A stretched triangle can reach past the faces around its corners: grow the candidate
+        // faces by the neighbours of every face it meets until the pieces cover it.
+        while !candidates.is_empty() {
+            let mut met = Vec::new();
+            for k in std::mem::take(&mut candidates) {
+                tried.push(k);
+                let mut face = self.faces[&k].clone();
+                for c in &mut face.corners {
+                    *c = local(*c);
+                }
+                let mut poly: Vec<Complex> = if orientation > 0.0 {
+                    klein.to_vec()
+                } else {
+                    vec![klein[0], klein[2], klein[1]]
+                };
+                let n = face.corners.len();
+                for i in 0..n {
+                    let (a, b) = (face.corners[i], face.corners[(i + 1) % n]);
+                    poly = clip(&poly, a, b);
+                    if poly.len() < 3 {
+                        break;
+                    }
+                }
+                if poly.len() < 3 || polygon_area(&poly) < 1e-14 {
+                    continue;
+                }
+                let centre = poly
+                    .iter()
+                    .fold(Complex::ZERO, |s, &z| s + z)
+                    .scale(1.0 / poly.len() as f64);
+                let Some((flag, _)) = self.locate(from_klein(back(centre))) else {
+                    continue;
+                };
+                covered += polygon_area(&poly);
+                met.push(back(centre));
+                let mut piece = describe(triangle, ids, klein, flag, &poly, &face, &back);
+                piece.reversed = orientation < 0.0;
+                pieces.push(piece);
+            }
+            if covered >= whole * (1.0 - 1e-9) {
+                break;
+            }
+            for z in met {
+                for k in self.faces_near(from_klein(z)) {
+                    if !tried.contains(&k) && !candidates.contains(&k) {
+                        candidates.push(k);
+                    }
                 }
             }
-            if poly.len() < 3 || polygon_area(&poly) < 1e-14 {
-                continue;
-            }
-            let centre = poly
-                .iter()
-                .fold(Complex::ZERO, |s, &z| s + z)
-                .scale(1.0 / poly.len() as f64);
-            let Some((flag, _)) = self.locate(from_klein(centre)) else {
-                continue;
-            };
-            let face = self.faces[&k].clone();
-            let mut piece = describe(triangle, ids, klein, flag, &poly, &face);
-            piece.reversed = orientation < 0.0;
-            pieces.push(piece);
         }
         pieces
     }
@@ -259,6 +295,7 @@ fn describe(
     flag: Element,
     poly: &[Complex],
     face: &FacePolygon,
+    to_global: &dyn Fn(Complex) -> Complex,
 ) -> Piece {
     let mut points = Vec::with_capacity(poly.len());
     let mut weights = Vec::with_capacity(poly.len());
@@ -281,7 +318,7 @@ fn describe(
                 PiecePoint::OnEdge(ids[b], ids[a], 1.0 - t)
             }
         } else {
-            PiecePoint::Inside(z)
+            PiecePoint::Inside(to_global(z))
         };
         let is_n = face
             .corners
