@@ -1,14 +1,13 @@
 //! `regmap build NAME`: the printable solids of a map, checked and exported into `DIR/NAME/`.
 
 use super::CliError;
-use regmap::align::SearchLimits;
 use regmap::catalog::Catalogue;
 use regmap::decorated::DecoratedSurface;
 use regmap::fabricate::bodies::fabricate;
 use regmap::fabricate::package::{BuildReport, Timings, peak_memory_mib, write_print};
 use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
 use regmap::fabricate::report::FabricationReport;
-use regmap::mapping::model::{build_on_some_target, targets_of_genus};
+use regmap::mapping::model::{ModelOptions, build_on_some_target, targets_of_genus};
 use regmap::regular::RegularMap;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -55,7 +54,7 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
             // Genus ≥ 2: the space model of the mapping stage, on the first target that works.
             Err(e) if map.genus() >= 2 => {
                 let targets = targets_of_genus(map.genus() as i64);
-                let (built, _) = build_on_some_target(map, SearchLimits::default(), &targets)
+                let (built, _) = build_on_some_target(map, ModelOptions::default(), &targets)
                     .map_err(|(err, _)| CliError::input(format!("{e}; {err}")))?;
                 DecoratedSurface::from_space_model(
                     &facts.name,

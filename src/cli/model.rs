@@ -9,7 +9,9 @@ use regmap::colouring::face_colouring;
 use regmap::decorated::Colour;
 use regmap::fabricate::export::{ColouredMesh, glb};
 use regmap::fabricate::mesh::TriMesh;
-use regmap::mapping::model::{BuiltModel, build_on_some_target, build_on_target, targets_of_genus};
+use regmap::mapping::model::{
+    BuiltModel, ModelOptions, build_on_some_target, build_on_target, targets_of_genus,
+};
 use regmap::plane::svg::shades;
 use regmap::regular::RegularMap;
 use regmap::verify::{ExpectedMap, Verification, obj, verify};
@@ -36,6 +38,13 @@ pub struct ModelArgs {
     /// Search nodes per target before giving up.
     #[arg(long, default_value_t = 2_000_000)]
     max_nodes: u64,
+    /// Mesh cells along a tile side of the target (default: about 60 cells per map face).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=64))]
+    resolution: Option<u32>,
+    /// Sweeps of Laplacian smoothing in the hyperbolic plane, periodic across the region's
+    /// paired sides (0: the Tutte layout with the boundary on the geodesic polygon).
+    #[arg(long, default_value_t = ModelOptions::default().smoothing_steps)]
+    smoothing: usize,
     /// Print model.json to standard output as well.
     #[arg(long)]
     json: bool,
@@ -52,6 +61,7 @@ struct ModelReport<'a> {
     signature: &'a str,
     alignment: &'a regmap::align::Alignment,
     resolution: usize,
+    smoothing_sweeps: usize,
     vertices: usize,
     triangles: usize,
     edges: usize,
@@ -63,16 +73,20 @@ struct ModelReport<'a> {
 
 pub fn run(args: ModelArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.name)?;
-    let limits = SearchLimits {
-        radius: args.radius,
-        max_nodes: args.max_nodes,
+    let options = ModelOptions {
+        search: SearchLimits {
+            radius: args.radius,
+            max_nodes: args.max_nodes,
+        },
+        resolution: args.resolution.map(|r| r as usize),
+        smoothing_steps: args.smoothing,
     };
     let (built, tried): (BuiltModel, Vec<(String, String)>) = match &args.target {
         Some(id) => (
-            build_on_target(map, id, limits).map_err(|e| CliError::failure(e.to_string()))?,
+            build_on_target(map, id, options).map_err(|e| CliError::failure(e.to_string()))?,
             Vec::new(),
         ),
-        None => build_on_some_target(map, limits, &targets_of_genus(map.genus() as i64)).map_err(
+        None => build_on_some_target(map, options, &targets_of_genus(map.genus() as i64)).map_err(
             |(e, tried)| {
                 let lines: Vec<String> = tried
                     .iter()
@@ -133,6 +147,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         signature: &built.target.signature,
         alignment: &built.alignment,
         resolution: built.resolution,
+        smoothing_sweeps: built.model.smoothing_sweeps,
         vertices: built.model.positions.len(),
         triangles: built.model.cells.triangles.len(),
         edges: built.model.cells.edges.len(),

@@ -6,7 +6,7 @@ use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use regmap::align::SearchLimits;
 use regmap::catalog::{Catalogue, MapRef};
-use regmap::mapping::model::{build_on_some_target, targets_of_genus};
+use regmap::mapping::model::{ModelOptions, build_on_some_target, targets_of_genus};
 use regmap::regular::RegularMap;
 use regmap::target::{Target, TargetSurface};
 use regmap::verify::{ExpectedMap, verify};
@@ -96,7 +96,11 @@ fn maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
 fn try_map(map: MapRef, limits: SearchLimits, targets: &[(TargetSurface, Target)]) -> SearchResult {
     let clock = Instant::now();
     let (p, q) = map.pq();
-    let outcome = build_on_some_target(map, limits, targets);
+    let options = ModelOptions {
+        search: limits,
+        ..Default::default()
+    };
+    let outcome = build_on_some_target(map, options, targets);
     let (realized, target, reason) = match outcome {
         Ok((built, _)) => {
             let proved = RegularMap::build(map).map(|r| {

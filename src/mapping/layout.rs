@@ -3,7 +3,7 @@
 //! and the interior placed by a Tutte embedding in the Klein model (one-to-one for a convex
 //! boundary).
 
-use crate::geometry::{Complex, Geometry};
+use crate::geometry::{Complex, Geometry, Isometry};
 use std::collections::HashMap;
 
 /// Disk point → Klein point.
@@ -96,4 +96,85 @@ pub fn tutte(
         }
     }
     klein.into_iter().map(|(v, k)| (v, from_klein(k))).collect()
+}
+
+/// A boundary vertex that is the image of another under a side pairing: its position is always
+/// `pairing(position of rep)`, so the two move as one vertex of the closed surface.
+#[derive(Clone, Copy, Debug)]
+pub struct Partner {
+    pub rep: u32,
+    pub pairing: Isometry,
+}
+
+/// Laplacian smoothing in the hyperbolic plane with periodic boundary conditions: every vertex
+/// that is neither pinned nor a partner moves to the weighted hyperbolic mean of its neighbours —
+/// taken in a Klein frame centred on it, with a boundary vertex's star completed by its
+/// partners' neighbours carried back through their pairings. Up to `steps` Gauss–Seidel sweeps,
+/// stopping when no vertex moves by 1e-10. Returns the sweeps run.
+pub fn smooth_periodic(
+    weights: &HashMap<u32, Vec<(u32, f64)>>,
+    plane: &mut HashMap<u32, Complex>,
+    partners: &HashMap<u32, Partner>,
+    pinned: &dyn Fn(u32) -> bool,
+    steps: usize,
+) -> usize {
+    let g = Geometry::Hyperbolic;
+    let mut ids: Vec<u32> = weights.keys().copied().collect();
+    ids.sort_unstable();
+    let index: HashMap<u32, usize> = ids.iter().enumerate().map(|(i, &v)| (v, i)).collect();
+    let mut at: Vec<Complex> = ids.iter().map(|v| plane[v]).collect();
+    // The star of each moving vertex: (neighbour, pairing carrying it into the vertex's copy
+    // of the plane, or None for the identity, weight).
+    let mut stars: Vec<Vec<(usize, Option<Isometry>, f64)>> = vec![Vec::new(); ids.len()];
+    for (i, &v) in ids.iter().enumerate() {
+        if pinned(v) || partners.contains_key(&v) {
+            continue;
+        }
+        stars[i].extend(weights[&v].iter().map(|&(w, x)| (index[&w], None, x)));
+    }
+    for (&v, p) in partners {
+        let rep = index[&p.rep];
+        if pinned(p.rep) {
+            continue;
+        }
+        let back = p.pairing.inverse();
+        stars[rep].extend(weights[&v].iter().map(|&(w, x)| (index[&w], Some(back), x)));
+    }
+    let moving: Vec<usize> = (0..ids.len()).filter(|&i| !stars[i].is_empty()).collect();
+    let partner_list: Vec<(usize, usize, Isometry)> = partners
+        .iter()
+        .map(|(v, p)| (index[v], index[&p.rep], p.pairing))
+        .collect();
+    let mut partners_of: Vec<Vec<(usize, Isometry)>> = vec![Vec::new(); ids.len()];
+    for &(v, rep, pairing) in &partner_list {
+        partners_of[rep].push((v, pairing));
+    }
+    let mut sweeps = 0;
+    for _ in 0..steps {
+        sweeps += 1;
+        let mut change: f64 = 0.0;
+        for &i in &moving {
+            let frame = g.to_origin(at[i]);
+            let (sum, total) =
+                stars[i]
+                    .iter()
+                    .fold((Complex::ZERO, 0.0), |(s, t), &(w, pairing, x)| {
+                        let z = pairing.map_or(at[w], |p| p.apply(at[w]));
+                        (s + to_klein(frame.apply(z)).scale(x), t + x)
+                    });
+            let local = from_klein(sum.scale(1.0 / total));
+            change = change.max(g.distance(Complex::ZERO, local));
+            at[i] = frame.inverse().apply(local);
+            for &(v, pairing) in &partners_of[i] {
+                at[v] = pairing.apply(at[i]);
+            }
+        }
+        if change < 1e-10 {
+            break;
+        }
+    }
+    for (i, &v) in ids.iter().enumerate() {
+        plane.insert(v, at[i]);
+    }
+    sweeps
 }

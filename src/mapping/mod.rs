@@ -14,7 +14,7 @@ use crate::target::TargetSurface;
 use crate::target_mesh::TargetMesh;
 use crate::verify::SurfaceCells;
 use glam::DVec3;
-use layout::{along, mean_value_weights, to_klein, tutte};
+use layout::{Partner, along, mean_value_weights, smooth_periodic, to_klein, tutte};
 use split::{PiecePoint, Tiling};
 use std::collections::HashMap;
 use thiserror::Error;
@@ -38,6 +38,8 @@ pub struct SpaceModel {
     pub cells: SurfaceCells,
     /// Mesh triangles of the laid-out region, before copying.
     pub region_triangles: usize,
+    /// Periodic smoothing sweeps the layout kept.
+    pub smoothing_sweeps: usize,
 }
 
 /// The element of the base map's group and the wall of a tile of the doubled surface.
@@ -114,6 +116,8 @@ pub struct MappingInput<'a> {
     pub h: &'a [Element],
     pub chain: &'a Chain,
     pub alignment: &'a Alignment,
+    /// Sweeps of periodic Laplacian smoothing in the hyperbolic plane (0: the Tutte layout).
+    pub smoothing_steps: usize,
 }
 
 /// Builds the space model.
@@ -143,6 +147,8 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
     let walk = boundary.sides.len();
     let nominal = side_lengths(input, &tile_index);
     let mut pinned: HashMap<u32, crate::geometry::Complex> = HashMap::new();
+    // The mesh vertices of each polygon side, from its first corner to its second.
+    let mut side_lists: Vec<Vec<u32>> = Vec::new();
     for (j, &start) in cones.iter().enumerate() {
         let end = cones[(j + 1) % cones.len()];
         let count = (end + walk - start) % walk;
@@ -161,6 +167,7 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
             walked += nominal[i];
         }
         let (a, b) = (polygon[j], polygon[(j + 1) % polygon.len()]);
+        side_lists.push(chain_vertices.iter().map(|&(v, _)| v).collect());
         for &(v, at) in &chain_vertices {
             pinned.insert(v, along(a, b, at / walked));
         }
@@ -184,7 +191,12 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
         [p.x, p.y, p.z]
     };
     let weights = mean_value_weights(&region_tris, &position);
-    let plane = tutte(&weights, &pinned);
+    let mut plane = tutte(&weights, &pinned);
+    let sweeps = if input.smoothing_steps > 0 {
+        smooth_on_the_surface(input, &weights, &side_lists, &region_tris, &mut plane)
+    } else {
+        0
+    };
     // Cut every region triangle along the map.
     let mut tiling = Tiling::new(input.map_group, input.p, input.q);
     let mut pieces = Vec::new();
@@ -192,7 +204,73 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
         let klein = tri.map(|v| to_klein(plane[&v]));
         pieces.extend(tiling.split(t, *tri, klein));
     }
-    assemble(input, &region_tris, &slot, &pieces, &tile_index)
+    let mut model = assemble(input, &region_tris, &slot, &pieces, &tile_index)?;
+    model.smoothing_sweeps = sweeps;
+    Ok(model)
+}
+
+/// Smooths the Tutte layout with periodic boundary conditions: side B_k B_(k+1) and its partner
+/// B′_(k+1) B′_k move together through the pairing P_k, the cone points stay where the alignment
+/// put them. Kept only if every triangle still turns the same way (the layout stays one-to-one);
+/// returns the sweeps kept (0: the Tutte layout).
+fn smooth_on_the_surface(
+    input: &MappingInput,
+    weights: &HashMap<u32, Vec<(u32, f64)>>,
+    side_lists: &[Vec<u32>],
+    region_tris: &[[u32; 3]],
+    plane: &mut HashMap<u32, crate::geometry::Complex>,
+) -> usize {
+    let pairings = input.alignment.pairings();
+    let sides = side_lists.len();
+    let mut partners: HashMap<u32, Partner> = HashMap::new();
+    for (k, pairing) in pairings.iter().enumerate() {
+        // Side k runs B_(k+1) → B_(k+2) (0-based k); its partner runs the other way.
+        let mine = &side_lists[k];
+        let theirs = &side_lists[(2 * sides - k - 1) % sides];
+        if mine.len() != theirs.len() {
+            return 0;
+        }
+        for (i, &v) in mine
+            .iter()
+            .enumerate()
+            .skip(1)
+            .take(mine.len().saturating_sub(2))
+        {
+            let w = theirs[theirs.len() - 1 - i];
+            partners.insert(
+                w,
+                Partner {
+                    rep: v,
+                    pairing: *pairing,
+                },
+            );
+        }
+    }
+    let corners: std::collections::HashSet<u32> = side_lists
+        .iter()
+        .flat_map(|l| [l[0], l[l.len() - 1]])
+        .collect();
+    let before = plane.clone();
+    let sweeps = smooth_periodic(
+        weights,
+        plane,
+        &partners,
+        &|v| corners.contains(&v),
+        input.smoothing_steps,
+    );
+    let turns = |plane: &HashMap<u32, crate::geometry::Complex>, t: &[u32; 3]| {
+        let frame = crate::geometry::Geometry::Hyperbolic.to_origin(plane[&t[0]]);
+        let k = t.map(|v| to_klein(frame.apply(plane[&v])));
+        (k[1] - k[0]).re * (k[2] - k[0]).im - (k[1] - k[0]).im * (k[2] - k[0]).re
+    };
+    let folded = region_tris
+        .iter()
+        .any(|t| turns(plane, t).signum() != turns(&before, t).signum());
+    if folded {
+        *plane = before;
+        return 0;
+    }
+    sweeps
 }
 
 /// Copies the cut region to every face h·A_T and gathers the map's edges into polylines.
@@ -301,6 +379,7 @@ fn assemble(
         positions,
         cells,
         region_triangles: region_tris.len(),
+        smoothing_sweeps: 0,
     })
 }
 

@@ -62,15 +62,35 @@ pub struct BuiltModel {
 /// Chain regions of the target to try, at most this many.
 const CHAIN_REGIONS: usize = 24;
 
+/// How a model is built: the alignment search, the mesh resolution and the smoothing.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelOptions {
+    pub search: SearchLimits,
+    /// Mesh cells along a tile side; None: enough for about 60 cells per map face.
+    pub resolution: Option<usize>,
+    /// Sweeps of periodic Laplacian smoothing of the layout in the hyperbolic plane.
+    pub smoothing_steps: usize,
+}
+
+impl Default for ModelOptions {
+    fn default() -> Self {
+        ModelOptions {
+            search: SearchLimits::default(),
+            resolution: None,
+            smoothing_steps: 2000,
+        }
+    }
+}
+
 /// Builds the space model of `map` on the target `target_id`.
 pub fn build_on_target(
     map: MapRef,
     target_id: &str,
-    limits: SearchLimits,
+    options: ModelOptions,
 ) -> Result<BuiltModel, ModelError> {
     let (surface, target) =
         target_by_id(Catalogue::shipped(), target_id, &TargetLimits::default())?;
-    build_with(map, &surface, &target, limits)
+    build_with(map, &surface, &target, options)
 }
 
 /// Builds the space model of `map` on a target already at hand.
@@ -78,8 +98,9 @@ pub fn build_with(
     map: MapRef,
     surface: &TargetSurface,
     target: &Target,
-    limits: SearchLimits,
+    options: ModelOptions,
 ) -> Result<BuiltModel, ModelError> {
+    let limits = options.search;
     let target_id = target.id.as_str();
     let mut times = StageTimes::default();
     let clock = Instant::now();
@@ -154,10 +175,12 @@ pub fn build_with(
     // Enough mesh cells per map face that faces come out as smooth patches.
     let faces_per_region = regular.facts().faces as f64 / target.h_order as f64;
     let cells_per_tile = 2.0 * 4.0;
-    let resolution = ((faces_per_region * 60.0 / (region.len() as f64 * cells_per_tile))
-        .sqrt()
-        .ceil() as usize)
-        .clamp(3, 12);
+    let resolution = options.resolution.unwrap_or(
+        ((faces_per_region * 60.0 / (region.len() as f64 * cells_per_tile))
+            .sqrt()
+            .ceil() as usize)
+            .clamp(3, 12),
+    );
     let params = MeshParams {
         resolution,
         ..Default::default()
@@ -177,6 +200,7 @@ pub fn build_with(
         h: &target.subgroup.elements,
         chain: &ch,
         alignment: &alignment,
+        smoothing_steps: options.smoothing_steps,
     };
     let model = map_onto_target(&input)?;
     times.mapping = clock.elapsed().as_secs_f64();
@@ -241,7 +265,7 @@ fn clone_surface(s: &TargetSurface) -> TargetSurface {
 /// maps. Returns the failures met on the way with the model.
 pub fn build_on_some_target(
     map: MapRef,
-    limits: SearchLimits,
+    options: ModelOptions,
     candidates: &[(TargetSurface, Target)],
 ) -> Result<(BuiltModel, Vec<TargetFailure>), (ModelError, Vec<TargetFailure>)> {
     let order = map.entry.rotation_order as usize;
@@ -252,7 +276,7 @@ pub fn build_on_some_target(
         .collect();
     fitting.sort_by(|a, b| b.1.h_order.cmp(&a.1.h_order).then(a.1.id.cmp(&b.1.id)));
     for (surface, t) in fitting {
-        match build_with(map, surface, t, limits) {
+        match build_with(map, surface, t, options) {
             Ok(built) => return Ok((built, failures)),
             Err(e) => failures.push((t.id.clone(), e.to_string())),
         }
@@ -273,12 +297,19 @@ mod tests {
 
     fn proves(name: &str, target: &str) {
         let map = Catalogue::shipped().find(name).unwrap();
-        let built = build_on_target(map, target, SearchLimits::default())
+        let built = build_on_target(map, target, ModelOptions::default())
             .unwrap_or_else(|e| panic!("{name} on {target}: {e}"));
         let r = RegularMap::build(map).unwrap();
         let expected = ExpectedMap::of(&r);
         let v = verify(&built.model.cells, &expected);
         assert!(v.is_proof(), "{name} on {target}: {:?}", v.problems);
+        // The periodic smoothing converged without folding a triangle, so it was kept.
+        let steps = ModelOptions::default().smoothing_steps;
+        assert!(
+            (1..steps).contains(&built.model.smoothing_sweeps),
+            "{name}: {} sweeps",
+            built.model.smoothing_sweeps
+        );
     }
 
     #[test]
@@ -289,5 +320,10 @@ mod tests {
     #[test]
     fn r5_6_on_the_doubled_hosohedron_is_proved_from_its_mesh() {
         proves("R5.6", "hosohedron-4+d/MN/16a");
+    }
+
+    #[test]
+    fn the_hurwitz_surface_r7_1_is_proved_from_its_mesh() {
+        proves("R7.1", "T36-1-1+d/M/6a");
     }
 }
