@@ -18,7 +18,8 @@
 //! - [`mapping`]: the aligned target mesh cut along the map and copied to every face;
 //! - [`verify`]: proof from a space-model file alone that it carries the named map;
 //! - [`decorated`]: a closed mesh carrying a map (faces, colours, edge polylines, vertices);
-//! - [`fabricate`]: print profiles, solids through Manifold, checks and exports.
+//! - [`fabricate`]: print profiles, solids through Manifold, checks and exports;
+//! - [`gallery`]: the static web site of every model (index, pages, WebGL viewer).
 
 pub mod align;
 pub mod catalog;
@@ -27,6 +28,7 @@ pub mod decorated;
 pub mod embed;
 pub mod fabricate;
 pub mod factor;
+pub mod gallery;
 pub mod geometry;
 pub mod group;
 pub mod mapping;

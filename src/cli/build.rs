@@ -10,7 +10,7 @@ use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
 use regmap::fabricate::report::FabricationReport;
 use regmap::mapping::model::{build_on_some_target, targets_of_genus};
 use regmap::regular::RegularMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Build the printable model of a map: STL, OBJ + MTL, 3MF and a report of every check.
@@ -41,9 +41,47 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
             CliError::input(format!("--style {s:?}: allowed shell, solid, wire"))
         })?),
     };
+    let (report, dir) = build_print(&args.name, profile, style, &args.out)?;
+    let passed = report.checks.passed;
+    // One line per body: the watertightness table CI prints.
+    for b in report.checks.bodies.iter().chain([&report.checks.union]) {
+        println!(
+            "{:<10} {:<6} {:<14} {:>8} triangles  watertight {:<5} genus {:?} (expected {:?})  \
+             self-intersections {}  min wall {}  {:.1} mm³",
+            report.map.name,
+            report.checks.style,
+            b.name,
+            b.triangles,
+            b.watertight && b.two_manifold && b.oriented,
+            b.genus_measured,
+            b.genus_expected,
+            b.self_intersections,
+            b.wall.min.map_or("–".to_string(), |w| format!("{w:.2} mm")),
+            b.volume
+        );
+    }
+    println!("wrote {}", dir.display());
+    if passed {
+        Ok(())
+    } else {
+        Err(CliError::failure(format!(
+            "checks failed; see {}",
+            dir.join("report.md").display()
+        )))
+    }
+}
+
+/// Builds, checks and writes the print of one map into `out/NAME/`; the report says whether the
+/// checks passed (a failed check is no error here: the files are written for inspection).
+pub(super) fn build_print(
+    name: &str,
+    profile: Profile,
+    style: Option<Style>,
+    out: &Path,
+) -> Result<(BuildReport, PathBuf), CliError> {
     let mut timings = Timings::default();
     let started = Instant::now();
-    let map = Catalogue::shipped().find(&args.name)?;
+    let map = Catalogue::shipped().find(name)?;
     let facts = RegularMap::build(map)?.facts();
     timings.group_ms = ms(started);
     timings.peak_memory_mib.group = peak_memory_mib();
@@ -81,7 +119,6 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     timings.checks_ms = ms(started);
     timings.peak_memory_mib.checks = peak_memory_mib();
 
-    let passed = checks.passed;
     let mut report = BuildReport {
         map: facts,
         profile,
@@ -90,32 +127,7 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         files: Vec::new(),
     };
     let name = report.map.name.clone();
-    let dir = write_print(&args.out, &name, &fabrication, &mut report, Instant::now())
-        .map_err(|e| CliError::failure(format!("cannot write {}: {e}", args.out.display())))?;
-    // One line per body: the watertightness table CI prints.
-    for b in report.checks.bodies.iter().chain([&report.checks.union]) {
-        println!(
-            "{:<10} {:<6} {:<14} {:>8} triangles  watertight {:<5} genus {:?} (expected {:?})  \
-             self-intersections {}  min wall {}  {:.1} mm³",
-            report.map.name,
-            report.checks.style,
-            b.name,
-            b.triangles,
-            b.watertight && b.two_manifold && b.oriented,
-            b.genus_measured,
-            b.genus_expected,
-            b.self_intersections,
-            b.wall.min.map_or("–".to_string(), |w| format!("{w:.2} mm")),
-            b.volume
-        );
-    }
-    println!("wrote {}", dir.display());
-    if passed {
-        Ok(())
-    } else {
-        Err(CliError::failure(format!(
-            "checks failed; see {}",
-            dir.join("report.md").display()
-        )))
-    }
+    let dir = write_print(out, &name, &fabrication, &mut report, Instant::now())
+        .map_err(|e| CliError::failure(format!("cannot write {}: {e}", out.display())))?;
+    Ok((report, dir))
 }

@@ -6,6 +6,7 @@ mod bench;
 mod bench_peers;
 mod build;
 mod check;
+mod gallery;
 mod info;
 mod list;
 mod matches;
@@ -53,6 +54,7 @@ enum Command {
     Check(check::CheckArgs),
     Match(matches::MatchArgs),
     Align(align::AlignArgs),
+    Gallery(gallery::GalleryArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -107,6 +109,7 @@ pub fn run() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Match(args) => matches::run(args),
         Command::Align(args) => align::run(args),
+        Command::Gallery(args) => gallery::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -183,7 +183,7 @@ fn search(args: &SearchArgs) -> Result<Vec<SearchResult>, CliError> {
     Ok(results)
 }
 
-fn merge(files: &[PathBuf]) -> Result<Vec<SearchResult>, CliError> {
+pub(super) fn merge(files: &[PathBuf]) -> Result<Vec<SearchResult>, CliError> {
     let mut all: Vec<SearchResult> = Vec::new();
     for f in files {
         let text = std::fs::read_to_string(f)
