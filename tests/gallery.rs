@@ -103,11 +103,7 @@ impl Driver {
             } else {
                 let mut rest = String::new();
                 stream.read_to_string(&mut rest).unwrap();
-                if head.contains("transfer-encoding: chunked") {
-                    unchunk(&rest)
-                } else {
-                    rest
-                }
+                rest
             };
         let value: Value = serde_json::from_str(&payload)
             .unwrap_or_else(|e| panic!("{method} {path}: not JSON ({e}): {payload}"));
@@ -125,19 +121,6 @@ impl Drop for Driver {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
-}
-
-fn unchunk(mut rest: &str) -> String {
-    let mut out = String::new();
-    while let Some((size, tail)) = rest.split_once("\r\n") {
-        let n = usize::from_str_radix(size.trim(), 16).unwrap_or(0);
-        if n == 0 {
-            break;
-        }
-        out.push_str(&tail[..n]);
-        rest = &tail[n..].trim_start_matches("\r\n");
-    }
-    out
 }
 
 fn decode_base64(text: &str) -> Vec<u8> {
@@ -241,6 +224,23 @@ impl Session<'_> {
             .collect()
     }
 
+    /// Opens a page and asserts it loaded with no error and `images` images, all loaded.
+    fn open_cleanly(&self, page: &Path, images: usize) {
+        self.open(page);
+        let name = page.display();
+        assert_eq!(
+            self.errors(),
+            Vec::<String>::new(),
+            "{name}: console errors"
+        );
+        let loaded = self.images();
+        assert_eq!(loaded.len(), images, "{name}: images {loaded:?}");
+        assert!(
+            loaded.iter().all(|i| i.1),
+            "{name}: images not loaded: {loaded:?}"
+        );
+    }
+
     fn screenshot(&self, path: &Path) {
         let png = self
             .driver
@@ -339,18 +339,8 @@ fn the_gallery_opens_from_files_in_chromium_with_images_a_3d_view_and_a_working_
     };
     let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("output/gallery-test");
 
-    session.open(&index);
-    assert_eq!(
-        session.errors(),
-        Vec::<String>::new(),
-        "index: console errors"
-    );
-    let images = session.images();
-    assert_eq!(images.len(), 3, "one thumbnail per print: {images:?}");
-    assert!(
-        images.iter().all(|i| i.1),
-        "index: images not loaded: {images:?}"
-    );
+    // The index: one thumbnail per print.
+    session.open_cleanly(&index, 3);
     session.screenshot(&shots.join("index.png"));
     assert_eq!(session.visible_rows(), 3);
     let filter = driver.call(
@@ -369,18 +359,8 @@ fn the_gallery_opens_from_files_in_chromium_with_images_a_3d_view_and_a_working_
     );
     assert_eq!(session.visible_rows(), 1, "the filter T44-3 leaves one row");
 
-    session.open(&cube_page);
-    assert_eq!(
-        session.errors(),
-        Vec::<String>::new(),
-        "cube page: console errors"
-    );
-    let images = session.images();
-    assert_eq!(images.len(), 2, "plane model and print preview: {images:?}");
-    assert!(
-        images.iter().all(|i| i.1),
-        "cube page: images not loaded: {images:?}"
-    );
+    // The cube's page: the plane model and the print preview.
+    session.open_cleanly(&cube_page, 2);
     // The 3D view: the share of canvas pixels that are not the white background, and how many
     // distinct colours the drawn model has.
     let drawn = session.script(
@@ -413,4 +393,31 @@ fn the_gallery_opens_from_files_in_chromium_with_images_a_3d_view_and_a_working_
     assert!(triangles > 100, "viewer read {triangles} triangles");
     session.screenshot(&shots.join("model.png"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_gallery_with_no_models_and_no_build_is_refused_with_the_way_out() {
+    let dir = std::env::temp_dir().join(format!("regmap-gallery-empty-{}", std::process::id()));
+    let out = regmap(&[
+        "gallery",
+        "--models",
+        dir.join("none").to_str().unwrap(),
+        "--out",
+        dir.join("site").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("no model folders in") && stderr.contains("--build"),
+        "{stderr}"
+    );
+    assert!(!dir.join("site").exists(), "nothing written on refusal");
+    let bad = regmap(&[
+        "gallery",
+        "--maps",
+        "nosuchmap",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
 }

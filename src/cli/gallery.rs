@@ -93,18 +93,10 @@ struct ProfileName {
 
 #[derive(Deserialize)]
 struct BodyFile {
-    name: String,
+    #[serde(flatten)]
+    row: BodyRow,
     role: String,
-    colour: String,
-    triangles: u64,
-    watertight: bool,
-    two_manifold: bool,
-    oriented: bool,
-    genus_measured: Vec<i64>,
-    genus_expected: Vec<i64>,
-    self_intersections: u64,
     wall: WallFile,
-    volume: f64,
     bounding_box: Option<BoxFile>,
 }
 
@@ -130,17 +122,8 @@ struct ModelFile {
 impl BodyFile {
     fn row(&self) -> BodyRow {
         BodyRow {
-            name: self.name.clone(),
-            colour: self.colour.clone(),
-            triangles: self.triangles,
-            watertight: self.watertight,
-            two_manifold: self.two_manifold,
-            oriented: self.oriented,
-            genus_measured: self.genus_measured.clone(),
-            genus_expected: self.genus_expected.clone(),
-            self_intersections: self.self_intersections,
             min_wall: self.wall.min,
-            volume: self.volume,
+            ..self.row.clone()
         }
     }
 }
@@ -170,7 +153,7 @@ fn print_record(path: &Path) -> Result<PrintRecord, CliError> {
         style: r.style,
         passed: r.passed,
         colours: r.bodies.iter().filter(|b| b.role == "tiles").count(),
-        volume: r.union.volume,
+        volume: r.union.row.volume,
         size,
         bodies,
     })

@@ -6,7 +6,7 @@
 //! local file under file://, so each model's GLB travels base64-encoded inside a `.js` file that
 //! the page loads with `<script src>`, which file:// allows.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
 /// The shared files of every site: name and contents.
@@ -58,8 +58,9 @@ pub struct PrintRecord {
     pub bodies: Vec<BodyRow>,
 }
 
-/// One row of the watertightness table.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+/// One row of the watertightness table (read from a body of `report.json`, whose fields it
+/// shares; the thinnest wall is filled in by the reader from `wall.min`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct BodyRow {
     pub name: String,
     pub colour: String,
@@ -70,6 +71,7 @@ pub struct BodyRow {
     pub genus_measured: Vec<i64>,
     pub genus_expected: Vec<i64>,
     pub self_intersections: u64,
+    #[serde(default)]
     pub min_wall: Option<f64>,
     pub volume: f64,
 }
@@ -383,10 +385,10 @@ pub fn model_html(m: &ModelRecord, files: &[FileLink], has_plane: bool) -> Strin
         escape(&h_text(m)),
     );
     if let Some(p) = &m.print {
-        let _ = write!(
+        let _ = writeln!(
             s,
             "<dt>print</dt><dd>{} ({}, {} style), {} colours</dd><dt>volume</dt><dd>{}</dd>\
-             <dt>size</dt><dd>{}</dd>\n",
+             <dt>size</dt><dd>{}</dd>",
             if p.passed {
                 "<span class=\"pass\">checks pass</span>"
             } else {
