@@ -1,6 +1,7 @@
 //! Genus-0 and genus-1 maps embedded in 3D: every flag's triangle on the unit sphere, or on a torus
-//! of revolution through an affine map of the flat torus (DESIGN.md §6). These are the bases of the
-//! target surfaces and the space models of the small maps themselves.
+//! of revolution through an affine map of the flat torus onto its isothermal coordinates
+//! (DESIGN.md §6). These are the bases of the target surfaces and the space models of the small
+//! maps themselves.
 //!
 //! Points live in the base surface's own coordinates: unit vectors for the sphere, the Euclidean
 //! plane (z = 0) for the torus; `to_space` takes them into 3D with a unit normal.
@@ -25,7 +26,9 @@ pub enum EmbedError {
 pub enum BaseSurface {
     Sphere,
     /// The flat torus R²/L, with `to_lattice` = the inverse of L's basis, drawn on a torus of
-    /// revolution with radii `major` and `minor`.
+    /// revolution with radii `major` and `minor` = `major`/√2, whose isothermal coordinates have
+    /// equal periods: conformal for {4,4}, and {3,6}/{6,3} cells stretched by √3, the least a torus
+    /// of revolution allows (angle coordinates stretched them 3–4× into slivers that folded).
     Torus {
         to_lattice: DMat2,
         major: f64,
@@ -166,7 +169,7 @@ fn torus_surface(
         Ok(BaseSurface::Torus {
             to_lattice: DMat2::from_cols(v, w).inverse(),
             major: 1.0,
-            minor: 0.42,
+            minor: std::f64::consts::FRAC_1_SQRT_2,
         })
     } else {
         Err(EmbedError::NotATranslation(extra.to_string()))
@@ -242,7 +245,11 @@ impl BaseSurface {
                 minor,
             } => {
                 let st = *to_lattice * DVec2::new(x.x, x.y);
-                let (theta, phi) = (2.0 * PI * st.x, 2.0 * PI * st.y);
+                let (theta, u) = (2.0 * PI * st.x, 2.0 * PI * st.y);
+                // The isothermal coordinate u = ∫ minor dφ / (major + minor·cos φ), inverted; its
+                // period is 2π exactly when minor = major/√2.
+                let k = ((major + minor) / (major - minor)).sqrt();
+                let phi = 2.0 * (k * (u / 2.0).sin()).atan2((u / 2.0).cos());
                 let normal =
                     DVec3::new(phi.cos() * theta.cos(), phi.cos() * theta.sin(), phi.sin());
                 let centre = DVec3::new(major * theta.cos(), major * theta.sin(), 0.0);

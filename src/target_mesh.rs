@@ -19,7 +19,8 @@ pub const CORNER_GENERATORS: [[u8; 2]; 3] = [[0, 1], [1, 2], [2, 0]];
 /// User-settable shape of a target mesh.
 #[derive(Clone, Copy, Debug)]
 pub struct MeshParams {
-    /// Grid cells along each half side of a tile.
+    /// Grid cells along each half side of a tile, raised to [`least_resolution`] where tiles are
+    /// large.
     pub resolution: usize,
     /// Distance of each wall from the base surface (base units: unit sphere, torus of major
     /// radius 1); capped at 0.6 × the smallest chop radius so tunnels stay round.
@@ -41,11 +42,39 @@ impl Default for MeshParams {
     }
 }
 
+/// Longest a grid step along a base side may be in space (base units): coarser chords on the
+/// 12-flag {3,6} and {6,3} tori sagged through the other wall.
+const MAX_STEP: f64 = 0.44;
+
+/// The least resolution whose steps along every base side stay within [`MAX_STEP`]: 2 on the
+/// sphere, up to 7 on the smallest tori, where one flag spans a large part of the surface.
+pub fn least_resolution(e: &Embedding) -> usize {
+    const SAMPLES: usize = 16;
+    let longest = e
+        .corners
+        .iter()
+        .flat_map(|t| (0..3).map(move |s| (t[s], t[(s + 1) % 3])))
+        .map(|(a, b)| {
+            let at = |i: usize| {
+                let w = i as f64 / SAMPLES as f64;
+                e.surface
+                    .to_space(e.surface.blend(&[a, b], &[1.0 - w, w]))
+                    .0
+            };
+            (0..SAMPLES).map(|i| at(i).distance(at(i + 1))).sum::<f64>()
+        })
+        .fold(0.0, f64::max);
+    // A side carries 2n steps (two half sides of n cells).
+    (longest / (2.0 * MAX_STEP)).ceil() as usize
+}
+
 /// The assembled surface.
 #[derive(Clone, Debug)]
 pub struct TargetMesh {
     pub positions: Vec<DVec3>,
     pub triangles: Vec<[u32; 3]>,
+    /// Grid cells along each half side of a tile, as built.
+    pub resolution: usize,
     /// Tile of each triangle: 2 × flag + wall (0 outer, 1 inner).
     pub tile_of_triangle: Vec<u32>,
     /// Per tile, the global vertex of every grid point, quad by quad ((n+1)² per quad).
@@ -351,7 +380,7 @@ pub fn target_mesh(
         e,
         chopped,
         radii,
-        n: params.resolution.max(1),
+        n: params.resolution.max(least_resolution(e)).max(1),
         cosets,
         ids: HashMap::new(),
         base: Vec::new(),
@@ -389,6 +418,7 @@ pub fn target_mesh(
     let mut mesh = TargetMesh {
         positions,
         triangles,
+        resolution: b.n,
         tile_of_triangle,
         tile_grids,
     };

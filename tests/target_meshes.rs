@@ -1,6 +1,6 @@
 //! Every target up to genus 10 as a 3D mesh: closed, 2-manifold, consistently oriented, of the
 //! target's genus, with one connected patch per face of the target map, no degenerate triangle and
-//! no two triangles crossing (parry3d) on the spherical bases.
+//! no two triangles crossing (parry3d).
 
 use regmap::catalog::Catalogue;
 use regmap::embed::embed;
@@ -55,15 +55,11 @@ fn every_target_up_to_genus_10_is_a_closed_surface_with_its_faces() {
             positions: mesh.positions.clone(),
             triangles: mesh.triangles.clone(),
         };
-        // Spherical bases only: walls over the small {3,6} and {6,3} tori still cross near the
-        // tunnels (a known defect of the torus parametrisation, tracked in the target issue).
-        if map.genus() == 0 {
-            assert_eq!(
-                self_intersections(&solid),
-                0,
-                "{base}/{chops}: self-intersections"
-            );
-        }
+        assert_eq!(
+            self_intersections(&solid),
+            0,
+            "{base}/{chops}: self-intersections"
+        );
         for target in list {
             assert_eq!(
                 mesh.euler_characteristic(),

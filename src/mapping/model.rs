@@ -155,6 +155,8 @@ pub fn build_with(
         ..Default::default()
     };
     let mesh = target_mesh(&base_map.group, &embedding, chops, &params);
+    // Small tori need a finer grid than asked; the layout must use the grid as built.
+    let resolution = mesh.resolution;
     times.target_mesh = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let input = MappingInput {
