@@ -68,9 +68,12 @@ fn build_writes_the_print_folder() {
 
 #[test]
 fn maps_without_a_space_model_and_bad_options_are_clear_errors() {
-    let (code, _, stderr) = regmap(&["build", "R7.1"]);
+    let (code, _, stderr) = regmap(&["build", "tetrahedron"]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("no space model yet for R7.1"), "{stderr}");
+    assert!(
+        stderr.contains("no space model yet for tetrahedron"),
+        "{stderr}"
+    );
     let (code, _, stderr) = regmap(&["build", "cube", "--profile", "laser"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("no profile named \"laser\""), "{stderr}");

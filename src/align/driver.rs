@@ -380,8 +380,7 @@ pub fn align_on_target(
     let h0 = &target_vectors[0];
     let mut inequivalent_classes = 0;
     for h_s in subgroups {
-        let mut map_vectors = chain_vectors(map.surface, h_s, None, None, limits);
-        map_vectors.extend(star_vectors(map.surface, h_s, None, None, limits));
+        let map_vectors = map_vectors(map.surface, h_s, limits);
         for mv in &map_vectors {
             let walk = braid_to(
                 tg,
@@ -415,12 +414,7 @@ pub fn align_on_target(
     if inequivalent_classes == subgroups.len() {
         failure.reason = FailureReason::NoIsomorphism;
         failure.proven_inequivalent = true;
-        failure.detail = format!(
-            "the target's cone vector and the map's, for each of the {} matching class(es) of \
-             H_S, lie in different braid orbits: the actions of H differ topologically, so no \
-             alignment exists",
-            subgroups.len()
-        );
+        failure.detail = inequivalence_detail(subgroups.len());
         failure.seconds = start.elapsed().as_secs_f64();
         return Err(Box::new(failure));
     }
@@ -453,6 +447,65 @@ pub fn align_on_target(
     );
     failure.seconds = start.elapsed().as_secs_f64();
     Err(Box::new(failure))
+}
+
+/// The map's own standard vectors of H_S: chain vectors first, then star vectors.
+fn map_vectors(surface: &Surface, h_s: &Subgroup, limits: &DriverLimits) -> Vec<ChainVector> {
+    let mut out = chain_vectors(surface, h_s, None, None, limits);
+    out.extend(star_vectors(surface, h_s, None, None, limits));
+    out
+}
+
+fn inequivalence_detail(classes: usize) -> String {
+    format!(
+        "the target's cone vector and the map's, for each of the {classes} matching class(es) of \
+         H_S, lie in different braid orbits: the actions of H differ topologically, so no \
+         alignment exists"
+    )
+}
+
+/// Whether the braid orbits prove that H acts differently on the map and on the target, for
+/// every matching class of H_S — then no alignment exists and no search is needed. Returns the
+/// reason when proven.
+pub fn actions_differ(
+    map: &Surface,
+    subgroups: &[Subgroup],
+    ts: &TargetSurface,
+    target: &Target,
+    limits: &DriverLimits,
+) -> Option<String> {
+    let outer: Vec<bool> = ts.wall.iter().map(|&w| w == 0).collect();
+    let mut vectors = chain_vectors(
+        &ts.surface,
+        &target.subgroup,
+        Some(&target.region_tiles),
+        Some(&outer),
+        limits,
+    );
+    vectors.extend(star_vectors(
+        &ts.surface,
+        &target.subgroup,
+        Some(&target.region_tiles),
+        Some(&outer),
+        limits,
+    ));
+    let h0 = vectors.first()?;
+    let differs = |h_s: &Subgroup| {
+        map_vectors(map, h_s, limits).iter().any(|mv| {
+            let walk = braid_to(
+                &ts.surface.group,
+                &h0.rotations,
+                &h0.orders,
+                &map.group,
+                &mv.rotations,
+                &mv.orders,
+                limits.braid_states,
+            );
+            walk.found.is_none() && walk.exhausted
+        })
+    };
+    (!subgroups.is_empty() && subgroups.iter().all(differs))
+        .then(|| inequivalence_detail(subgroups.len()))
 }
 
 /// Every matched target tried in turn (fewest cone points first, then largest H): the first

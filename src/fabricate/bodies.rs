@@ -7,6 +7,7 @@ use crate::fabricate::manifold::{Manifold, ManifoldError};
 use crate::fabricate::mesh::{TriMesh, UnionFind};
 use crate::fabricate::profile::{Profile, Style};
 use glam::DVec3;
+use serde::Serialize;
 use std::collections::{BTreeSet, HashMap};
 use std::f64::consts::TAU;
 use thiserror::Error;
@@ -49,6 +50,39 @@ pub struct Body {
     pub expected_genus: Vec<i64>,
     /// Manifold's own volume of the solid.
     pub manifold_volume: f64,
+    /// Pieces the boolean left below the smallest printable feature, removed.
+    pub debris: Debris,
+}
+
+/// Splinters of a boolean: where a tile's cut edge pokes past the tube that cuts it, Manifold
+/// leaves closed slivers far below the printable size (a slicer would drop them too).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Debris {
+    pub pieces: usize,
+    /// mm³ in all.
+    pub volume: f64,
+}
+
+/// Removes the components of a solid whose volume is below `min_volume`.
+fn without_debris(solid: Manifold, min_volume: f64) -> Result<(Manifold, Debris), ManifoldError> {
+    let mesh = solid.to_mesh().mesh;
+    let mut debris = Debris::default();
+    let mut keep = vec![true; mesh.triangles.len()];
+    for component in mesh.components() {
+        let piece = mesh.submesh(|t| component.binary_search(&t).is_ok());
+        let volume = piece.volume();
+        if volume < min_volume {
+            debris.pieces += 1;
+            debris.volume += volume;
+            for &t in &component {
+                keep[t] = false;
+            }
+        }
+    }
+    if debris.pieces == 0 {
+        return Ok((solid, debris));
+    }
+    Ok((Manifold::from_mesh(&mesh.submesh(|t| keep[t]))?, debris))
 }
 
 /// The bodies of one print, and their union with each triangle's body (through original IDs).
@@ -123,8 +157,10 @@ pub fn fabricate(
                         .map_err(manifold_err(format!("the tile of face {f}")))
                 })
                 .collect::<Result<_, _>>()?;
-            let tiles = Manifold::union_all(&tiles)
+            // A piece smaller than a cube of the smallest feature cannot be printed.
+            let (tiles, debris) = Manifold::union_all(&tiles)
                 .and_then(|u| u.difference(&frame))
+                .and_then(|t| without_debris(t, profile.limits.min_feature.powi(3)))
                 .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
             bodies.push(Body {
                 name: format!("tiles_{}", colour.name),
@@ -133,6 +169,7 @@ pub fn fabricate(
                 mesh: tiles.to_mesh().mesh,
                 expected_genus: vec![0; faces.len()],
                 manifold_volume: tiles.volume(),
+                debris,
             });
             solids.push(tiles);
         }
@@ -152,6 +189,7 @@ pub fn fabricate(
             mesh: core.to_mesh().mesh,
             expected_genus: vec![genus],
             manifold_volume: core.volume(),
+            debris: Debris::default(),
         });
         solids.push(core);
     }
@@ -164,6 +202,7 @@ pub fn fabricate(
         mesh: frame_mesh,
         expected_genus: vec![e - v + 1],
         manifold_volume: frame.volume(),
+        debris: Debris::default(),
     });
     solids.push(frame);
 
@@ -225,6 +264,7 @@ pub fn fabricate(
             Style::Wire => vec![e - v + 1],
         },
         manifold_volume: union_volume,
+        debris: Debris::default(),
     };
     // Exactly on the bed and centred, as the tessellated balls and tubes came out.
 
@@ -317,6 +357,7 @@ fn frame(
             .map(|&v| surface.mesh.positions[v as usize])
             .collect();
         let ups: Vec<DVec3> = line.iter().map(|&v| normals[v as usize]).collect();
+        let (points, ups) = centre_line(&points, &ups, r_tube);
         let mesh = tube(&points, &ups, r_tube, segments);
         parts.push(
             Manifold::from_mesh(&mesh).map_err(manifold_err(format!("the tube of edge {k}")))?,
@@ -330,6 +371,47 @@ fn frame(
         ));
     }
     Manifold::union_all(&parts).map_err(manifold_err("the frame"))
+}
+
+/// Smoothing passes over an edge polyline before it is resampled: enough to take the kinks out
+/// of segments crossing tiny mesh pieces, few enough that the tube still covers the tiles' cut.
+const SMOOTHING: usize = 2;
+
+/// The centre line of an edge's tube: the edge polyline crosses mesh triangles in short, kinked
+/// segments, and rings swept along them cut through each other. So the polyline is smoothed
+/// (ends fixed) and resampled at half the tube's radius, which a swept ring can follow.
+pub fn centre_line(points: &[DVec3], ups: &[DVec3], r: f64) -> (Vec<DVec3>, Vec<DVec3>) {
+    let m = points.len();
+    if m < 3 {
+        return (points.to_vec(), ups.to_vec());
+    }
+    let mut p = points.to_vec();
+    for _ in 0..SMOOTHING {
+        let q = p.clone();
+        for i in 1..m - 1 {
+            p[i] = (q[i - 1] + q[i] * 2.0 + q[i + 1]) * 0.25;
+        }
+    }
+    let mut arc = vec![0.0; m];
+    for i in 1..m {
+        arc[i] = arc[i - 1] + (p[i] - p[i - 1]).length();
+    }
+    let length = arc[m - 1];
+    let pieces = ((2.0 * length / r).round() as usize).max(1);
+    let mut out_p = Vec::with_capacity(pieces + 1);
+    let mut out_u = Vec::with_capacity(pieces + 1);
+    let mut j = 0;
+    for k in 0..=pieces {
+        let s = length * k as f64 / pieces as f64;
+        while j + 2 < m && arc[j + 1] < s {
+            j += 1;
+        }
+        let span = (arc[j + 1] - arc[j]).max(1e-12);
+        let f = ((s - arc[j]) / span).clamp(0.0, 1.0);
+        out_p.push(p[j].lerp(p[j + 1], f));
+        out_u.push(ups[j].lerp(ups[j + 1], f).normalize_or_zero());
+    }
+    (out_p, out_u)
 }
 
 /// A closed tube of radius `r` swept along a polyline: rings of `segments` points in the plane

@@ -152,6 +152,26 @@ impl TriMesh {
         out
     }
 
+    /// The triangles of each connected component (joined through shared vertices).
+    pub fn components(&self) -> Vec<Vec<usize>> {
+        let mut uf = UnionFind::new(self.positions.len());
+        for t in &self.triangles {
+            uf.union(t[0] as usize, t[1] as usize);
+            uf.union(t[0] as usize, t[2] as usize);
+        }
+        let mut index: HashMap<usize, usize> = HashMap::new();
+        let mut out: Vec<Vec<usize>> = Vec::new();
+        for (k, t) in self.triangles.iter().enumerate() {
+            let root = uf.find(t[0] as usize);
+            let c = *index.entry(root).or_insert_with(|| {
+                out.push(Vec::new());
+                out.len() - 1
+            });
+            out[c].push(k);
+        }
+        out
+    }
+
     /// The combinatorial and metric checks of this mesh.
     pub fn check(&self) -> MeshCheck {
         MeshCheck::of(self)

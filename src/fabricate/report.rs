@@ -30,6 +30,8 @@ pub struct BodyReport {
     pub genus_measured: Vec<i64>,
     pub genus_expected: Vec<i64>,
     pub genus_ok: bool,
+    /// Splinters below the smallest feature that the boolean left and the build removed.
+    pub debris: crate::fabricate::bodies::Debris,
     /// Triangle pairs that cross or touch (pairs sharing a vertex skipped).
     pub self_intersections: usize,
     /// Wall thickness by inward rays, against the profile's minimum wall.
@@ -69,6 +71,7 @@ impl BodyReport {
             triangles: check.triangles,
             vertices: check.vertices,
             manifold_status,
+            debris: body.debris,
             watertight: check.watertight,
             two_manifold: check.two_manifold,
             oriented: check.oriented,

@@ -4,11 +4,14 @@
 use super::{MappingError, MappingInput, SpaceModel, map_onto_target};
 use crate::align::chain::{Chain, chain};
 use crate::align::cut::{CutLimits, cut_chains};
-use crate::align::driver::{DriverLimits, chain_vectors};
+use crate::align::driver::{DriverLimits, actions_differ, chain_vectors};
+use crate::align::matching::{TargetIndex, matches};
 use crate::align::{Alignment, SearchLimits, align};
 use crate::catalog::{Catalogue, MapRef};
 use crate::embed::embed;
+use crate::group::Subgroup;
 use crate::regular::RegularMap;
+use crate::surface::Surface;
 use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
 use crate::target_mesh::{MeshParams, target_mesh};
 use serde::Serialize;
@@ -277,8 +280,33 @@ pub fn build_on_some_target(
         .filter(|(_, t)| t.genus == map.genus() as i64 && order.is_multiple_of(t.h_order))
         .collect();
     fitting.sort_by(|a, b| b.1.h_order.cmp(&a.1.h_order).then(a.1.id.cmp(&b.1.id)));
-    for (surface, t) in fitting {
-        match build_with(map, surface, t, options) {
+    let surface = match Surface::regular(map) {
+        Ok(s) => s,
+        Err(e) => return Err((e.into(), failures)),
+    };
+    // Only targets with a matching H_S, and only where the braid orbits leave the actions of H
+    // possibly equal: the others cannot align, whatever region is tried.
+    let index = TargetIndex::new(fitting.iter().map(|(_, t)| t.clone()).collect());
+    let found = matches(&surface, &index);
+    let driver = DriverLimits::default();
+    for (i, (ts, t)) in fitting.into_iter().enumerate() {
+        let subgroups: Vec<Subgroup> = found
+            .iter()
+            .filter(|m| m.target_index == i)
+            .map(|m| m.subgroup.clone())
+            .collect();
+        if subgroups.is_empty() {
+            failures.push((
+                t.id.clone(),
+                "no subgroup of G⁺ has its |H|, signature and fingerprint".to_string(),
+            ));
+            continue;
+        }
+        if let Some(why) = actions_differ(&surface, &subgroups, ts, t, &driver) {
+            failures.push((t.id.clone(), why));
+            continue;
+        }
+        match build_with(map, ts, t, options) {
             Ok(built) => return Ok((built, failures)),
             Err(e) => failures.push((t.id.clone(), e.to_string())),
         }
