@@ -1,5 +1,6 @@
 //! `regmap bench enumerate`: coset enumeration of the whole list, timed against GAP and
-//! libsemigroups on the same presentations in the same run.
+//! libsemigroups on the same presentations in the same run. `regmap bench model`: the stages of
+//! one space model, repeated.
 
 use super::{CliError, print_json};
 use regmap::catalog::{Catalogue, MapEntry, Source};
@@ -18,6 +19,36 @@ pub struct BenchArgs {
 enum BenchKind {
     /// Enumerate all presentations of Conder's list (full groups over a, b, c).
     Enumerate(EnumerateArgs),
+    /// Build one space model several times and report the median seconds of each stage
+    /// (groups, regions, alignment, target mesh, mapping) and the peak memory.
+    Model(ModelBenchArgs),
+}
+
+#[derive(clap::Args)]
+struct ModelBenchArgs {
+    /// Map name, e.g. R7.1.
+    name: String,
+    /// Target id (default: the first target of the map's genus that gives a model).
+    #[arg(long)]
+    target: Option<String>,
+    /// Builds timed.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    runs: u32,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct ModelBenchReport {
+    map: String,
+    target: String,
+    runs: u32,
+    resolution: usize,
+    triangles: usize,
+    /// Median seconds per stage over the runs.
+    median: regmap::mapping::model::StageTimes,
+    peak_memory_mib: f64,
 }
 
 #[derive(clap::Args)]
@@ -60,7 +91,72 @@ struct PeerTime {
 pub fn run(args: BenchArgs) -> Result<(), CliError> {
     match args.what {
         BenchKind::Enumerate(a) => run_enumerate(a),
+        BenchKind::Model(a) => run_model(a),
     }
+}
+
+fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
+    use regmap::mapping::model::{
+        ModelOptions, StageTimes, build_on_some_target, build_on_target, targets_of_genus,
+    };
+    let map = Catalogue::shipped().find(&args.name)?;
+    let options = ModelOptions::default();
+    let target = match &args.target {
+        Some(id) => id.clone(),
+        None => {
+            let (built, _) =
+                build_on_some_target(map, options, &targets_of_genus(map.genus() as i64))
+                    .map_err(|(e, _)| CliError::failure(e.to_string()))?;
+            built.target.id
+        }
+    };
+    let mut times: Vec<StageTimes> = Vec::new();
+    let mut last = None;
+    for _ in 0..args.runs {
+        let built = build_on_target(map, &target, options)
+            .map_err(|e| CliError::failure(e.to_string()))?;
+        times.push(built.times.clone());
+        last = Some(built);
+    }
+    let built = last.expect("at least one run");
+    let median = |f: fn(&StageTimes) -> f64| {
+        let mut v: Vec<f64> = times.iter().map(f).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let report = ModelBenchReport {
+        map: map.name(),
+        target,
+        runs: args.runs,
+        resolution: built.resolution,
+        triangles: built.model.cells.triangles.len(),
+        median: StageTimes {
+            groups: median(|t| t.groups),
+            regions: median(|t| t.regions),
+            align: median(|t| t.align),
+            target_mesh: median(|t| t.target_mesh),
+            mapping: median(|t| t.mapping),
+        },
+        peak_memory_mib: regmap::fabricate::package::peak_memory_mib(),
+    };
+    if args.json {
+        return print_json(&report);
+    }
+    let m = &report.median;
+    super::print_text(&format!(
+        "{} on {} ({} runs, resolution {}, {} triangles), median seconds:\n  groups {:.3}  regions {:.3}  align {:.3}  target mesh {:.3}  mapping {:.3}\n  peak memory {:.0} MiB\n",
+        report.map,
+        report.target,
+        report.runs,
+        report.resolution,
+        report.triangles,
+        m.groups,
+        m.regions,
+        m.align,
+        m.target_mesh,
+        m.mapping,
+        report.peak_memory_mib
+    ))
 }
 
 fn run_enumerate(args: EnumerateArgs) -> Result<(), CliError> {
