@@ -81,3 +81,35 @@ fn maps_without_a_space_model_and_bad_options_are_clear_errors() {
     assert_eq!(code, 2);
     assert!(stderr.contains("allowed shell, solid, wire"), "{stderr}");
 }
+
+/// A genus-3 print from the mapping stage: Klein's quartic on the tetrus passes every check —
+/// one tile body component per map face, the frame a single body of genus E − V + 1, the union
+/// the two boundary surfaces of genus 3.
+#[test]
+fn kleins_quartic_prints_and_passes_its_checks() {
+    let out = std::env::temp_dir().join(format!("regmap-build-r31-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let (code, _, stderr) = regmap(&[
+        "build",
+        "R3.1",
+        "--profile",
+        "preview",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("R3.1/report.json")).unwrap()).unwrap();
+    assert_eq!(report["passed"], true);
+    let bodies = report["bodies"].as_array().unwrap();
+    let tile_components: u64 = bodies
+        .iter()
+        .filter(|b| b["role"] == "tiles")
+        .map(|b| b["components"].as_u64().unwrap())
+        .sum();
+    assert_eq!(tile_components, 56, "one tile per face of R3.1");
+    let frame = bodies.iter().find(|b| b["role"] == "frame").unwrap();
+    assert_eq!(frame["genus_measured"], serde_json::json!([84 - 24 + 1]));
+    assert_eq!(report["union"]["genus_measured"], serde_json::json!([3, 3]));
+    std::fs::remove_dir_all(&out).unwrap();
+}

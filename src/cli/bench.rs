@@ -113,8 +113,8 @@ fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
     let mut times: Vec<StageTimes> = Vec::new();
     let mut last = None;
     for _ in 0..args.runs {
-        let built = build_on_target(map, &target, options)
-            .map_err(|e| CliError::failure(e.to_string()))?;
+        let built =
+            build_on_target(map, &target, options).map_err(|e| CliError::failure(e.to_string()))?;
         times.push(built.times.clone());
         last = Some(built);
     }

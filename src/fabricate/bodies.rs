@@ -93,7 +93,8 @@ pub struct Fabrication {
     pub union: Body,
     /// For each triangle of the union, the index of the body it came from.
     pub union_body_of_triangle: Vec<usize>,
-    /// Σ body volumes − union volume: zero when no two bodies overlap.
+    /// Σ body volumes (with their removed splinters) − union volume: zero when no two bodies
+    /// overlap.
     pub overlap_volume: f64,
 }
 
@@ -132,6 +133,8 @@ pub fn fabricate(
         r_tube,
         r_ball,
     );
+    // In millimetres now: normals at the scale of the offset they carry.
+    let normals = surface.mesh.normals_at_scale(t / 2.0);
     let segments = profile.tessellation.circle_segments;
 
     let frame = frame(&surface, &normals, r_tube, r_ball, segments)?;
@@ -252,7 +255,13 @@ pub fn fabricate(
         .map(|id| body_of_id.get(id).copied().unwrap_or(frame_body))
         .collect();
     let union_volume = union.volume();
-    let overlap_volume = bodies.iter().map(|b| b.manifold_volume).sum::<f64>() - union_volume;
+    // The union keeps the splinters removed from the colour bodies (there they are fused to
+    // the rest), so they count on the bodies' side.
+    let overlap_volume = bodies
+        .iter()
+        .map(|b| b.manifold_volume + b.debris.volume)
+        .sum::<f64>()
+        - union_volume;
     let mut union = Body {
         name: "union".into(),
         role: Role::Union,
@@ -373,25 +382,16 @@ fn frame(
     Manifold::union_all(&parts).map_err(manifold_err("the frame"))
 }
 
-/// Smoothing passes over an edge polyline before it is resampled: enough to take the kinks out
-/// of segments crossing tiny mesh pieces, few enough that the tube still covers the tiles' cut.
-const SMOOTHING: usize = 2;
-
 /// The centre line of an edge's tube: the edge polyline crosses mesh triangles in short, kinked
-/// segments, and rings swept along them cut through each other. So the polyline is smoothed
-/// (ends fixed) and resampled at half the tube's radius, which a swept ring can follow.
+/// segments, and rings swept along them cut through each other. So the polyline is resampled at
+/// half the tube's radius, which a swept ring can follow; the samples stay on the polyline (even
+/// light smoothing pulls a curved edge off the cut it must cover).
 pub fn centre_line(points: &[DVec3], ups: &[DVec3], r: f64) -> (Vec<DVec3>, Vec<DVec3>) {
     let m = points.len();
     if m < 3 {
         return (points.to_vec(), ups.to_vec());
     }
-    let mut p = points.to_vec();
-    for _ in 0..SMOOTHING {
-        let q = p.clone();
-        for i in 1..m - 1 {
-            p[i] = (q[i - 1] + q[i] * 2.0 + q[i + 1]) * 0.25;
-        }
-    }
+    let p = points;
     let mut arc = vec![0.0; m];
     for i in 1..m {
         arc[i] = arc[i - 1] + (p[i] - p[i - 1]).length();

@@ -125,6 +125,56 @@ impl TriMesh {
         normals.into_iter().map(|n| n.normalize_or_zero()).collect()
     }
 
+    /// Vertex normals at a length scale: the area-weighted normal of every triangle meeting a
+    /// vertex within `radius` (through the mesh) of this one. Where a mesh was cut finely along
+    /// curves, vertices a hair apart on either side of a crease would otherwise get normals from
+    /// different facets, and surfaces offset along them by more than that hair fold; at the
+    /// offset's own scale the normal field is as smooth as the offset needs.
+    pub fn normals_at_scale(&self, radius: f64) -> Vec<DVec3> {
+        let n = self.positions.len();
+        let mut around: Vec<Vec<u32>> = vec![Vec::new(); n];
+        for (t, tri) in self.triangles.iter().enumerate() {
+            for &v in tri {
+                around[v as usize].push(t as u32);
+            }
+        }
+        let facet: Vec<DVec3> = (0..self.triangles.len())
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                (b - a).cross(c - a)
+            })
+            .collect();
+        let (mut seen_vertex, mut seen_triangle) =
+            (vec![usize::MAX; n], vec![usize::MAX; facet.len()]);
+        let mut normals = Vec::with_capacity(n);
+        let mut stack = Vec::new();
+        for v in 0..n {
+            let centre = self.positions[v];
+            let mut sum = DVec3::ZERO;
+            stack.clear();
+            stack.push(v);
+            seen_vertex[v] = v;
+            while let Some(w) = stack.pop() {
+                for &t in &around[w] {
+                    if seen_triangle[t as usize] == v {
+                        continue;
+                    }
+                    seen_triangle[t as usize] = v;
+                    sum += facet[t as usize];
+                    for &u in &self.triangles[t as usize] {
+                        let u = u as usize;
+                        if seen_vertex[u] != v && (self.positions[u] - centre).length() <= radius {
+                            seen_vertex[u] = v;
+                            stack.push(u);
+                        }
+                    }
+                }
+            }
+            normals.push(sum.normalize_or_zero());
+        }
+        normals
+    }
+
     /// Scales and translates in place: `p ↦ p·factor + shift`.
     pub fn transform(&mut self, factor: f64, shift: DVec3) {
         for p in &mut self.positions {
