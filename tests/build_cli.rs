@@ -113,3 +113,18 @@ fn kleins_quartic_prints_and_passes_its_checks() {
     assert_eq!(report["union"]["genus_measured"], serde_json::json!([3, 3]));
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// The seed's running example R5.6 (genus 5) prints with the default FDM profile and passes.
+#[test]
+fn r5_6_prints_with_the_default_profile() {
+    let out = std::env::temp_dir().join(format!("regmap-build-r56-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let (code, _, stderr) = regmap(&["build", "R5.6", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("R5.6/report.json")).unwrap()).unwrap();
+    assert_eq!(report["passed"], true);
+    assert_eq!(report["profile"]["name"], "fdm-0.4mm");
+    assert_eq!(report["union"]["genus_measured"], serde_json::json!([5, 5]));
+    std::fs::remove_dir_all(&out).unwrap();
+}

@@ -351,6 +351,13 @@ fn fit_print(
     surface.mesh.transform(a, shift);
 }
 
+/// cos 45°: rings in the bisecting planes of samples a half radius apart cross only at sharper
+/// turns, so those get a joint ball (coarse balls on gentle bends would leave lips and tiny
+/// tunnels against the tube's facets).
+const JOINT_COS: f64 = 0.707;
+/// A joint ball a little larger than the tube, so that the tube's end caps lie inside it.
+const JOINT_BALL: f64 = 1.05;
+
 /// The frame: a tube along every edge polyline and a ball at every map vertex, unioned.
 fn frame(
     surface: &DecoratedSurface,
@@ -367,10 +374,34 @@ fn frame(
             .collect();
         let ups: Vec<DVec3> = line.iter().map(|&v| normals[v as usize]).collect();
         let (points, ups) = centre_line(&points, &ups, r_tube);
-        let mesh = tube(&points, &ups, r_tube, segments);
-        parts.push(
-            Manifold::from_mesh(&mesh).map_err(manifold_err(format!("the tube of edge {k}")))?,
-        );
+        // Sweep the stretches a ring can follow, with a joint ball where the line bends harder —
+        // except near the edge's ends, where the tubes of neighbouring edges run close and a
+        // joint ball would bridge them (the vertex ball covers those bends).
+        let (start, end) = (points[0], points[points.len() - 1]);
+        let clear = r_ball + 2.0 * r_tube;
+        let mut from = 0;
+        for i in 1..points.len() {
+            let last = i + 1 == points.len();
+            let bends = !last
+                && (points[i] - start).length() > clear
+                && (points[i] - end).length() > clear
+                && {
+                    let (back, ahead) = (points[i] - points[i - 1], points[i + 1] - points[i]);
+                    back.normalize_or_zero().dot(ahead.normalize_or_zero()) < JOINT_COS
+                };
+            if !(bends || last) {
+                continue;
+            }
+            let mesh = tube(&points[from..=i], &ups[from..=i], r_tube, segments);
+            parts.push(
+                Manifold::from_mesh(&mesh)
+                    .map_err(manifold_err(format!("the tube of edge {k}")))?,
+            );
+            if bends {
+                parts.push(Manifold::sphere(points[i], r_tube * JOINT_BALL, segments));
+            }
+            from = i;
+        }
     }
     for &v in &surface.vertices {
         parts.push(Manifold::sphere(
