@@ -40,13 +40,29 @@ fn models_written_by_the_command_are_proved_by_verify() {
             json["verification"]["problems"].as_array().unwrap().len(),
             0
         );
+        // The GLB holds the OBJ's triangles in face colours, and the edges as dark tubes.
         let glb =
-            regmap::fabricate::import::read_objects(&out.join(map).join("surface.glb")).unwrap();
+            gltf::Gltf::from_slice(&std::fs::read(out.join(map).join("surface.glb")).unwrap())
+                .unwrap();
+        let (mut faces, mut tubes) = (0, 0);
+        for primitive in glb
+            .meshes()
+            .flat_map(|m| m.primitives().collect::<Vec<_>>())
+        {
+            let reader = primitive.reader(|_| glb.blob.as_deref());
+            let count = reader.read_indices().unwrap().into_u32().count() / 3;
+            match primitive.material().name() {
+                Some("edges") => tubes += count,
+                _ => faces += count,
+            }
+        }
         let obj_text = std::fs::read_to_string(&obj).unwrap();
         let triangles = obj_text.lines().filter(|l| l.starts_with("f ")).count();
-        assert_eq!(
-            glb.iter().map(|o| o.mesh.triangles.len()).sum::<usize>(),
-            triangles
+        assert_eq!(faces, triangles);
+        let edges = obj_text.lines().filter(|l| l.starts_with("l ")).count();
+        assert!(
+            tubes >= 2 * 6 * edges,
+            "{tubes} tube triangles for {edges} edges"
         );
         let mtl = std::fs::read_to_string(out.join(map).join("surface.mtl")).unwrap();
         assert!(mtl.matches("newmtl").count() >= 2);

@@ -7,6 +7,7 @@ use regmap::align::SearchLimits;
 use regmap::catalog::Catalogue;
 use regmap::colouring::face_colouring;
 use regmap::decorated::Colour;
+use regmap::fabricate::bodies::{centre_line, tube};
 use regmap::fabricate::export::{ColouredMesh, glb};
 use regmap::fabricate::mesh::TriMesh;
 use regmap::mapping::model::{
@@ -21,7 +22,8 @@ use std::path::PathBuf;
 /// Build the space model of a map: align a target's region in the map's hyperbolic plane, map the
 /// target mesh onto it, and write DIR/NAME/surface.obj (triangles grouped `g face_<i>` with
 /// `usemtl` of the face colour, map edges as `l` polylines grouped `g edge_<j>`), surface.mtl,
-/// surface.glb (faces in their colours) and model.json. The model is verified before it is written.
+/// surface.glb (faces in their colours, edges as thin dark tubes) and model.json. The model is
+/// verified before it is written.
 #[derive(clap::Args)]
 pub struct ModelArgs {
     /// Map name, e.g. R3.1, R5.6, R7.1'.
@@ -178,10 +180,10 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The surface as binary glTF, faces in their colours (the GLB writer takes millimetres: the
-/// model, about two units across, is drawn 100 mm wide).
+/// The surface as binary glTF, faces in their colours and the map's edges as thin dark tubes
+/// (the GLB writer takes millimetres: the model, about two units across, is drawn 100 mm wide).
 fn surface_glb(built: &BuiltModel, colour_of_face: &dyn Fn(u32) -> u32, colours: usize) -> Vec<u8> {
-    let mesh = TriMesh {
+    let mut mesh = TriMesh {
         positions: built
             .model
             .positions
@@ -190,14 +192,14 @@ fn surface_glb(built: &BuiltModel, colour_of_face: &dyn Fn(u32) -> u32, colours:
             .collect(),
         triangles: built.model.cells.triangles.clone(),
     };
-    let colour_of_triangle: Vec<usize> = built
+    let mut colour_of_triangle: Vec<usize> = built
         .model
         .cells
         .triangle_face
         .iter()
         .map(|f| colour_of_face(f.unwrap_or(0)) as usize)
         .collect();
-    let palette: Vec<Colour> = (0..colours)
+    let mut palette: Vec<Colour> = (0..colours)
         .map(|k| {
             let rgb = hex_rgb(&shades(k, colours).1).map(|c| (c * 255.0).round() as u8);
             Colour {
@@ -206,6 +208,20 @@ fn surface_glb(built: &BuiltModel, colour_of_face: &dyn Fn(u32) -> u32, colours:
             }
         })
         .collect();
+    palette.push(Colour {
+        name: EDGE_TUBES.to_string(),
+        rgb: [40, 40, 40],
+    });
+    let normals = mesh.vertex_normals();
+    let mut tubes = TriMesh::default();
+    for line in &built.model.cells.edges {
+        let points: Vec<DVec3> = line.iter().map(|&v| mesh.positions[v as usize]).collect();
+        let ups: Vec<DVec3> = line.iter().map(|&v| normals[v as usize]).collect();
+        let (points, ups) = centre_line(&points, &ups, EDGE_TUBE_RADIUS);
+        tubes.append(&tube(&points, &ups, EDGE_TUBE_RADIUS, 6));
+    }
+    colour_of_triangle.extend(std::iter::repeat_n(colours, tubes.triangles.len()));
+    mesh.append(&tubes);
     glb(
         &ColouredMesh {
             mesh: &mesh,
@@ -215,6 +231,10 @@ fn surface_glb(built: &BuiltModel, colour_of_face: &dyn Fn(u32) -> u32, colours:
         &built.target.id,
     )
 }
+
+/// The material of the edge tubes in surface.glb, and their radius (mm of the 100 mm model).
+pub const EDGE_TUBES: &str = "edges";
+const EDGE_TUBE_RADIUS: f64 = 0.5;
 
 fn hex_rgb(hex: &str) -> [f64; 3] {
     let v = u32::from_str_radix(hex.trim_start_matches('#'), 16).unwrap_or(0);
