@@ -98,6 +98,9 @@ pub fn tutte(
     klein.into_iter().map(|(v, k)| (v, from_klein(k))).collect()
 }
 
+/// Successive over-relaxation factor of the smoothing sweeps (1: plain Gauss–Seidel).
+const OVER_RELAXATION: f64 = 1.45;
+
 /// A boundary vertex that is the image of another under a side pairing: its position is always
 /// `pairing(position of rep)`, so the two move as one vertex of the closed surface.
 #[derive(Clone, Copy, Debug)]
@@ -162,7 +165,8 @@ pub fn smooth_periodic(
                         let z = pairing.map_or(at[w], |p| p.apply(at[w]));
                         (s + to_klein(frame.apply(z)).scale(x), t + x)
                     });
-            let local = from_klein(sum.scale(1.0 / total));
+            // Over-relaxed along the geodesic to the mean: the same fixed point, fewer sweeps.
+            let local = from_klein(sum.scale(OVER_RELAXATION / total));
             change = change.max(g.distance(Complex::ZERO, local));
             at[i] = frame.inverse().apply(local);
             for &(v, pairing) in &partners_of[i] {
