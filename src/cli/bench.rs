@@ -22,6 +22,37 @@ enum BenchKind {
     /// Build one space model several times and report the median seconds of each stage
     /// (groups, regions, alignment, target mesh, mapping) and the peak memory.
     Model(ModelBenchArgs),
+    /// Build one print several times into a temporary folder and report the median
+    /// milliseconds of each stage (group, surface, bodies, checks, export) and the peak memory.
+    Build(BuildBenchArgs),
+}
+
+#[derive(clap::Args)]
+struct BuildBenchArgs {
+    /// Map name, e.g. T44-8-0 or R7.1.
+    name: String,
+    /// Print profile (shipped name or TOML path).
+    #[arg(long, default_value = regmap::fabricate::profile::DEFAULT_PROFILE)]
+    profile: String,
+    /// Builds timed.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
+    runs: u32,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct BuildBenchReport {
+    map: String,
+    profile: String,
+    runs: u32,
+    passed: bool,
+    triangles: usize,
+    /// Median milliseconds per stage over the runs.
+    median_ms: [f64; 5],
+    stages: [&'static str; 5],
+    peak_memory_mib: f64,
 }
 
 #[derive(clap::Args)]
@@ -92,7 +123,65 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     match args.what {
         BenchKind::Enumerate(a) => run_enumerate(a),
         BenchKind::Model(a) => run_model(a),
+        BenchKind::Build(a) => run_build(a),
     }
+}
+
+fn run_build(args: BuildBenchArgs) -> Result<(), CliError> {
+    let profile = regmap::fabricate::profile::Profile::load(&args.profile)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let scratch = std::env::temp_dir().join(format!("regmap-bench-build-{}", std::process::id()));
+    let mut stages: Vec<[f64; 5]> = Vec::new();
+    let mut last = None;
+    for _ in 0..args.runs {
+        let built = super::build::build_print(&args.name, profile.clone(), None, &scratch);
+        let _ = std::fs::remove_dir_all(&scratch);
+        let (report, _) = built?;
+        let t = &report.timings;
+        stages.push([
+            t.group_ms,
+            t.surface_ms,
+            t.bodies_ms,
+            t.checks_ms,
+            t.export_ms,
+        ]);
+        last = Some(report);
+    }
+    let report = last.expect("at least one run");
+    let median_ms = std::array::from_fn(|k| {
+        let mut v: Vec<f64> = stages.iter().map(|s| s[k]).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    });
+    let out = BuildBenchReport {
+        map: report.map.name.clone(),
+        profile: report.profile.name.clone(),
+        runs: args.runs,
+        passed: report.checks.passed,
+        triangles: report.checks.union.triangles,
+        median_ms,
+        stages: ["group", "surface", "bodies", "checks", "export"],
+        peak_memory_mib: regmap::fabricate::package::peak_memory_mib(),
+    };
+    if args.json {
+        return print_json(&out);
+    }
+    let m = &out.median_ms;
+    super::print_text(&format!(
+        "{} with {} ({} runs, union {} triangles, checks {}), median ms:\n  group {:.0}  surface {:.0}  bodies {:.0}  checks {:.0}  export {:.0}  (total {:.0})\n  peak memory {:.0} MiB\n",
+        out.map,
+        out.profile,
+        out.runs,
+        out.triangles,
+        if out.passed { "passed" } else { "FAILED" },
+        m[0],
+        m[1],
+        m[2],
+        m[3],
+        m[4],
+        m.iter().sum::<f64>(),
+        out.peak_memory_mib
+    ))
 }
 
 fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
