@@ -6,24 +6,9 @@ use regmap::group::{Element, Group, Word};
 use regmap::regular::RegularMap;
 use regmap::target::{TargetLimits, target_by_id};
 use std::collections::HashMap;
-use std::process::{Command, Output};
 
-fn regmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = regmap(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+mod common;
+use common::{json, regmap};
 
 #[test]
 fn match_lists_the_seed_target_of_r5_6_with_its_structure() {

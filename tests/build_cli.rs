@@ -1,18 +1,7 @@
 //! `regmap build` as a user runs it.
 
-use std::process::Command;
-
-fn regmap(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::outcome as regmap;
 
 #[test]
 fn build_writes_the_print_folder() {

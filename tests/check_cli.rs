@@ -1,19 +1,9 @@
 //! `regmap check` on good files, on broken ones, and on files that are not meshes at all.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn regmap(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::outcome as regmap;
 
 fn scratch(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("regmap-check-cli-{tag}-{}", std::process::id()));

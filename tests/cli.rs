@@ -1,23 +1,9 @@
 //! End-to-end tests of the `regmap` binary: list, info, errors.
 
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn regmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = regmap(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+mod common;
+use common::{json, regmap};
 
 #[test]
 fn list_json_has_the_promised_fields_and_respects_filters() {

@@ -13,12 +13,8 @@ use std::time::{Duration, Instant};
 const CHROMIUM: &str = "/usr/bin/chromium";
 const ELEMENT: &str = "element-6066-11e4-a52e-4f735466cecf";
 
-fn regmap(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::regmap;
 
 /// The browser and its driver; missing ones fail the test, since CI (.ci/run) installs them.
 fn browser() -> PathBuf {

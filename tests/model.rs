@@ -1,13 +1,7 @@
 //! `regmap model` end to end: every model the command writes is proved by `regmap verify`.
 
-use std::process::Command;
-
-fn regmap(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::regmap;
 
 #[test]
 fn models_written_by_the_command_are_proved_by_verify() {

@@ -4,7 +4,6 @@
 use quick_xml::Reader;
 use quick_xml::events::Event;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn scratch(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("regmap-plane-{tag}-{}", std::process::id()));
@@ -13,13 +12,8 @@ fn scratch(tag: &str) -> PathBuf {
     dir
 }
 
-fn regmap(dir: &Path, args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::regmap_in as regmap;
 
 /// Element names of an XML document, failing on any syntax error.
 fn element_names(path: &Path) -> Vec<String> {

@@ -1,13 +1,7 @@
 //! `regmap search` end to end: shards joined by `--merge` give the single run's results.
 
-use std::process::Command;
-
-fn regmap(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::regmap;
 
 fn results(path: &std::path::Path) -> Vec<serde_json::Value> {
     let mut v: Vec<serde_json::Value> =

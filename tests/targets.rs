@@ -1,19 +1,7 @@
 //! End to end: `regmap targets` lists the seed's worked targets, as text and as JSON.
 
-use std::process::Command;
-
-fn regmap(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("utf-8")
-}
+mod common;
+use common::stdout_of as regmap;
 
 #[test]
 fn json_lists_the_tetrus_with_its_signature() {

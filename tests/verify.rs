@@ -5,7 +5,6 @@ use rayon::prelude::*;
 use regmap::catalog::{Catalogue, MapRef};
 use regmap::regular::RegularMap;
 use regmap::verify::{ExpectedMap, obj, reference::reference_surface, verify};
-use std::process::Command;
 
 fn expected(r: &RegularMap) -> ExpectedMap {
     ExpectedMap::of(r)
@@ -56,12 +55,8 @@ fn write_reference(name: &str, dir: &std::path::Path) -> std::path::PathBuf {
     path
 }
 
-fn regmap(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_regmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::regmap;
 
 #[test]
 fn verify_command_proves_the_right_map_and_rejects_the_wrong_one() {

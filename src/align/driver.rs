@@ -312,21 +312,7 @@ pub fn align_on_target(
     let start = Instant::now();
     let tg = &ts.surface.group;
     let sg = &map.surface.group;
-    let outer: Vec<bool> = ts.wall.iter().map(|&w| w == 0).collect();
-    let mut target_vectors = chain_vectors(
-        &ts.surface,
-        &target.subgroup,
-        Some(&target.region_tiles),
-        Some(&outer),
-        limits,
-    );
-    target_vectors.extend(star_vectors(
-        &ts.surface,
-        &target.subgroup,
-        Some(&target.region_tiles),
-        Some(&outer),
-        limits,
-    ));
+    let target_vectors = target_vectors(ts, target, limits);
     let mut failure = TargetFailure {
         target: target.id.clone(),
         reason: FailureReason::NoCandidatePoint,
@@ -449,6 +435,22 @@ pub fn align_on_target(
     Err(Box::new(failure))
 }
 
+/// The target's standard vectors of H_T, from regions on its outer wall (its stored region
+/// first): chain vectors, then star vectors.
+fn target_vectors(ts: &TargetSurface, target: &Target, limits: &DriverLimits) -> Vec<ChainVector> {
+    let outer: Vec<bool> = ts.wall.iter().map(|&w| w == 0).collect();
+    let first = Some(&target.region_tiles[..]);
+    let mut out = chain_vectors(&ts.surface, &target.subgroup, first, Some(&outer), limits);
+    out.extend(star_vectors(
+        &ts.surface,
+        &target.subgroup,
+        first,
+        Some(&outer),
+        limits,
+    ));
+    out
+}
+
 /// The map's own standard vectors of H_S: chain vectors first, then star vectors.
 fn map_vectors(surface: &Surface, h_s: &Subgroup, limits: &DriverLimits) -> Vec<ChainVector> {
     let mut out = chain_vectors(surface, h_s, None, None, limits);
@@ -474,21 +476,7 @@ pub fn actions_differ(
     target: &Target,
     limits: &DriverLimits,
 ) -> Option<String> {
-    let outer: Vec<bool> = ts.wall.iter().map(|&w| w == 0).collect();
-    let mut vectors = chain_vectors(
-        &ts.surface,
-        &target.subgroup,
-        Some(&target.region_tiles),
-        Some(&outer),
-        limits,
-    );
-    vectors.extend(star_vectors(
-        &ts.surface,
-        &target.subgroup,
-        Some(&target.region_tiles),
-        Some(&outer),
-        limits,
-    ));
+    let vectors = target_vectors(ts, target, limits);
     let h0 = vectors.first()?;
     let differs = |h_s: &Subgroup| {
         map_vectors(map, h_s, limits).iter().any(|mv| {
