@@ -47,6 +47,9 @@ pub struct ModelArgs {
     /// paired sides (0: the Tutte layout with the boundary on the geodesic polygon).
     #[arg(long, default_value_t = ModelOptions::default().smoothing_steps)]
     smoothing: usize,
+    /// Aligned regions mapped; the model whose faces are most even in area is kept.
+    #[arg(long, default_value_t = ModelOptions::default().candidates as u32, value_parser = clap::value_parser!(u32).range(1..=256))]
+    candidates: u32,
     /// Print model.json to standard output as well.
     #[arg(long)]
     json: bool,
@@ -64,6 +67,8 @@ struct ModelReport<'a> {
     alignment: &'a regmap::align::Alignment,
     resolution: usize,
     smoothing_sweeps: usize,
+    /// Largest over smallest 3D face area.
+    face_area_spread: f64,
     vertices: usize,
     triangles: usize,
     edges: usize,
@@ -82,6 +87,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         },
         resolution: args.resolution.map(|r| r as usize),
         smoothing_steps: args.smoothing,
+        candidates: args.candidates as usize,
     };
     let (built, tried): (BuiltModel, Vec<(String, String)>) = match &args.target {
         Some(id) => (
@@ -150,6 +156,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         alignment: &built.alignment,
         resolution: built.resolution,
         smoothing_sweeps: built.model.smoothing_sweeps,
+        face_area_spread: regmap::mapping::model::face_area_spread(&built.model),
         vertices: built.model.positions.len(),
         triangles: built.model.cells.triangles.len(),
         edges: built.model.cells.edges.len(),

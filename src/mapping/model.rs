@@ -73,6 +73,8 @@ pub struct ModelOptions {
     pub resolution: Option<usize>,
     /// Sweeps of periodic Laplacian smoothing of the layout in the hyperbolic plane.
     pub smoothing_steps: usize,
+    /// Aligned regions mapped, the model whose faces are most even in area kept.
+    pub candidates: usize,
 }
 
 impl Default for ModelOptions {
@@ -81,6 +83,7 @@ impl Default for ModelOptions {
             search: SearchLimits::default(),
             resolution: None,
             smoothing_steps: 2000,
+            candidates: 1,
         }
     }
 }
@@ -141,8 +144,11 @@ pub fn build_with(
     let clock = Instant::now();
     let (p, q) = map.pq();
     let mut last_reason = None;
-    let mut found = None;
+    let mut found = Vec::new();
     for region in regions {
+        if found.len() >= options.candidates.max(1) {
+            break;
+        }
         let Ok(ch) = chain(&surface.surface, &target.subgroup, &region) else {
             continue;
         };
@@ -153,15 +159,12 @@ pub fn build_with(
             &ch.cone_vector(&surface.surface),
             limits,
         ) {
-            Ok(a) => {
-                found = Some((region, ch, a));
-                break;
-            }
+            Ok(a) => found.push((region, ch, a)),
             Err(f) => last_reason = Some(f.reason.to_string()),
         }
     }
     times.align = clock.elapsed().as_secs_f64();
-    let Some((region, ch, alignment)) = found else {
+    if found.is_empty() {
         return Err(match last_reason {
             None => ModelError::NoChain(target_id.to_string()),
             Some(reason) => ModelError::NotAligned {
@@ -170,16 +173,17 @@ pub fn build_with(
                 reason,
             },
         });
-    };
+    }
     let clock = Instant::now();
     let (bp, bq) = base.pq();
     let embedding = embed(&base_map.group, bp, bq, &base.relators())?;
     let chops = chopped_corners(surface);
-    // Enough mesh cells per map face that faces come out as smooth patches.
+    // Enough mesh cells per map face that faces come out as smooth patches (every region holds
+    // |G_T : H| tiles, so one grid serves them all).
     let faces_per_region = regular.facts().faces as f64 / target.h_order as f64;
     let cells_per_tile = 2.0 * 4.0;
     let resolution = options.resolution.unwrap_or(
-        ((faces_per_region * 60.0 / (region.len() as f64 * cells_per_tile))
+        ((faces_per_region * 60.0 / (found[0].0.len() as f64 * cells_per_tile))
             .sqrt()
             .ceil() as usize)
             .clamp(3, 12),
@@ -193,22 +197,40 @@ pub fn build_with(
     let resolution = mesh.resolution;
     times.target_mesh = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
-    let input = MappingInput {
-        map_group: &regular.group,
-        p,
-        q,
-        target: surface,
-        base_group: &base_map.group,
-        mesh: &mesh,
-        resolution,
-        region: &region,
-        h: &target.subgroup.elements,
-        chain: &ch,
-        alignment: &alignment,
-        smoothing_steps: options.smoothing_steps,
-    };
-    let model = map_onto_target(&input)?;
+    // Regions whose vectors differ by braids identify the target with the map up to different
+    // mapping classes: some wind the faces round the tunnels. Map each aligned region and keep
+    // the model whose faces are most even in area.
+    let mut best: Option<(f64, SpaceModel, Chain, Alignment)> = None;
+    let mut last_error = None;
+    for (region, ch, alignment) in found {
+        let input = MappingInput {
+            map_group: &regular.group,
+            p,
+            q,
+            target: surface,
+            base_group: &base_map.group,
+            mesh: &mesh,
+            resolution,
+            region: &region,
+            h: &target.subgroup.elements,
+            chain: &ch,
+            alignment: &alignment,
+            smoothing_steps: options.smoothing_steps,
+        };
+        match map_onto_target(&input) {
+            Ok(model) => {
+                let spread = face_area_spread(&model);
+                if best.as_ref().is_none_or(|b| spread < b.0) {
+                    best = Some((spread, model, ch, alignment));
+                }
+            }
+            Err(e) => last_error = Some(e),
+        }
+    }
     times.mapping = clock.elapsed().as_secs_f64();
+    let Some((_, model, ch, alignment)) = best else {
+        return Err(last_error.expect("a mapping was tried").into());
+    };
     Ok(BuiltModel {
         model,
         target: target.clone(),
@@ -217,6 +239,20 @@ pub fn build_with(
         times,
         resolution,
     })
+}
+
+/// Largest over smallest 3D area of the map's faces: 1 when every face is as large as every
+/// other, as the map's symmetry would have them.
+pub fn face_area_spread(model: &SpaceModel) -> f64 {
+    let mut area: std::collections::HashMap<u32, f64> = std::collections::HashMap::new();
+    for (t, face) in model.cells.triangles.iter().zip(&model.cells.triangle_face) {
+        let [a, b, c] = t.map(|v| glam::DVec3::from_array(model.positions[v as usize]));
+        *area.entry(face.unwrap_or(u32::MAX)).or_default() += (b - a).cross(c - a).length() / 2.0;
+    }
+    let (lo, hi) = area
+        .values()
+        .fold((f64::MAX, 0.0f64), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    if lo > 0.0 { hi / lo } else { f64::INFINITY }
 }
 
 /// A target tried and why it did not give a model.
@@ -350,6 +386,26 @@ mod tests {
     #[test]
     fn r5_6_on_the_doubled_hosohedron_is_proved_from_its_mesh() {
         proves("R5.6", "hosohedron-4+d/MN/16a");
+    }
+
+    /// Mapping more aligned regions keeps the one with the most even faces, never a worse one
+    /// than the first, and the kept model is still the map.
+    #[test]
+    fn more_candidates_give_faces_at_least_as_even() {
+        let map = Catalogue::shipped().find("R3.1").unwrap();
+        let spread = |candidates| {
+            let options = ModelOptions {
+                candidates,
+                ..Default::default()
+            };
+            let built = build_on_target(map, "tetrahedron+d/M/24a", options).unwrap();
+            let expected = ExpectedMap::of(&RegularMap::build(map).unwrap());
+            assert!(verify(&built.model.cells, &expected).is_proof());
+            face_area_spread(&built.model)
+        };
+        let (one, eight) = (spread(1), spread(8));
+        assert!(one >= 1.0 && eight >= 1.0);
+        assert!(eight <= one, "8 candidates: {eight}, 1: {one}");
     }
 
     #[test]
