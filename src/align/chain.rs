@@ -86,13 +86,7 @@ pub fn boundary(
     let Some(&first) = boundary_sides.first() else {
         return Err(ChainError::NotADisk);
     };
-    let orbits: Vec<Partition> = corners
-        .iter()
-        .map(|c| {
-            let k = group.subgroup(&[group.generator(c.u), group.generator(c.v)]);
-            group.double_cosets(h, &k)
-        })
-        .collect();
+    let orbits = point_orbits(surface, h);
     let mut walk = Vec::new();
     let mut vertices = Vec::new();
     let (mut t, mut i) = first;
@@ -158,8 +152,22 @@ pub fn boundary(
     })
 }
 
+/// For each corner type, the H-orbits of its points: double cosets H t <u, v>.
+pub(super) fn point_orbits(surface: &Surface, h: &Subgroup) -> Vec<Partition> {
+    let group = &surface.group;
+    surface
+        .polygon
+        .corners
+        .iter()
+        .map(|c| {
+            let k = group.subgroup(&[group.generator(c.u), group.generator(c.v)]);
+            group.double_cosets(h, &k)
+        })
+        .collect()
+}
+
 /// m = #{i < k : t (uv)^i t⁻¹ ∈ H} for the point at corner c of tile t.
-fn cone_order(surface: &Surface, h: &Subgroup, t: Element, c: usize) -> u32 {
+pub(super) fn cone_order(surface: &Surface, h: &Subgroup, t: Element, c: usize) -> u32 {
     let corner = &surface.polygon.corners[c];
     let group = &surface.group;
     let tw = group.word(t);

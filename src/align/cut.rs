@@ -4,7 +4,7 @@
 //! tile graph yields every chain region made of whole tiles, convex or not — including the ones
 //! whose cone vectors lie elsewhere in the braid orbit than the convex regions' vectors do.
 
-use super::chain::{Chain, chain};
+use super::chain::{Chain, chain, cone_order, point_orbits};
 use crate::group::{Element, Partition, Subgroup};
 use crate::surface::Surface;
 use std::collections::HashSet;
@@ -47,13 +47,7 @@ impl Quotient {
         let corners = &surface.polygon.corners;
         let sides = &surface.polygon.sides;
         let l = sides.len();
-        let point_of: Vec<Partition> = corners
-            .iter()
-            .map(|c| {
-                let k = group.subgroup(&[group.generator(c.u), group.generator(c.v)]);
-                group.double_cosets(h, &k)
-            })
-            .collect();
+        let point_of = point_orbits(surface, h);
         let side_of: Vec<Partition> = sides
             .iter()
             .map(|&s| group.double_cosets(h, &group.subgroup(&[group.generator(s)])))
@@ -76,22 +70,11 @@ impl Quotient {
         let mut adjacent = vec![Vec::new(); points];
         let mut seen_side = HashSet::new();
         for t in 0..group.order() as Element {
-            for (k, corner) in corners.iter().enumerate() {
+            for k in 0..corners.len() {
                 let p = point_base[k] + point_of[k].class_of[t as usize] as usize;
-                if checked[p] {
-                    continue;
-                }
-                checked[p] = true;
-                // The rotations about this point are t (uv)^i t⁻¹; it is a cone point when one
-                // with 0 < i < order lies in H.
-                let uv = group.mul(group.generator(corner.u), group.generator(corner.v));
-                let mut turn = uv;
-                for _ in 1..corner.order {
-                    if h.contains(group.conjugate(turn, t)) {
-                        cone[p] = true;
-                        break;
-                    }
-                    turn = group.mul(turn, uv);
+                if !checked[p] {
+                    checked[p] = true;
+                    cone[p] = cone_order(surface, h, t, k) > 1;
                 }
             }
             for i in 0..l {

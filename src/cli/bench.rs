@@ -127,6 +127,13 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     }
 }
 
+/// The median of some timings (the upper one of an even count).
+fn median(values: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = values.collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 fn run_build(args: BuildBenchArgs) -> Result<(), CliError> {
     let profile = regmap::fabricate::profile::Profile::load(&args.profile)
         .map_err(|e| CliError::input(e.to_string()))?;
@@ -148,11 +155,7 @@ fn run_build(args: BuildBenchArgs) -> Result<(), CliError> {
         last = Some(report);
     }
     let report = last.expect("at least one run");
-    let median_ms = std::array::from_fn(|k| {
-        let mut v: Vec<f64> = stages.iter().map(|s| s[k]).collect();
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    });
+    let median_ms = std::array::from_fn(|k| median(stages.iter().map(|s| s[k])));
     let out = BuildBenchReport {
         map: report.map.name.clone(),
         profile: report.profile.name.clone(),
@@ -208,11 +211,7 @@ fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
         last = Some(built);
     }
     let built = last.expect("at least one run");
-    let median = |f: fn(&StageTimes) -> f64| {
-        let mut v: Vec<f64> = times.iter().map(f).collect();
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
+    let median = |f: fn(&StageTimes) -> f64| median(times.iter().map(f));
     let report = ModelBenchReport {
         map: map.name(),
         target,

@@ -69,8 +69,7 @@ fn without_debris(solid: Manifold, min_volume: f64) -> Result<(Manifold, Debris)
     let mut debris = Debris::default();
     let mut keep = vec![true; mesh.triangles.len()];
     for component in mesh.components() {
-        let piece = mesh.submesh(|t| component.binary_search(&t).is_ok());
-        let volume = piece.volume();
+        let volume: f64 = component.iter().map(|&t| mesh.signed_volume(t)).sum();
         if volume < min_volume {
             debris.pieces += 1;
             debris.volume += volume;

@@ -92,11 +92,14 @@ impl TriMesh {
     /// Signed volume by the divergence theorem (positive for an outward-oriented closed mesh).
     pub fn volume(&self) -> f64 {
         (0..self.triangles.len())
-            .map(|t| {
-                let [a, b, c] = self.corners(t);
-                a.dot(b.cross(c)) / 6.0
-            })
+            .map(|t| self.signed_volume(t))
             .sum()
+    }
+
+    /// Triangle t's share of the enclosed volume (the tetrahedron it spans with the origin).
+    pub fn signed_volume(&self, t: usize) -> f64 {
+        let [a, b, c] = self.corners(t);
+        a.dot(b.cross(c)) / 6.0
     }
 
     pub fn area(&self) -> f64 {

@@ -144,13 +144,9 @@ pub fn smooth_periodic(
         stars[rep].extend(weights[&v].iter().map(|&(w, x)| (index[&w], Some(back), x)));
     }
     let moving: Vec<usize> = (0..ids.len()).filter(|&i| !stars[i].is_empty()).collect();
-    let partner_list: Vec<(usize, usize, Isometry)> = partners
-        .iter()
-        .map(|(v, p)| (index[v], index[&p.rep], p.pairing))
-        .collect();
     let mut partners_of: Vec<Vec<(usize, Isometry)>> = vec![Vec::new(); ids.len()];
-    for &(v, rep, pairing) in &partner_list {
-        partners_of[rep].push((v, pairing));
+    for (v, p) in partners {
+        partners_of[index[&p.rep]].push((index[v], p.pairing));
     }
     let mut sweeps = 0;
     for _ in 0..steps {
