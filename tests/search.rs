@@ -55,3 +55,55 @@ fn merged_shards_equal_a_single_run_and_every_realised_model_is_named() {
     assert_eq!(bad.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_interrupted_run_resumes_from_its_progress_log_and_is_not_clobbered() {
+    let dir = std::env::temp_dir().join(format!("regmap-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let whole = dir.join("whole.json");
+    let search = |extra: &[&str], file: &std::path::Path| {
+        let mut args = vec!["search", "--genus-max", "2", "--max-nodes", "50000"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--results", file.to_str().unwrap()]);
+        regmap(&args)
+    };
+    assert!(search(&[], &whole).status.success());
+    assert!(!dir.join("whole.progress.jsonl").exists(), "log removed");
+    let single = results(&whole);
+    // A run killed after four maps, its last line torn mid-write.
+    let raw: Vec<serde_json::Value> =
+        serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
+    let mut log: String = raw[..4].iter().map(|r| format!("{r}\n")).collect();
+    log.push_str(&raw[4].to_string()[..20]);
+    let resumed = dir.join("resumed.json");
+    let progress = dir.join("resumed.progress.jsonl");
+    std::fs::write(&progress, &log).unwrap();
+    let refused = search(&[], &resumed);
+    assert_eq!(refused.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        stderr.contains("resumed.progress.jsonl") && stderr.contains("--resume"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&progress).unwrap(),
+        log,
+        "log untouched"
+    );
+    assert!(!resumed.exists());
+    let out = search(&["--resume"], &resumed);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(results(&resumed), single);
+    // The four logged maps were taken from the log, not searched again.
+    let again: Vec<serde_json::Value> =
+        serde_json::from_slice(&std::fs::read(&resumed).unwrap()).unwrap();
+    for (a, b) in again[..4].iter().zip(&raw[..4]) {
+        assert_eq!(a["seconds"], b["seconds"]);
+    }
+    assert!(!progress.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

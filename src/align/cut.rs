@@ -5,9 +5,11 @@
 //! whose cone vectors lie elsewhere in the braid orbit than the convex regions' vectors do.
 
 use super::chain::{Chain, chain, cone_order, point_orbits};
+use super::search::past;
 use crate::group::{Element, Partition, Subgroup};
 use crate::surface::Surface;
 use std::collections::HashSet;
+use std::time::Instant;
 
 /// Bounds on the path walk (simple paths can be exponentially many).
 #[derive(Clone, Copy, Debug)]
@@ -16,6 +18,8 @@ pub struct CutLimits {
     pub max_regions: usize,
     /// Most path extensions tried.
     pub max_steps: u64,
+    /// When to stop walking, whatever the steps.
+    pub deadline: Option<Instant>,
 }
 
 impl Default for CutLimits {
@@ -23,6 +27,7 @@ impl Default for CutLimits {
         CutLimits {
             max_regions: 256,
             max_steps: 2_000_000,
+            deadline: None,
         }
     }
 }
@@ -158,7 +163,9 @@ struct PathWalk<'a> {
 
 impl PathWalk<'_> {
     fn done(&self) -> bool {
-        self.steps >= self.limits.max_steps || self.out.len() >= self.limits.max_regions
+        self.steps >= self.limits.max_steps
+            || self.out.len() >= self.limits.max_regions
+            || (self.steps.is_multiple_of(1024) && past(self.limits.deadline))
     }
 
     fn extend(&mut self, start: usize, at: usize, cones_on_path: usize) {
@@ -253,6 +260,7 @@ mod tests {
                 CutLimits {
                     max_regions: 8,
                     max_steps: 20_000,
+                    deadline: None,
                 },
             );
             for (region, c) in &found {

@@ -11,6 +11,7 @@
 //! when a region is no chain, the target's vectors go to the search directly.
 
 use super::chain::{boundary, chain, star_vector};
+use super::cut::{CutLimits, cut_chains};
 use super::isomorphism::extend;
 use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
 use crate::factor::{RegionLimits, regions_where};
@@ -42,6 +43,7 @@ impl Default for DriverLimits {
             search: SearchLimits {
                 radius: 4.0,
                 max_nodes: 300_000,
+                deadline: None,
             },
             regions: 4,
             region_steps: 300_000,
@@ -458,6 +460,49 @@ fn map_vectors(surface: &Surface, h_s: &Subgroup, limits: &DriverLimits) -> Vec<
     out
 }
 
+/// Vectors enough for a braid proof: one standard vector per action suffices. The given region
+/// when it reads as a chain, else a cut path through the small quotient S/H (far faster than
+/// enumerating regions of a large surface); the enumeration only when neither gives one.
+fn proof_vectors(
+    surface: &Surface,
+    h: &Subgroup,
+    region: Option<&[Element]>,
+    limits: &DriverLimits,
+) -> Vec<ChainVector> {
+    if let Some(tiles) = region
+        && let Ok(c) = chain(surface, h, tiles)
+    {
+        return vec![ChainVector {
+            rotations: c.rotations,
+            orders: c.orders,
+            region: tiles.to_vec(),
+            chain: true,
+        }];
+    }
+    let cut = cut_chains(
+        surface,
+        h,
+        CutLimits {
+            max_regions: 1,
+            max_steps: limits.region_steps,
+            deadline: limits.search.deadline,
+        },
+    );
+    if cut.is_empty() {
+        let mut out = chain_vectors(surface, h, region, None, limits);
+        out.extend(star_vectors(surface, h, region, None, limits));
+        return out;
+    }
+    cut.into_iter()
+        .map(|(region, c)| ChainVector {
+            rotations: c.rotations,
+            orders: c.orders,
+            region,
+            chain: true,
+        })
+        .collect()
+}
+
 fn inequivalence_detail(classes: usize) -> String {
     format!(
         "the target's cone vector and the map's, for each of the {classes} matching class(es) of \
@@ -466,25 +511,57 @@ fn inequivalence_detail(classes: usize) -> String {
     )
 }
 
+/// The map's proof vectors for each class of H_S met, computed once per map and shared by all
+/// the targets matched to the same class.
+pub struct MapProofs<'a> {
+    surface: &'a Surface,
+    by_class: HashMap<Vec<Element>, Vec<ChainVector>>,
+}
+
+impl<'a> MapProofs<'a> {
+    pub fn new(surface: &'a Surface) -> Self {
+        MapProofs {
+            surface,
+            by_class: HashMap::new(),
+        }
+    }
+
+    fn vectors(&mut self, h_s: &Subgroup, limits: &DriverLimits) -> &[ChainVector] {
+        let mut key = h_s.elements.clone();
+        key.sort_unstable();
+        let surface = self.surface;
+        self.by_class
+            .entry(key)
+            .or_insert_with(|| proof_vectors(surface, h_s, None, limits))
+    }
+}
+
 /// Whether the braid orbits prove that H acts differently on the map and on the target, for
 /// every matching class of H_S — then no alignment exists and no search is needed. Returns the
 /// reason when proven.
 pub fn actions_differ(
-    map: &Surface,
+    map: &mut MapProofs,
     subgroups: &[Subgroup],
     ts: &TargetSurface,
     target: &Target,
     limits: &DriverLimits,
 ) -> Option<String> {
-    let vectors = target_vectors(ts, target, limits);
-    let h0 = vectors.first()?;
-    let differs = |h_s: &Subgroup| {
-        map_vectors(map, h_s, limits).iter().any(|mv| {
+    let h0 = &proof_vectors(
+        &ts.surface,
+        &target.subgroup,
+        Some(&target.region_tiles),
+        limits,
+    )
+    .into_iter()
+    .next()?;
+    let map_group = &map.surface.group;
+    let mut differs = |h_s: &Subgroup| {
+        map.vectors(h_s, limits).iter().any(|mv| {
             let walk = braid_to(
                 &ts.surface.group,
                 &h0.rotations,
                 &h0.orders,
-                &map.group,
+                map_group,
                 &mv.rotations,
                 &mv.orders,
                 limits.braid_states,
@@ -492,7 +569,7 @@ pub fn actions_differ(
             walk.found.is_none() && walk.exhausted
         })
     };
-    (!subgroups.is_empty() && subgroups.iter().all(differs))
+    (!subgroups.is_empty() && subgroups.iter().all(&mut differs))
         .then(|| inequivalence_detail(subgroups.len()))
 }
 

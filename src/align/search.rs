@@ -32,6 +32,13 @@ pub struct SearchLimits {
     pub radius: f64,
     /// Most search nodes before giving up.
     pub max_nodes: u64,
+    /// When to give up whatever the nodes: the catalogue run's budget per map.
+    pub deadline: Option<Instant>,
+}
+
+/// The deadline has passed (never, without one).
+pub fn past(deadline: Option<Instant>) -> bool {
+    deadline.is_some_and(|d| Instant::now() >= d)
 }
 
 impl Default for SearchLimits {
@@ -39,6 +46,7 @@ impl Default for SearchLimits {
         SearchLimits {
             radius: 3.5,
             max_nodes: 20_000_000,
+            deadline: None,
         }
     }
 }
@@ -235,6 +243,7 @@ pub enum FailureReason {
     NotConvex,
     NoIsomorphism,
     NodeLimit,
+    OutOfTime,
 }
 
 impl std::fmt::Display for FailureReason {
@@ -248,6 +257,7 @@ impl std::fmt::Display for FailureReason {
             FailureReason::NotConvex => "every closed polygon was non-convex",
             FailureReason::NoIsomorphism => "no closed convex polygon gave an isomorphism",
             FailureReason::NodeLimit => "the node limit was reached",
+            FailureReason::OutOfTime => "the time budget ran out",
         })
     }
 }
@@ -413,6 +423,7 @@ struct Search<'a> {
     prefixes: Vec<Isometry>,
     found: Option<(Vec<PlacedCone>, Vec<Complex>, Isomorphism)>,
     saw_closed_convex: bool,
+    out_of_time: bool,
 }
 
 /// Searches for an alignment of the target's cone vector in a hyperbolic map's tiling.
@@ -447,6 +458,7 @@ pub fn align(
         prefixes: Vec::new(),
         found: None,
         saw_closed_convex: false,
+        out_of_time: false,
     };
     let n = target.orders.len();
     let usable = |c: &CornerPoint, m: u32| c.order.is_multiple_of(m);
@@ -464,7 +476,7 @@ pub fn align(
         .filter(|&i| usable(&search.candidates[i], target.orders[0]))
         .collect();
     for first in firsts {
-        if search.found.is_some() || search.stats.nodes >= limits.max_nodes {
+        if search.stopped() {
             break;
         }
         let c = search.candidates[first].clone();
@@ -485,7 +497,9 @@ pub fn align(
             stats,
         }),
         None => {
-            let reason = if stats.nodes >= limits.max_nodes {
+            let reason = if search.out_of_time {
+                FailureReason::OutOfTime
+            } else if stats.nodes >= limits.max_nodes {
                 FailureReason::NodeLimit
             } else if stats.closed == 0 {
                 FailureReason::RelationsNeverClosed
@@ -507,9 +521,20 @@ fn is_base_corner(search: &Search, i: usize) -> bool {
 }
 
 impl Search<'_> {
+    /// Found, or out of nodes or time; the clock is read once every 1024 nodes.
+    fn stopped(&mut self) -> bool {
+        if self.found.is_some() || self.out_of_time || self.stats.nodes >= self.limits.max_nodes {
+            return true;
+        }
+        if self.stats.nodes.is_multiple_of(1024) && past(self.limits.deadline) {
+            self.out_of_time = true;
+        }
+        self.out_of_time
+    }
+
     /// Chooses the next cone point after the partial product `product` = y₁⋯y_k.
     fn descend(&mut self, product: Isometry) {
-        if self.found.is_some() || self.stats.nodes >= self.limits.max_nodes {
+        if self.stopped() {
             return;
         }
         self.stats.nodes += 1;
@@ -536,7 +561,7 @@ impl Search<'_> {
             }
             self.prefixes.pop();
             self.chosen.pop();
-            if self.found.is_some() || self.stats.nodes >= self.limits.max_nodes {
+            if self.stopped() {
                 return;
             }
         }

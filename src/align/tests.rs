@@ -68,6 +68,22 @@ fn kleins_quartic_aligns_on_the_tetrus() {
 }
 
 #[test]
+fn a_passed_deadline_stops_a_search_that_would_succeed() {
+    let g = doubled(3, 3);
+    let target = vector(&g, &["bc", "ca", "ad", "db"], &[3, 2, 2, 2]);
+    let m = Catalogue::shipped().find("R3.1").unwrap();
+    let r = RegularMap::build(m).unwrap();
+    let (p, q) = m.pq();
+    let limits = SearchLimits {
+        deadline: Some(std::time::Instant::now()),
+        ..Default::default()
+    };
+    let failure = align(&r.group, p, q, &target, limits).unwrap_err();
+    assert_eq!(failure.reason, FailureReason::OutOfTime);
+    assert!(align(&r.group, p, q, &target, SearchLimits::default()).is_ok());
+}
+
+#[test]
 fn r5_6_aligns_on_the_doubled_4_hosohedron() {
     let g = doubled(2, 4);
     let target = vector(&g, &["ca", "ad", "db", "bd", "dc"], &[2, 2, 2, 2, 2]);

@@ -84,6 +84,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         search: SearchLimits {
             radius: args.radius,
             max_nodes: args.max_nodes,
+            deadline: None,
         },
         resolution: args.resolution.map(|r| r as usize),
         smoothing_steps: args.smoothing,

@@ -4,7 +4,7 @@
 use super::{CliError, print_json, write_atomically};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use regmap::align::SearchLimits;
+use regmap::align::{FailureReason, SearchLimits};
 use regmap::catalog::{Catalogue, MapRef};
 use regmap::mapping::model::{ModelOptions, build_on_some_target, targets_of_genus};
 use regmap::regular::RegularMap;
@@ -12,8 +12,10 @@ use regmap::target::{Target, TargetSurface};
 use regmap::verify::{ExpectedMap, verify};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
-use std::path::PathBuf;
-use std::time::Instant;
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 /// Try every map and dual of Conder's list up to a genus on the targets of its genus.
 ///
@@ -41,6 +43,13 @@ pub struct SearchArgs {
     /// Search nodes per target.
     #[arg(long, default_value_t = 100_000)]
     max_nodes: u64,
+    /// Seconds each map may search before it is given up (its model, once aligned, is still
+    /// mapped and verified); 0 for no limit.
+    #[arg(long, default_value_t = 20.0)]
+    budget: f64,
+    /// Continue an interrupted run from OUT/search/results.progress.jsonl.
+    #[arg(long)]
+    resume: bool,
     /// Output folder.
     #[arg(long, default_value = "output")]
     out: PathBuf,
@@ -93,11 +102,19 @@ fn maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
     out
 }
 
-fn try_map(map: MapRef, limits: SearchLimits, targets: &[(TargetSurface, Target)]) -> SearchResult {
+fn try_map(
+    map: MapRef,
+    limits: SearchLimits,
+    budget: Option<Duration>,
+    targets: &[(TargetSurface, Target)],
+) -> SearchResult {
     let clock = Instant::now();
     let (p, q) = map.pq();
     let options = ModelOptions {
-        search: limits,
+        search: SearchLimits {
+            deadline: budget.map(|b| clock + b),
+            ..limits
+        },
         ..Default::default()
     };
     let outcome = build_on_some_target(map, options, targets);
@@ -113,7 +130,15 @@ fn try_map(map: MapRef, limits: SearchLimits, targets: &[(TargetSurface, Target)
                 Err(e) => (false, None, Some(e.to_string())),
             }
         }
-        Err((e, _)) => (false, None, Some(e.to_string())),
+        Err((e, failures)) => {
+            let out_of_time = FailureReason::OutOfTime.to_string();
+            let reason = if failures.iter().any(|(_, why)| why.contains(&out_of_time)) {
+                format!("{e}: {out_of_time}")
+            } else {
+                e.to_string()
+            };
+            (false, None, Some(reason))
+        }
     };
     SearchResult {
         name: map.name(),
@@ -133,13 +158,17 @@ pub fn run(args: SearchArgs) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| args.out.join("search").join("results.json"));
     let results = if args.merge.is_empty() {
-        search(&args)?
+        search(&args, &results_path.with_extension("progress.jsonl"))?
     } else {
         merge(&args.merge)?
     };
     let json = serde_json::to_string_pretty(&results)
         .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;
     write_atomically(&results_path, json.as_bytes())?;
+    if args.merge.is_empty() {
+        // The run is whole in results.json: its progress log has served.
+        let _ = std::fs::remove_file(results_path.with_extension("progress.jsonl"));
+    }
     if args.json {
         return print_json(&results);
     }
@@ -148,7 +177,32 @@ pub fn run(args: SearchArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn search(args: &SearchArgs) -> Result<Vec<SearchResult>, CliError> {
+/// The maps an interrupted run finished, one JSON object a line; a torn last line is dropped.
+fn finished_maps(progress: &Path) -> Result<Vec<SearchResult>, CliError> {
+    let file = std::fs::File::open(progress)
+        .map_err(|e| CliError::input(format!("cannot read {}: {e}", progress.display())))?;
+    let lines: Vec<String> = std::io::BufReader::new(file)
+        .lines()
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::input(format!("cannot read {}: {e}", progress.display())))?;
+    let mut done = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        match serde_json::from_str::<SearchResult>(line) {
+            Ok(r) => done.push(r),
+            Err(_) if i + 1 == lines.len() => {}
+            Err(e) => {
+                return Err(CliError::input(format!(
+                    "{}:{}: not a result line of regmap search: {e}",
+                    progress.display(),
+                    i + 1
+                )));
+            }
+        }
+    }
+    Ok(done)
+}
+
+fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliError> {
     let mut all = maps(args.genus_min, args.genus_max);
     if let Some((k, n)) = args.shard {
         all = all
@@ -158,10 +212,32 @@ fn search(args: &SearchArgs) -> Result<Vec<SearchResult>, CliError> {
             .map(|(_, m)| m)
             .collect();
     }
+    let done = match (progress.exists(), args.resume) {
+        (true, true) => finished_maps(progress)?,
+        (true, false) => {
+            return Err(CliError::input(format!(
+                "{} holds an unfinished run: pass --resume to continue it, or remove the file",
+                progress.display()
+            )));
+        }
+        (false, _) => Vec::new(),
+    };
+    all.retain(|m| !done.iter().any(|r| r.name == m.name()));
+    if let Some(dir) = progress.parent() {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::failure(format!("cannot create {}: {e}", dir.display())))?;
+    }
+    let log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(progress)
+        .map_err(|e| CliError::failure(format!("cannot write {}: {e}", progress.display())))?;
+    let log = Mutex::new(log);
     let limits = SearchLimits {
         max_nodes: args.max_nodes,
         ..Default::default()
     };
+    let budget = (args.budget > 0.0).then(|| Duration::from_secs_f64(args.budget));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
@@ -170,7 +246,7 @@ fn search(args: &SearchArgs) -> Result<Vec<SearchResult>, CliError> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} maps ({elapsed}, eta {eta})")
             .expect("constant template"),
     );
-    let results = pool.install(|| {
+    let fresh: Vec<SearchResult> = pool.install(|| {
         // The targets of each genus, built once for all its maps.
         let mut genera: Vec<u32> = all.iter().map(|m| m.genus()).collect();
         genera.dedup();
@@ -180,11 +256,32 @@ fn search(args: &SearchArgs) -> Result<Vec<SearchResult>, CliError> {
             .collect();
         all.par_iter()
             .progress_with(bar.clone())
-            .map(|&m| try_map(m, limits, &targets[&m.genus()]))
+            .map(|&m| {
+                let result = try_map(m, limits, budget, &targets[&m.genus()]);
+                // Each result is kept as it comes, so an interrupted run can resume.
+                if let Ok(line) = serde_json::to_string(&result) {
+                    let mut log = log.lock().expect("no worker panics holding the log");
+                    let _ = writeln!(log, "{line}").and_then(|()| log.flush());
+                }
+                result
+            })
             .collect()
     });
     bar.finish_and_clear();
+    let mut results = done;
+    results.extend(fresh);
+    in_catalogue_order(&mut results);
     Ok(results)
+}
+
+/// Sorts results as the catalogue lists their maps, whatever order the workers finished in.
+fn in_catalogue_order(results: &mut [SearchResult]) {
+    let order: HashMap<String, usize> = maps(0, u32::MAX)
+        .iter()
+        .enumerate()
+        .map(|(i, m)| (m.name(), i))
+        .collect();
+    results.sort_by_key(|r| order.get(&r.name).copied().unwrap_or(usize::MAX));
 }
 
 pub(super) fn merge(files: &[PathBuf]) -> Result<Vec<SearchResult>, CliError> {
@@ -200,13 +297,7 @@ pub(super) fn merge(files: &[PathBuf]) -> Result<Vec<SearchResult>, CliError> {
         })?;
         all.extend(part);
     }
-    // Catalogue order, whatever the shards' order.
-    let order: std::collections::HashMap<String, usize> = maps(0, u32::MAX)
-        .iter()
-        .enumerate()
-        .map(|(i, m)| (m.name(), i))
-        .collect();
-    all.sort_by_key(|r| order.get(&r.name).copied().unwrap_or(usize::MAX));
+    in_catalogue_order(&mut all);
     all.dedup_by(|a, b| a.name == b.name);
     Ok(all)
 }

@@ -4,9 +4,10 @@
 use super::{MappingError, MappingInput, SpaceModel, map_onto_target};
 use crate::align::chain::{Chain, chain};
 use crate::align::cut::{CutLimits, cut_chains};
-use crate::align::driver::{DriverLimits, actions_differ, chain_vectors};
+use crate::align::driver::{DriverLimits, MapProofs, actions_differ, chain_vectors};
 use crate::align::matching::{TargetIndex, matches};
-use crate::align::{Alignment, SearchLimits, align};
+use crate::align::search::past;
+use crate::align::{Alignment, FailureReason, SearchLimits, align};
 use crate::catalog::{Catalogue, MapRef};
 use crate::embed::embed;
 use crate::group::Subgroup;
@@ -135,7 +136,11 @@ pub fn build_with(
     .into_iter()
     .map(|v| v.region)
     .collect();
-    for (region, _) in cut_chains(&surface.surface, &target.subgroup, CutLimits::default()) {
+    let cut_limits = CutLimits {
+        deadline: limits.deadline,
+        ..Default::default()
+    };
+    for (region, _) in cut_chains(&surface.surface, &target.subgroup, cut_limits) {
         if !regions.contains(&region) {
             regions.push(region);
         }
@@ -147,6 +152,10 @@ pub fn build_with(
     let mut found = Vec::new();
     for region in regions {
         if found.len() >= options.candidates.max(1) {
+            break;
+        }
+        if past(limits.deadline) {
+            last_reason = Some(FailureReason::OutOfTime.to_string());
             break;
         }
         let Ok(ch) = chain(&surface.surface, &target.subgroup, &region) else {
@@ -325,7 +334,12 @@ pub fn build_on_some_target(
     let index = TargetIndex::new(fitting.iter().map(|(_, t)| t.clone()).collect());
     let found = matches(&surface, &index);
     let driver = DriverLimits::default();
+    let mut proofs = MapProofs::new(&surface);
     for (i, (ts, t)) in fitting.into_iter().enumerate() {
+        if past(options.search.deadline) {
+            failures.push((t.id.clone(), FailureReason::OutOfTime.to_string()));
+            continue;
+        }
         let subgroups: Vec<Subgroup> = found
             .iter()
             .filter(|m| m.target_index == i)
@@ -338,7 +352,7 @@ pub fn build_on_some_target(
             ));
             continue;
         }
-        if let Some(why) = actions_differ(&surface, &subgroups, ts, t, &driver) {
+        if let Some(why) = actions_differ(&mut proofs, &subgroups, ts, t, &driver) {
             failures.push((t.id.clone(), why));
             continue;
         }
