@@ -61,13 +61,31 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     }
     println!("wrote {}", dir.display());
     if passed {
-        Ok(())
-    } else {
-        Err(CliError::failure(format!(
-            "checks failed; see {}",
-            dir.join("report.md").display()
-        )))
+        return Ok(());
     }
+    // Where the map's own edges crowd closer than the tubes, no construction can pass: say so,
+    // with the size that would.
+    let clearance = &report.checks.clearance;
+    let (size, r) = (report.profile.print.size, report.profile.wire.tube_radius);
+    let crowded = if clearance.max_tube_radius() < r {
+        format!(
+            " (at {size} mm the map's edges crowd closer than tubes of r = {r} mm allow — \
+             edge gap {}, narrowest face opening {}; from about {:.0} mm they fit)",
+            clearance
+                .edge_gap
+                .map_or("–".to_string(), |g| format!("{:.2} mm", g.distance)),
+            clearance
+                .face_opening
+                .map_or("–".to_string(), |f| format!("{:.2} mm", f.distance)),
+            clearance.smallest_size(size, r)
+        )
+    } else {
+        String::new()
+    };
+    Err(CliError::failure(format!(
+        "checks failed{crowded}; see {}",
+        dir.join("report.md").display()
+    )))
 }
 
 /// Builds, checks and writes the print of one map into `out/NAME/`; the report says whether the

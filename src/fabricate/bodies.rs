@@ -3,6 +3,7 @@
 //! frame, so that colour bodies never overlap; for the solid style a core; and their union.
 
 use crate::decorated::{Colour, DecoratedSurface, EDGE_COLOUR};
+use crate::fabricate::clearance::Clearance;
 use crate::fabricate::manifold::{Manifold, ManifoldError};
 use crate::fabricate::mesh::{TriMesh, UnionFind};
 use crate::fabricate::profile::{Profile, Style};
@@ -95,6 +96,8 @@ pub struct Fabrication {
     /// Σ body volumes (with their removed splinters) − union volume: zero when no two bodies
     /// overlap.
     pub overlap_volume: f64,
+    /// Edge gap and face opening of the surface scaled for the print, mm.
+    pub clearance: Clearance,
 }
 
 /// Builds the print of a decorated surface with a profile; `style` overrides the profile's.
@@ -132,6 +135,7 @@ pub fn fabricate(
         r_tube,
         r_ball,
     );
+    let clearance = Clearance::of(&surface);
     // In millimetres now: normals at the scale of the offset they carry.
     let normals = surface.mesh.normals_at_scale(t / 2.0);
     let segments = profile.tessellation.circle_segments;
@@ -292,6 +296,7 @@ pub fn fabricate(
         union,
         union_body_of_triangle,
         overlap_volume,
+        clearance,
     })
 }
 

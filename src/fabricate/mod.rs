@@ -5,6 +5,7 @@
 //! - [`manifold`]: the safe wrapper over Manifold's C API (the crate's only `unsafe` code);
 //! - [`bodies`]: frame (tubes and balls), face tiles minus the frame, core, and their union
 //!   with each triangle's body through Manifold's original IDs;
+//! - [`clearance`]: how close non-incident edges and a face's boundary come at print scale;
 //! - [`mesh`], [`inspect`], [`report`]: watertight / 2-manifold / oriented / genus checks,
 //!   self-intersections and wall thickness (parry3d), as numbers per body;
 //! - [`export`], [`render`], [`package`]: STL, OBJ + MTL, 3MF, GLB, preview.png and the
@@ -12,6 +13,7 @@
 //! - [`import`]: reading STL, OBJ, 3MF and GLB back, for `regmap check` and the tests.
 
 pub mod bodies;
+pub mod clearance;
 pub mod export;
 pub mod import;
 pub mod inspect;

@@ -217,6 +217,23 @@ pub fn markdown(r: &BuildReport) -> String {
         if r.checks.passed { "passed" } else { "FAILED" },
         r.checks.overlap_volume
     );
+    let c = &r.checks.clearance;
+    let _ = writeln!(
+        s,
+        "Clearance at print scale: edges without a common end {} apart (tubes fuse below {:.2} mm), \
+         narrowest face opening {} (its hole closes below {:.2} mm); tubes fit from about {:.0} mm.\n",
+        c.edge_gap.map_or("–".to_string(), |g| format!(
+            "{:.2} mm (edges {} and {}, {:.1} mm apart along the surface)",
+            g.distance, g.edges[0], g.edges[1], g.along_surface
+        )),
+        2.0 * r.profile.wire.tube_radius,
+        c.face_opening.map_or("–".to_string(), |f| format!(
+            "{:.2} mm (face {})",
+            f.distance, f.face
+        )),
+        r.profile.wire.tube_radius,
+        c.smallest_size(r.profile.print.size, r.profile.wire.tube_radius)
+    );
     s.push_str(
         "| body | colour | triangles | Manifold | watertight | 2-manifold | oriented | genus expected | genus measured | self-intersections | min wall mm (thin area) | volume mm³ | area mm² | size mm |\n\
          |---|---|---:|---|---|---|---|---|---|---:|---|---:|---:|---|\n",

@@ -2,6 +2,7 @@
 //! genus of each component against the expected one, volume, area, bounding box.
 
 use crate::fabricate::bodies::{Body, Fabrication, Role};
+use crate::fabricate::clearance::Clearance;
 use crate::fabricate::inspect::{WallThickness, self_intersections, wall_thickness};
 use crate::fabricate::manifold::Manifold;
 use crate::fabricate::mesh::{BoundingBox, MeshCheck};
@@ -117,6 +118,8 @@ pub struct FabricationReport {
     pub union: BodyReport,
     /// Σ body volumes − union volume, mm³ (zero when colour bodies do not overlap).
     pub overlap_volume: f64,
+    /// How close the map's edges come at print scale, against the tube radius.
+    pub clearance: Clearance,
     pub passed: bool,
 }
 
@@ -153,6 +156,7 @@ impl FabricationReport {
             bodies,
             union,
             overlap_volume: f.overlap_volume,
+            clearance: f.clearance,
             passed,
         }
     }
