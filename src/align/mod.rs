@@ -8,7 +8,9 @@ pub mod isomorphism;
 pub mod matching;
 pub mod search;
 
-pub use search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
+pub use search::{
+    AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, Tiling, align, align_in,
+};
 
 #[cfg(test)]
 mod tests;

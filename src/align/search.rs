@@ -269,6 +269,24 @@ const CORNER_ROTATION: [[u8; 2]; 3] = [[0, 1], [1, 2], [2, 0]];
 
 /// Corners of the tiling within `radius` of the origin, nearest first.
 pub fn corner_candidates(group: &Group, triangle: &Triangle, radius: f64) -> Vec<CornerPoint> {
+    // A triangle with a corner within the radius has its centre within the radius plus the
+    // centre's distance to its farthest corner; those triangles are connected, so the walk
+    // reaches every corner within the radius and no more of the (exponentially growing) rest.
+    let farthest = triangle
+        .corners()
+        .iter()
+        .map(|&c| triangle.geometry.distance(triangle.centre, c))
+        .fold(0.0, f64::max);
+    corners_reached(group, triangle, radius, radius + farthest + 1e-9)
+}
+
+/// Corners within `radius`, walking the triangles whose centres lie within `reach`.
+pub(super) fn corners_reached(
+    group: &Group,
+    triangle: &Triangle,
+    radius: f64,
+    reach: f64,
+) -> Vec<CornerPoint> {
     let geometry = triangle.geometry;
     let orders = [triangle.p, triangle.q, 2];
     let key = |z: Complex| ((z.re * 1e9).round() as i64, (z.im * 1e9).round() as i64);
@@ -278,8 +296,6 @@ pub fn corner_candidates(group: &Group, triangle: &Triangle, radius: f64) -> Vec
     let identity = Isometry::identity(geometry);
     seen_triangles.insert(key(triangle.centre));
     queue.push_back((identity, 0 as Element));
-    // Expand triangles a little beyond the radius so every corner within it is reached.
-    let reach = radius + 2.0 * geometry.distance(triangle.m, triangle.n);
     while let Some((t, g)) = queue.pop_front() {
         for (kind, &c) in triangle.corners().iter().enumerate() {
             let point = t.apply(c);
@@ -415,7 +431,7 @@ struct Search<'a> {
     target: &'a ConeVector<'a>,
     group: &'a Group,
     triangle: &'a Triangle,
-    candidates: Vec<CornerPoint>,
+    candidates: &'a [CornerPoint],
     limits: SearchLimits,
     stats: SearchStats,
     chosen: Vec<(usize, Isometry, Element)>,
@@ -426,6 +442,30 @@ struct Search<'a> {
     out_of_time: bool,
 }
 
+/// A map's tiling around the origin: its fundamental triangle and the corners within a radius,
+/// built once and shared by every search of the same map.
+pub struct Tiling {
+    pub triangle: Triangle,
+    pub corners: Vec<CornerPoint>,
+    pub radius: f64,
+}
+
+impl Tiling {
+    pub fn new(group: &Group, p: u32, q: u32, radius: f64) -> Tiling {
+        let triangle = Triangle::new(p, q);
+        let corners = if triangle.geometry == Geometry::Hyperbolic {
+            corner_candidates(group, &triangle, radius)
+        } else {
+            Vec::new()
+        };
+        Tiling {
+            triangle,
+            corners,
+            radius,
+        }
+    }
+}
+
 /// Searches for an alignment of the target's cone vector in a hyperbolic map's tiling.
 pub fn align(
     group: &Group,
@@ -434,8 +474,18 @@ pub fn align(
     target: &ConeVector,
     limits: SearchLimits,
 ) -> Result<Alignment, AlignFailure> {
+    align_in(&Tiling::new(group, p, q, limits.radius), group, target, limits)
+}
+
+/// [`align`] in a tiling already at hand (its radius, not the limits', bounds the corners).
+pub fn align_in(
+    tiling: &Tiling,
+    group: &Group,
+    target: &ConeVector,
+    limits: SearchLimits,
+) -> Result<Alignment, AlignFailure> {
     let start = Instant::now();
-    let triangle = Triangle::new(p, q);
+    let triangle = &tiling.triangle;
     let fail = |reason, mut stats: SearchStats| {
         stats.seconds = start.elapsed().as_secs_f64();
         AlignFailure { reason, stats }
@@ -443,11 +493,11 @@ pub fn align(
     if triangle.geometry != Geometry::Hyperbolic {
         return Err(fail(FailureReason::NotHyperbolic, SearchStats::default()));
     }
-    let candidates = corner_candidates(group, &triangle, limits.radius);
+    let candidates = &tiling.corners[..];
     let mut search = Search {
         target,
         group,
-        triangle: &triangle,
+        triangle,
         stats: SearchStats {
             candidates: candidates.len(),
             ..Default::default()

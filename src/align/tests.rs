@@ -393,3 +393,47 @@ fn every_small_map_aligns_on_itself_through_its_chain_regions() {
     }
     assert!(cases > 300, "only {cases} cases");
 }
+
+#[test]
+fn the_tight_corner_walk_finds_every_corner_a_generous_walk_finds() {
+    use super::search::{corner_candidates, corners_reached};
+    use crate::geometry::Triangle;
+    let mut shapes = std::collections::BTreeSet::new();
+    for entry in Catalogue::shipped().conder_reflexible() {
+        if entry.genus <= 10 {
+            shapes.insert((entry.p, entry.q));
+        }
+    }
+    assert!(shapes.len() > 20, "{} shapes", shapes.len());
+    for &(p, q) in &shapes {
+        let m = Catalogue::shipped()
+            .conder_reflexible()
+            .find(|e| (e.p, e.q) == (p, q))
+            .unwrap();
+        let r = RegularMap::build(crate::catalog::MapRef {
+            entry: m,
+            dual: false,
+        })
+        .unwrap();
+        let triangle = Triangle::new(p, q);
+        let radius = 1.5;
+        let points = |list: Vec<super::search::CornerPoint>| -> Vec<(i64, i64)> {
+            let mut v: Vec<_> = list
+                .iter()
+                .map(|c| ((c.point.re * 1e7).round() as i64, (c.point.im * 1e7).round() as i64))
+                .collect();
+            v.sort_unstable();
+            v
+        };
+        let tight = points(corner_candidates(&r.group, &triangle, radius));
+        // Twice the bound the tight walk uses, and then some.
+        let farthest = [triangle.m, triangle.n, triangle.o]
+            .iter()
+            .map(|&c| triangle.geometry.distance(triangle.centre, c))
+            .fold(0.0, f64::max);
+        let reach = radius + 2.0 * farthest + 0.5;
+        let generous = points(corners_reached(&r.group, &triangle, radius, reach));
+        assert!(!tight.is_empty());
+        assert_eq!(tight, generous, "{{{p},{q}}}");
+    }
+}

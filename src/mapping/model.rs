@@ -7,7 +7,7 @@ use crate::align::cut::{CutLimits, cut_chains};
 use crate::align::driver::{DriverLimits, MapProofs, actions_differ, chain_vectors};
 use crate::align::matching::{TargetIndex, matches};
 use crate::align::search::past;
-use crate::align::{Alignment, FailureReason, SearchLimits, align};
+use crate::align::{Alignment, FailureReason, SearchLimits, Tiling, align_in};
 use crate::catalog::{Catalogue, MapRef};
 use crate::embed::embed;
 use crate::group::Subgroup;
@@ -148,6 +148,8 @@ pub fn build_with(
     times.regions = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let (p, q) = map.pq();
+    // One tiling for every region's search: building it is most of a failed search's time.
+    let tiling = Tiling::new(&regular.group, p, q, limits.radius);
     let mut last_reason = None;
     let mut found = Vec::new();
     for region in regions {
@@ -161,10 +163,9 @@ pub fn build_with(
         let Ok(ch) = chain(&surface.surface, &target.subgroup, &region) else {
             continue;
         };
-        match align(
+        match align_in(
+            &tiling,
             &regular.group,
-            p,
-            q,
             &ch.cone_vector(&surface.surface),
             limits,
         ) {
