@@ -474,7 +474,12 @@ pub fn align(
     target: &ConeVector,
     limits: SearchLimits,
 ) -> Result<Alignment, AlignFailure> {
-    align_in(&Tiling::new(group, p, q, limits.radius), group, target, limits)
+    align_in(
+        &Tiling::new(group, p, q, limits.radius),
+        group,
+        target,
+        limits,
+    )
 }
 
 /// [`align`] in a tiling already at hand (its radius, not the limits', bounds the corners).

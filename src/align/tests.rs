@@ -420,7 +420,12 @@ fn the_tight_corner_walk_finds_every_corner_a_generous_walk_finds() {
         let points = |list: Vec<super::search::CornerPoint>| -> Vec<(i64, i64)> {
             let mut v: Vec<_> = list
                 .iter()
-                .map(|c| ((c.point.re * 1e7).round() as i64, (c.point.im * 1e7).round() as i64))
+                .map(|c| {
+                    (
+                        (c.point.re * 1e7).round() as i64,
+                        (c.point.im * 1e7).round() as i64,
+                    )
+                })
                 .collect();
             v.sort_unstable();
             v
