@@ -19,7 +19,8 @@ use crate::group::{Element, Group, Subgroup};
 use crate::surface::Surface;
 use crate::target::{Target, TargetSurface};
 use serde::Serialize;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
+use std::hash::{BuildHasherDefault, Hasher};
 use std::time::Instant;
 
 /// How much to try per target.
@@ -248,41 +249,61 @@ pub fn braid_to(
             exhausted: true,
         };
     }
-    let mut states: Vec<(Vec<Element>, Vec<u32>, usize, i32)> =
-        vec![(h.to_vec(), h_orders.to_vec(), usize::MAX, 0)];
-    let mut seen: HashMap<Vec<Element>, ()> = HashMap::from([(h.to_vec(), ())]);
+    // An isomorphism keeps the orders of neighbouring products: a cheap test before extend.
+    let v_pair_orders: Vec<u32> = v
+        .windows(2)
+        .map(|p| target.element_order(target.mul(p[0], p[1])))
+        .collect();
+    // States flat, n entries each, with the move that reached them; a new vector is copied only
+    // once it is known to be new.
+    let mut vectors: Vec<Element> = h.to_vec();
+    let mut all_orders: Vec<u32> = h_orders.to_vec();
+    let mut came_from: Vec<(usize, i32)> = vec![(usize::MAX, 0)];
+    let mut seen: HashSet<Vec<Element>, BuildHasherDefault<VectorHasher>> = HashSet::default();
+    seen.insert(h.to_vec());
+    let (mut next, mut next_orders) = (vec![0; n], vec![0; n]);
     let mut head = 0;
-    while head < states.len() {
-        let (w, orders) = (states[head].0.clone(), states[head].1.clone());
-        if orders == v_orders && extend(source, &w, target, v).is_ok() {
+    while head < came_from.len() {
+        let (w, orders) = (
+            &vectors[head * n..(head + 1) * n],
+            &all_orders[head * n..(head + 1) * n],
+        );
+        if orders == v_orders
+            && pair_orders_agree(source, w, &v_pair_orders)
+            && extend(source, w, target, v).is_ok()
+        {
+            let found = (w.to_vec(), orders.to_vec());
             let mut braid = Vec::new();
             let mut at = head;
-            while states[at].2 != usize::MAX {
-                braid.push(states[at].3);
-                at = states[at].2;
+            while came_from[at].0 != usize::MAX {
+                braid.push(came_from[at].1);
+                at = came_from[at].0;
             }
             braid.reverse();
             return BraidSearch {
-                found: Some((w, orders, braid)),
-                states: states.len(),
+                found: Some((found.0, found.1, braid)),
+                states: came_from.len(),
                 exhausted: false,
             };
         }
         for i in 0..n - 1 {
             for inverse in [false, true] {
-                if states.len() >= max_states {
+                if came_from.len() >= max_states {
                     break;
                 }
-                let mut next = w.clone();
-                let mut next_orders = orders.clone();
+                next.copy_from_slice(&vectors[head * n..(head + 1) * n]);
+                next_orders.copy_from_slice(&all_orders[head * n..(head + 1) * n]);
                 braid_move(source, &mut next, &mut next_orders, i, inverse);
-                if seen.insert(next.clone(), ()).is_none() {
+                if !seen.contains(&next[..]) {
+                    seen.insert(next.clone());
+                    vectors.extend_from_slice(&next);
+                    all_orders.extend_from_slice(&next_orders);
                     let mv = if inverse {
                         -(i as i32 + 1)
                     } else {
                         i as i32 + 1
                     };
-                    states.push((next, next_orders, head, mv));
+                    came_from.push((head, mv));
                 }
             }
         }
@@ -290,8 +311,42 @@ pub fn braid_to(
     }
     BraidSearch {
         found: None,
-        exhausted: states.len() < max_states,
-        states: states.len(),
+        exhausted: came_from.len() < max_states,
+        states: came_from.len(),
+    }
+}
+
+/// The orders of w_k·w_(k+1) are the given ones.
+fn pair_orders_agree(group: &Group, w: &[Element], orders: &[u32]) -> bool {
+    w.windows(2)
+        .zip(orders)
+        .all(|(p, &m)| group.element_order(group.mul(p[0], p[1])) == m)
+}
+
+/// A multiply-rotate hash for vectors of elements: the braid walk hashes millions of short
+/// integer vectors, where SipHash's resistance to chosen keys buys nothing.
+#[derive(Default)]
+struct VectorHasher(u64);
+
+impl Hasher for VectorHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
     }
 }
 

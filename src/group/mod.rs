@@ -133,28 +133,39 @@ impl Group {
 
     /// x·y.
     pub fn mul(&self, x: Element, y: Element) -> Element {
-        self.walk(x, &self.word(y).0)
+        // x = t₁⋯t_m read backwards up the tree: x·y = t₁(⋯(t_m·y)), no word built.
+        let (mut product, mut z) = (y, x);
+        while z != IDENTITY {
+            let (up, s) = self.parent[z as usize];
+            product = self.left[s as usize][product as usize];
+            z = up;
+        }
+        product
     }
 
     /// x⁻¹.
     pub fn inverse(&self, x: Element) -> Element {
-        self.walk(IDENTITY, &self.word(x).inverse().0)
+        // x = t₁⋯t_m with involutions: x⁻¹ = t_m⋯t₁, the letters as the tree gives them.
+        let (mut inverse, mut z) = (IDENTITY, x);
+        while z != IDENTITY {
+            let (up, s) = self.parent[z as usize];
+            inverse = self.table.act(inverse, s);
+            z = up;
+        }
+        inverse
     }
 
     /// y·x·y⁻¹.
     pub fn conjugate(&self, x: Element, y: Element) -> Element {
-        let w = self.word(y);
-        let yx = self.walk(y, &self.word(x).0);
-        self.walk(yx, &w.inverse().0)
+        self.mul(self.mul(y, x), self.inverse(y))
     }
 
     /// The order of x.
     pub fn element_order(&self, x: Element) -> u32 {
-        let w = self.word(x).0;
         let mut k = 1;
         let mut y = x;
         while y != IDENTITY {
-            y = self.walk(y, &w);
+            y = self.mul(x, y);
             k += 1;
         }
         k
@@ -356,6 +367,20 @@ mod tests {
                 for z in (0..n).step_by(11) {
                     assert_eq!(g.mul(g.mul(x, y), z), g.mul(x, g.mul(y, z)));
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn products_and_inverses_agree_with_walking_words() {
+        let g = cube_group();
+        let n = g.order() as Element;
+        for x in 0..n {
+            assert_eq!(g.inverse(x), g.eval(&g.word(x).inverse()));
+            for y in (0..n).step_by(3) {
+                assert_eq!(g.mul(x, y), g.walk(x, &g.word(y).0));
+                let conjugate = g.walk(g.walk(y, &g.word(x).0), &g.word(y).inverse().0);
+                assert_eq!(g.conjugate(x, y), conjugate);
             }
         }
     }
