@@ -5,6 +5,7 @@
 
 pub mod layout;
 pub mod model;
+pub mod quality;
 pub mod split;
 
 use crate::align::Alignment;
