@@ -198,49 +198,63 @@ pub fn build_with(
             .ceil() as usize)
             .clamp(3, 12),
     );
-    let params = MeshParams {
-        resolution,
-        ..Default::default()
-    };
-    let mesh = target_mesh(&base_map.group, &embedding, chops, &params);
-    // Small tori need a finer grid than asked; the layout must use the grid as built.
-    let resolution = mesh.resolution;
     times.target_mesh = clock.elapsed().as_secs_f64();
-    let clock = Instant::now();
-    // Regions whose vectors differ by braids identify the target with the map up to different
-    // mapping classes: some wind the faces round the tunnels. Map each aligned region and keep
-    // the model whose faces are most even in area.
-    let mut best: Option<(f64, SpaceModel, Chain, Alignment)> = None;
+    // A map edge can run so close along mesh edges that the cut breaks its curve; a finer grid
+    // moves the mesh off it. Retried only when the resolution was not asked for.
+    let attempts = if options.resolution.is_some() { 1 } else { 3 };
+    let mut best: Option<(f64, SpaceModel, usize, usize)> = None;
     let mut last_error = None;
-    for (region, ch, alignment) in found {
-        let input = MappingInput {
-            map_group: &regular.group,
-            p,
-            q,
-            target: surface,
-            base_group: &base_map.group,
-            mesh: &mesh,
-            resolution,
-            region: &region,
-            h: &target.subgroup.elements,
-            chain: &ch,
-            alignment: &alignment,
-            smoothing_steps: options.smoothing_steps,
+    let mut mapping_time = 0.0;
+    let mut asked = resolution;
+    for _ in 0..attempts {
+        let clock = Instant::now();
+        let params = MeshParams {
+            resolution: asked,
+            ..Default::default()
         };
-        match map_onto_target(&input) {
-            Ok(model) => {
-                let spread = face_area_spread(&model);
-                if best.as_ref().is_none_or(|b| spread < b.0) {
-                    best = Some((spread, model, ch, alignment));
+        let mesh = target_mesh(&base_map.group, &embedding, chops, &params);
+        asked = mesh.resolution + 1;
+        times.target_mesh += clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        // Regions whose vectors differ by braids identify the target with the map up to
+        // different mapping classes: some wind the faces round the tunnels. Map each aligned
+        // region and keep the model whose faces are most even in area.
+        for (k, (region, ch, alignment)) in found.iter().enumerate() {
+            let input = MappingInput {
+                map_group: &regular.group,
+                p,
+                q,
+                target: surface,
+                base_group: &base_map.group,
+                mesh: &mesh,
+                // Small tori need a finer grid than asked; the layout uses the grid as built.
+                resolution: mesh.resolution,
+                region,
+                h: &target.subgroup.elements,
+                chain: ch,
+                alignment,
+                smoothing_steps: options.smoothing_steps,
+            };
+            match map_onto_target(&input) {
+                Ok(model) => {
+                    let spread = face_area_spread(&model);
+                    if best.as_ref().is_none_or(|b| spread < b.0) {
+                        best = Some((spread, model, k, mesh.resolution));
+                    }
                 }
+                Err(e) => last_error = Some(e),
             }
-            Err(e) => last_error = Some(e),
+        }
+        mapping_time += clock.elapsed().as_secs_f64();
+        if best.is_some() {
+            break;
         }
     }
-    times.mapping = clock.elapsed().as_secs_f64();
-    let Some((_, model, ch, alignment)) = best else {
+    times.mapping = mapping_time;
+    let Some((_, model, k, resolution)) = best else {
         return Err(last_error.expect("a mapping was tried").into());
     };
+    let (_, ch, alignment) = found.swap_remove(k);
     Ok(BuiltModel {
         model,
         target: target.clone(),
