@@ -316,6 +316,20 @@ pub fn braid_to(
     }
 }
 
+/// The entries' (order, size of conjugacy class in H), sorted: the same for every vector of a
+/// braid orbit, and kept by isomorphisms.
+fn class_profile(group: &Group, h: &Subgroup, v: &[Element]) -> Vec<(u32, usize)> {
+    let mut profile: Vec<(u32, usize)> = v
+        .iter()
+        .map(|&x| {
+            let class: HashSet<Element> = h.elements.iter().map(|&y| group.conjugate(x, y)).collect();
+            (group.element_order(x), class.len())
+        })
+        .collect();
+    profile.sort_unstable();
+    profile
+}
+
 /// The orders of w_k·w_(k+1) are the given ones.
 fn pair_orders_agree(group: &Group, w: &[Element], orders: &[u32]) -> bool {
     w.windows(2)
@@ -610,8 +624,14 @@ pub fn actions_differ(
     .into_iter()
     .next()?;
     let map_group = &map.surface.group;
+    let target_classes = class_profile(&ts.surface.group, &target.subgroup, &h0.rotations);
     let mut differs = |h_s: &Subgroup| {
         map.vectors(h_s, limits).iter().any(|mv| {
+            // Braids replace entries by conjugates in H and isomorphisms keep classes, so
+            // vectors whose entries' classes differ lie in different orbits: no walk needed.
+            if class_profile(map_group, h_s, &mv.rotations) != target_classes {
+                return true;
+            }
             let walk = braid_to(
                 &ts.surface.group,
                 &h0.rotations,
