@@ -322,7 +322,8 @@ fn class_profile(group: &Group, h: &Subgroup, v: &[Element]) -> Vec<(u32, usize)
     let mut profile: Vec<(u32, usize)> = v
         .iter()
         .map(|&x| {
-            let class: HashSet<Element> = h.elements.iter().map(|&y| group.conjugate(x, y)).collect();
+            let class: HashSet<Element> =
+                h.elements.iter().map(|&y| group.conjugate(x, y)).collect();
             (group.element_order(x), class.len())
         })
         .collect();
