@@ -198,7 +198,13 @@ pub fn star_vectors(
 }
 
 /// One braid move on a vector: σ_i (positive) or σ_i⁻¹, i 0-based.
-fn braid_move(group: &Group, v: &mut [Element], orders: &mut [u32], i: usize, inverse: bool) {
+pub(super) fn braid_move(
+    group: &Group,
+    v: &mut [Element],
+    orders: &mut [u32],
+    i: usize,
+    inverse: bool,
+) {
     let (x, y) = (v[i], v[i + 1]);
     if inverse {
         // (x, y) ↦ (x y x⁻¹, x)
@@ -318,7 +324,7 @@ pub fn braid_to(
 
 /// The entries' (order, size of conjugacy class in H), sorted: the same for every vector of a
 /// braid orbit, and kept by isomorphisms.
-fn class_profile(group: &Group, h: &Subgroup, v: &[Element]) -> Vec<(u32, usize)> {
+pub(super) fn class_profile(group: &Group, h: &Subgroup, v: &[Element]) -> Vec<(u32, usize)> {
     let mut profile: Vec<(u32, usize)> = v
         .iter()
         .map(|&x| {

@@ -442,3 +442,36 @@ fn the_tight_corner_walk_finds_every_corner_a_generous_walk_finds() {
         assert_eq!(tight, generous, "{{{p},{q}}}");
     }
 }
+
+#[test]
+fn class_profiles_are_kept_by_braid_moves() {
+    use super::driver::{braid_move, class_profile};
+    let mut walked = 0;
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    for (base, chops) in [
+        ("tetrahedron", "M"),
+        ("hosohedron-4", "MN"),
+        ("cube", "N"),
+        ("dihedron-6", "NO"),
+    ] {
+        let ts = target_surface(base, chops);
+        for t in targets_on(&ts, &TargetLimits::default()).targets {
+            let Ok(c) = chain::chain(&ts.surface, &t.subgroup, &t.region_tiles) else {
+                continue;
+            };
+            let g = &ts.surface.group;
+            let profile = class_profile(g, &t.subgroup, &c.rotations);
+            let (mut v, mut orders) = (c.rotations.clone(), c.orders.clone());
+            for _ in 0..40 {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let i = (seed >> 33) as usize % (v.len() - 1);
+                braid_move(g, &mut v, &mut orders, i, seed & 1 == 1);
+                assert_eq!(class_profile(g, &t.subgroup, &v), profile, "{}", t.id);
+            }
+            walked += 1;
+        }
+    }
+    assert!(walked > 10, "only {walked} vectors walked");
+}
