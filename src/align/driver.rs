@@ -198,8 +198,8 @@ pub fn star_vectors(
 }
 
 /// One braid move on a vector: σ_i (positive) or σ_i⁻¹, i 0-based.
-pub(super) fn braid_move(
-    group: &Group,
+pub(super) fn braid_move<C: Conjugation>(
+    group: &C,
     v: &mut [Element],
     orders: &mut [u32],
     i: usize,
@@ -216,6 +216,90 @@ pub(super) fn braid_move(
         v[i + 1] = group.conjugate(x, group.inverse(y));
     }
     orders.swap(i, i + 1);
+}
+
+/// What a braid walk needs of a group: conjugates, inverses and the orders of products.
+pub(super) trait Conjugation {
+    /// y·x·y⁻¹.
+    fn conjugate(&self, x: Element, y: Element) -> Element;
+    fn inverse(&self, x: Element) -> Element;
+    fn product_order(&self, x: Element, y: Element) -> u32;
+}
+
+impl Conjugation for Group {
+    fn conjugate(&self, x: Element, y: Element) -> Element {
+        Group::conjugate(self, x, y)
+    }
+
+    fn inverse(&self, x: Element) -> Element {
+        Group::inverse(self, x)
+    }
+
+    fn product_order(&self, x: Element, y: Element) -> u32 {
+        self.element_order(self.mul(x, y))
+    }
+}
+
+/// A small subgroup as a multiplication table, its elements numbered 0..|H|: the braid walk
+/// conjugates millions of times, a lookup each instead of a walk up the group's tree.
+pub(super) struct Cayley {
+    pub(super) elements: Vec<Element>,
+    pub(super) number: HashMap<Element, Element>,
+    product: Vec<Element>,
+    inverse: Vec<Element>,
+    order: Vec<u32>,
+}
+
+impl Cayley {
+    /// Largest subgroup tabulated (the table has |H|² entries).
+    const MAX_ORDER: usize = 1024;
+
+    pub(super) fn of(group: &Group, generators: &[Element]) -> Option<Cayley> {
+        let elements = group.subgroup(generators).elements;
+        let m = elements.len();
+        if m > Self::MAX_ORDER {
+            return None;
+        }
+        let number: HashMap<Element, Element> = elements
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| (x, i as Element))
+            .collect();
+        let mut product = Vec::with_capacity(m * m);
+        for &x in &elements {
+            product.extend(elements.iter().map(|&y| number[&group.mul(x, y)]));
+        }
+        let inverse = elements
+            .iter()
+            .map(|&x| number[&group.inverse(x)])
+            .collect();
+        let order = elements.iter().map(|&x| group.element_order(x)).collect();
+        Some(Cayley {
+            elements,
+            number,
+            product,
+            inverse,
+            order,
+        })
+    }
+
+    fn mul(&self, x: Element, y: Element) -> Element {
+        self.product[x as usize * self.elements.len() + y as usize]
+    }
+}
+
+impl Conjugation for Cayley {
+    fn conjugate(&self, x: Element, y: Element) -> Element {
+        self.mul(self.mul(y, x), self.inverse[y as usize])
+    }
+
+    fn inverse(&self, x: Element) -> Element {
+        self.inverse[x as usize]
+    }
+
+    fn product_order(&self, x: Element, y: Element) -> u32 {
+        self.order[self.mul(x, y) as usize]
+    }
 }
 
 /// The result of a walk over a braid orbit.
@@ -258,8 +342,58 @@ pub fn braid_to(
     // An isomorphism keeps the orders of neighbouring products: a cheap test before extend.
     let v_pair_orders: Vec<u32> = v
         .windows(2)
-        .map(|p| target.element_order(target.mul(p[0], p[1])))
+        .map(|p| target.product_order(p[0], p[1]))
         .collect();
+    let check = |w: &[Element]| extend(source, w, target, v).is_ok();
+    match Cayley::of(source, h) {
+        Some(table) => {
+            let start: Vec<Element> = h.iter().map(|x| table.number[x]).collect();
+            let mut walk = walk_orbit(
+                &table,
+                &start,
+                h_orders,
+                v_orders,
+                &v_pair_orders,
+                max_states,
+                |w: &[Element]| {
+                    check(
+                        &w.iter()
+                            .map(|&i| table.elements[i as usize])
+                            .collect::<Vec<_>>(),
+                    )
+                },
+            );
+            if let Some((w, _, _)) = &mut walk.found {
+                for x in w.iter_mut() {
+                    *x = table.elements[*x as usize];
+                }
+            }
+            walk
+        }
+        None => walk_orbit(
+            source,
+            h,
+            h_orders,
+            v_orders,
+            &v_pair_orders,
+            max_states,
+            check,
+        ),
+    }
+}
+
+/// Breadth first over the braid orbit of `h` until `extends` accepts a vector whose orders and
+/// neighbouring products' orders are the map's.
+pub(super) fn walk_orbit<C: Conjugation>(
+    group: &C,
+    h: &[Element],
+    h_orders: &[u32],
+    v_orders: &[u32],
+    v_pair_orders: &[u32],
+    max_states: usize,
+    extends: impl Fn(&[Element]) -> bool,
+) -> BraidSearch {
+    let n = h.len();
     // States flat, n entries each, with the move that reached them; a new vector is copied only
     // once it is known to be new.
     let mut vectors: Vec<Element> = h.to_vec();
@@ -275,8 +409,10 @@ pub fn braid_to(
             &all_orders[head * n..(head + 1) * n],
         );
         if orders == v_orders
-            && pair_orders_agree(source, w, &v_pair_orders)
-            && extend(source, w, target, v).is_ok()
+            && w.windows(2)
+                .zip(v_pair_orders)
+                .all(|(p, &m)| group.product_order(p[0], p[1]) == m)
+            && extends(w)
         {
             let found = (w.to_vec(), orders.to_vec());
             let mut braid = Vec::new();
@@ -299,7 +435,7 @@ pub fn braid_to(
                 }
                 next.copy_from_slice(&vectors[head * n..(head + 1) * n]);
                 next_orders.copy_from_slice(&all_orders[head * n..(head + 1) * n]);
-                braid_move(source, &mut next, &mut next_orders, i, inverse);
+                braid_move(group, &mut next, &mut next_orders, i, inverse);
                 if !seen.contains(&next[..]) {
                     seen.insert(next.clone());
                     vectors.extend_from_slice(&next);
@@ -335,13 +471,6 @@ pub(super) fn class_profile(group: &Group, h: &Subgroup, v: &[Element]) -> Vec<(
         .collect();
     profile.sort_unstable();
     profile
-}
-
-/// The orders of w_k·w_(k+1) are the given ones.
-fn pair_orders_agree(group: &Group, w: &[Element], orders: &[u32]) -> bool {
-    w.windows(2)
-        .zip(orders)
-        .all(|(p, &m)| group.element_order(group.mul(p[0], p[1])) == m)
 }
 
 /// A multiply-rotate hash for vectors of elements: the braid walk hashes millions of short

@@ -475,3 +475,45 @@ fn class_profiles_are_kept_by_braid_moves() {
     }
     assert!(walked > 10, "only {walked} vectors walked");
 }
+
+#[test]
+fn braid_walks_in_a_multiplication_table_match_walks_in_the_group() {
+    use super::driver::{Cayley, braid_move, walk_orbit};
+    let mut compared = 0;
+    let mut seed: u64 = 12345;
+    for (base, chops) in [("tetrahedron", "M"), ("cube", "N"), ("hosohedron-4", "MN")] {
+        let ts = target_surface(base, chops);
+        for t in targets_on(&ts, &TargetLimits::default()).targets {
+            let Ok(c) = chain::chain(&ts.surface, &t.subgroup, &t.region_tiles) else {
+                continue;
+            };
+            let g = &ts.surface.group;
+            // A vector of the same orbit, some braid moves away.
+            let (mut v, mut v_orders) = (c.rotations.clone(), c.orders.clone());
+            for _ in 0..6 {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                let i = (seed >> 33) as usize % (v.len() - 1);
+                braid_move(g, &mut v, &mut v_orders, i, seed & 1 == 1);
+            }
+            let pairs: Vec<u32> = v
+                .windows(2)
+                .map(|p| g.element_order(g.mul(p[0], p[1])))
+                .collect();
+            let in_group = walk_orbit(g, &c.rotations, &c.orders, &v_orders, &pairs, 5000, |w| {
+                w == &v[..]
+            });
+            let table = Cayley::of(g, &c.rotations).unwrap();
+            let start: Vec<_> = c.rotations.iter().map(|x| table.number[x]).collect();
+            let in_table = walk_orbit(&table, &start, &c.orders, &v_orders, &pairs, 5000, |w| {
+                w.iter()
+                    .map(|&i| table.elements[i as usize])
+                    .eq(v.iter().copied())
+            });
+            assert_eq!(in_group.states, in_table.states, "{}", t.id);
+            let (a, b) = (in_group.found.unwrap(), in_table.found.unwrap());
+            assert_eq!(a.2, b.2, "{}: the same braid", t.id);
+            compared += 1;
+        }
+    }
+    assert!(compared > 10, "only {compared} walks compared");
+}
