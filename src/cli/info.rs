@@ -1,10 +1,11 @@
 //! `regmap info NAME`: everything the group says about one map.
 
-use super::{CliError, print_json};
+use super::{CliError, print_json, print_text};
 use regmap::catalog::{Catalogue, Source};
 use regmap::group::Fingerprint;
 use regmap::regular::{MapFacts, RegularMap};
 use serde::Serialize;
+use std::fmt::Write;
 
 /// Show one map: counts, Petrie length, duality and the fingerprint of its rotation group.
 #[derive(clap::Args)]
@@ -42,35 +43,44 @@ pub fn run(args: InfoArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&info);
     }
+    // Built whole, then written once: a reader that stops early (`| head`) is no error.
+    let mut text = String::new();
     let f = &info.facts;
-    println!("{}  {{{},{}}}  genus {}", f.name, f.p, f.q, f.genus);
+    let _ = writeln!(text, "{}  {{{},{}}}  genus {}", f.name, f.p, f.q, f.genus);
     if !f.reflexible {
-        println!(
+        let _ = writeln!(
+            text,
             "  chiral: the full group collapses to {} elements (listed rotation group: {})",
             f.flags, info.listed_rotation_order
         );
     }
-    println!(
+    let _ = writeln!(
+        text,
         "  flags {}  V {}  E {}  F {}",
         f.flags, f.vertices, f.edges, f.faces
     );
-    println!("  Petrie length {}", f.petrie);
-    println!("  reflexible {}  self-dual {}", f.reflexible, f.self_dual);
+    let _ = writeln!(text, "  Petrie length {}", f.petrie);
+    let _ = writeln!(
+        text,
+        "  reflexible {}  self-dual {}",
+        f.reflexible, f.self_dual
+    );
     let fp = &info.fingerprint;
-    println!("  rotation group G+: order {}", fp.order);
+    let _ = writeln!(text, "  rotation group G+: order {}", fp.order);
     let histogram: Vec<String> = fp
         .element_orders
         .iter()
         .map(|(o, n)| format!("{o}:{n}"))
         .collect();
-    println!("    element orders {}", histogram.join(" "));
-    println!(
+    let _ = writeln!(text, "    element orders {}", histogram.join(" "));
+    let _ = writeln!(
+        text,
         "    abelian invariants {:?}  centre {}  derived {}  classes {}",
         fp.abelian_invariants, fp.centre, fp.derived, fp.classes
     );
-    println!("  relators over a, b, c:");
+    let _ = writeln!(text, "  relators over a, b, c:");
     for r in &info.relators {
-        println!("    {r}");
+        let _ = writeln!(text, "    {r}");
     }
-    Ok(())
+    print_text(&text)
 }
