@@ -1,7 +1,7 @@
 //! `regmap search`: the catalogue run — every map and dual up to a genus, each tried on the targets
 //! of its genus, every realised model verified, results in output/search/results.json.
 
-use super::{CliError, print_json, write_atomically};
+use super::{CliError, print_json, print_text, write_atomically};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use regmap::align::{FailureReason, SearchLimits};
@@ -172,9 +172,7 @@ pub fn run(args: SearchArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&results);
     }
-    summary(&results);
-    println!("results → {}", results_path.display());
-    Ok(())
+    summary(&results, &results_path)
 }
 
 /// The maps an interrupted run finished, one JSON object a line; a torn last line is dropped.
@@ -302,10 +300,11 @@ pub(super) fn merge(files: &[PathBuf]) -> Result<Vec<SearchResult>, CliError> {
     Ok(all)
 }
 
-fn summary(results: &[SearchResult]) {
+fn summary(results: &[SearchResult], results_path: &Path) -> Result<(), CliError> {
+    use std::fmt::Write as _;
     let realized = results.iter().filter(|r| r.realized).count();
-    println!(
-        "{realized} of {} maps (duals counted) have a verified space model",
+    let mut text = format!(
+        "{realized} of {} maps (duals counted) have a verified space model\ngenus  realized/tried\n",
         results.len()
     );
     let mut by_genus: std::collections::BTreeMap<u32, (usize, usize)> = Default::default();
@@ -316,8 +315,9 @@ fn summary(results: &[SearchResult]) {
             e.0 += 1;
         }
     }
-    println!("genus  realized/tried");
     for (g, (ok, all)) in by_genus {
-        println!("{g:>5}  {ok}/{all}");
+        let _ = writeln!(text, "{g:>5}  {ok}/{all}");
     }
+    let _ = writeln!(text, "results → {}", results_path.display());
+    print_text(&text)
 }
