@@ -1,9 +1,10 @@
 //! `regmap match NAME`: the targets a map (or dual) could be drawn on, found by looking its
 //! genus-0 subgroups up in the index of targets of its genus.
 
-use super::{CliError, print_json};
+use super::{CliError, print_json, print_text};
 use regmap::align::matching::matches_of;
 use regmap::catalog::Catalogue;
+use std::fmt::Write as _;
 
 /// List the targets a map could be drawn on: target id, |H|, signature, structure of H.
 ///
@@ -25,7 +26,10 @@ pub fn run(args: MatchArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&found);
     }
-    println!(
+    // Built whole, then written once: a reader that stops early (`| head`) is no error.
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
         "{:<34} {:>6}  {:<28} {:<16} H_S class",
         "target", "|H|", "signature", "structure"
     );
@@ -36,7 +40,8 @@ pub fn run(args: MatchArgs) -> Result<(), CliError> {
                 m.fingerprint.element_orders, m.fingerprint.centre, m.fingerprint.derived
             )
         });
-        println!(
+        let _ = writeln!(
+            text,
             "{:<34} {:>6}  {:<28} {:<16} <{}> ({} conjugates)",
             m.target,
             m.h_order,
@@ -46,6 +51,7 @@ pub fn run(args: MatchArgs) -> Result<(), CliError> {
             m.conjugates
         );
     }
+    print_text(&text)?;
     eprintln!(
         "{} matches of {} among {} targets of genus {}",
         found.len(),

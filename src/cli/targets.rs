@@ -1,9 +1,10 @@
 //! `regmap targets`: the target surfaces (doubled, chopped genus-0 and genus-1 maps with a
 //! subgroup H_T and a convex face region A_T), one line each.
 
-use super::{CliError, print_json};
+use super::{CliError, print_json, print_text};
 use regmap::catalog::Catalogue;
 use regmap::target::{self, TargetLimits};
+use std::fmt::Write as _;
 
 /// List target surfaces: id, genus, |H_T|, signature, faces × tiles per face.
 ///
@@ -61,12 +62,16 @@ pub fn run(args: TargetsArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&targets);
     }
-    println!(
+    // Built whole, then written once: a reader that stops early (`| head`) is no error.
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
         "{:<34} {:>5} {:>6} {:>6}  {:<28} faces",
         "id", "genus", "|G_T|", "|H_T|", "signature"
     );
     for t in &targets {
-        println!(
+        let _ = writeln!(
+            text,
             "{:<34} {:>5} {:>6} {:>6}  {:<28} {} × {}",
             t.id,
             t.genus,
@@ -77,6 +82,7 @@ pub fn run(args: TargetsArgs) -> Result<(), CliError> {
             t.tiles_per_face
         );
     }
+    print_text(&text)?;
     eprintln!("{} targets", targets.len());
     Ok(())
 }
