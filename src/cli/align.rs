@@ -2,7 +2,7 @@
 //! plane, proven by the isomorphism H_T → H_S, printed and drawn over the map's plane model.
 
 use super::write_atomically;
-use super::{CliError, print_json};
+use super::{CliError, print_json, print_text};
 use regmap::align::driver::{DriverLimits, MapSide, TargetAlignment, align_on_matches};
 use regmap::align::matching::{TargetIndex, matches};
 use regmap::catalog::Catalogue;
@@ -13,6 +13,7 @@ use regmap::plane::svg::{Overlay, OverlayPolygon, SvgOptions, plane_svg_with};
 use regmap::regular::RegularMap;
 use regmap::surface::Surface;
 use serde::Serialize;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Align a map on a target: cone points of the target's region placed at corners of the map's
@@ -203,11 +204,12 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    print_text(&report, &attempts.failures);
-    Ok(())
+    print_text(&report_text(&report, &attempts.failures))
 }
 
-fn print_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]) {
+/// The report as text, written once: a reader that stops early (`| head`) is no error.
+fn report_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]) -> String {
+    let mut text = String::new();
     let a = report.found;
     let s = &a.alignment.stats;
     for f in failures {
@@ -216,9 +218,10 @@ fn print_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]
         } else {
             f.reason.to_string()
         };
-        println!("  ({} did not align: {why})", f.target);
+        let _ = writeln!(text, "  ({} did not align: {why})", f.target);
     }
-    println!(
+    let _ = writeln!(
+        text,
         "{} on {}  |H| = {}  {}",
         report.map, a.target, a.h_order, a.signature
     );
@@ -238,10 +241,11 @@ fn print_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]
             .collect();
         format!("the region's chain vector braided by {}", moves.join(" "))
     };
-    println!("  cone vector ({}, {braid}):", a.method);
-    println!("  base points:");
+    let _ = writeln!(text, "  cone vector ({}, {braid}):", a.method);
+    let _ = writeln!(text, "  base points:");
     for (k, (c, g)) in a.alignment.cones.iter().zip(&report.generators).enumerate() {
-        println!(
+        let _ = writeln!(
+            text,
             "    B{}  order {}  at {} ({:+.6}, {:+.6})  distance {:.4}   {} ↦ {}",
             k + 1,
             c.order,
@@ -253,15 +257,20 @@ fn print_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]
             g.map
         );
     }
-    println!("  pairings: P_k = y1⋯y_k maps side B_k B_(k+1) onto B'_k B'_(k+1):");
+    let _ = writeln!(
+        text,
+        "  pairings: P_k = y1⋯y_k maps side B_k B_(k+1) onto B'_k B'_(k+1):"
+    );
     for (k, w) in report.pairings.iter().enumerate() {
-        println!("    P{} = {w}", k + 1);
+        let _ = writeln!(text, "    P{} = {w}", k + 1);
     }
-    println!(
+    let _ = writeln!(
+        text,
         "  isomorphism H_T → H_S: {} elements, checked on every edge of H_T's Cayley graph",
         a.alignment.isomorphism.order()
     );
-    println!(
+    let _ = writeln!(
+        text,
         "  search: {} candidates, {} nodes, {} backtracks, {} closed, {} not convex, {} \
          isomorphism failures, {:.3} s",
         s.candidates,
@@ -272,11 +281,13 @@ fn print_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]
         s.isomorphism_failures,
         s.seconds
     );
-    println!(
+    let _ = writeln!(
+        text,
         "  copies of the region: {} of {} sample points lie in two copies",
         report.overlapping_samples, report.samples
     );
-    println!("  SVG → {}", report.svg);
+    let _ = writeln!(text, "  SVG → {}", report.svg);
+    text
 }
 
 /// The map's plane model with the region polygon on top and its neighbouring copies lighter.
