@@ -12,16 +12,21 @@ fn results(path: &std::path::Path) -> Vec<serde_json::Value> {
     v
 }
 
+/// A small genus-2 search writing its results to `file`.
+fn search(extra: &[&str], file: &std::path::Path) -> std::process::Output {
+    let mut args = vec!["search", "--genus-max", "2", "--max-nodes", "50000"];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&["--results", file.to_str().unwrap()]);
+    regmap(&args)
+}
+
 #[test]
 fn merged_shards_equal_a_single_run_and_every_realised_model_is_named() {
     let dir = std::env::temp_dir().join(format!("regmap-search-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let whole = dir.join("whole.json");
     let run = |extra: &[&str], file: &std::path::Path| {
-        let mut args = vec!["search", "--genus-max", "2", "--max-nodes", "50000"];
-        args.extend_from_slice(extra);
-        args.extend_from_slice(&["--results", file.to_str().unwrap()]);
-        let out = regmap(&args);
+        let out = search(extra, file);
         assert!(
             out.status.success(),
             "{}",
@@ -61,12 +66,6 @@ fn an_interrupted_run_resumes_from_its_progress_log_and_is_not_clobbered() {
     let dir = std::env::temp_dir().join(format!("regmap-resume-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let whole = dir.join("whole.json");
-    let search = |extra: &[&str], file: &std::path::Path| {
-        let mut args = vec!["search", "--genus-max", "2", "--max-nodes", "50000"];
-        args.extend_from_slice(extra);
-        args.extend_from_slice(&["--results", file.to_str().unwrap()]);
-        regmap(&args)
-    };
     assert!(search(&[], &whole).status.success());
     assert!(!dir.join("whole.progress.jsonl").exists(), "log removed");
     let single = results(&whole);

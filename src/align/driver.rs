@@ -10,7 +10,7 @@
 //! independently. When the orbit holds no such vector the actions differ and no alignment exists;
 //! when a region is no chain, the target's vectors go to the search directly.
 
-use super::chain::{boundary, chain, star_vector};
+use super::chain::{Chain, boundary, chain, star_vector};
 use super::cut::{CutLimits, cut_chains};
 use super::isomorphism::extend;
 use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
@@ -107,6 +107,18 @@ pub struct ChainVector {
     pub chain: bool,
 }
 
+impl ChainVector {
+    /// The vector a region read as a chain gives.
+    fn of_chain(c: Chain, region: Vec<Element>) -> ChainVector {
+        ChainVector {
+            rotations: c.rotations,
+            orders: c.orders,
+            region,
+            chain: true,
+        }
+    }
+}
+
 /// The cone vectors of up to `limits.regions` chain regions of H (allowed tiles only), the
 /// given region first if it is one; each vector once.
 pub fn chain_vectors(
@@ -121,12 +133,7 @@ pub fn chain_vectors(
         if let Ok(c) = chain(surface, h, region)
             && !out.iter().any(|v| v.rotations == c.rotations)
         {
-            out.push(ChainVector {
-                rotations: c.rotations,
-                orders: c.orders,
-                region: region.to_vec(),
-                chain: true,
-            });
+            out.push(ChainVector::of_chain(c, region.to_vec()));
         }
     };
     if let Some(r) = first {
@@ -414,7 +421,6 @@ pub(super) fn walk_orbit<C: Conjugation>(
                 .all(|(p, &m)| group.product_order(p[0], p[1]) == m)
             && extends(w)
         {
-            let found = (w.to_vec(), orders.to_vec());
             let mut braid = Vec::new();
             let mut at = head;
             while came_from[at].0 != usize::MAX {
@@ -423,7 +429,7 @@ pub(super) fn walk_orbit<C: Conjugation>(
             }
             braid.reverse();
             return BraidSearch {
-                found: Some((found.0, found.1, braid)),
+                found: Some((w.to_vec(), orders.to_vec(), braid)),
                 states: came_from.len(),
                 exhausted: false,
             };
@@ -458,10 +464,13 @@ pub(super) fn walk_orbit<C: Conjugation>(
     }
 }
 
-/// The entries' (order, size of conjugacy class in H), sorted: the same for every vector of a
-/// braid orbit, and kept by isomorphisms.
-pub(super) fn class_profile(group: &Group, h: &Subgroup, v: &[Element]) -> Vec<(u32, usize)> {
-    let mut profile: Vec<(u32, usize)> = v
+/// The entries' (order, size of conjugacy class in H), sorted.
+type ClassProfile = Vec<(u32, usize)>;
+
+/// A vector's class profile: the same for every vector of a braid orbit, and kept by
+/// isomorphisms.
+pub(super) fn class_profile(group: &Group, h: &Subgroup, v: &[Element]) -> ClassProfile {
+    let mut profile: ClassProfile = v
         .iter()
         .map(|&x| {
             let class: HashSet<Element> =
@@ -677,12 +686,7 @@ fn proof_vectors(
     if let Some(tiles) = region
         && let Ok(c) = chain(surface, h, tiles)
     {
-        return vec![ChainVector {
-            rotations: c.rotations,
-            orders: c.orders,
-            region: tiles.to_vec(),
-            chain: true,
-        }];
+        return vec![ChainVector::of_chain(c, tiles.to_vec())];
     }
     let cut = cut_chains(
         surface,
@@ -699,12 +703,7 @@ fn proof_vectors(
         return out;
     }
     cut.into_iter()
-        .map(|(region, c)| ChainVector {
-            rotations: c.rotations,
-            orders: c.orders,
-            region,
-            chain: true,
-        })
+        .map(|(region, c)| ChainVector::of_chain(c, region))
         .collect()
 }
 
@@ -720,7 +719,8 @@ fn inequivalence_detail(classes: usize) -> String {
 /// the targets matched to the same class.
 pub struct MapProofs<'a> {
     surface: &'a Surface,
-    by_class: HashMap<Vec<Element>, Vec<ChainVector>>,
+    /// Per class (its sorted elements): the vectors, each with its class profile.
+    by_class: HashMap<Vec<Element>, Vec<(ChainVector, ClassProfile)>>,
 }
 
 impl<'a> MapProofs<'a> {
@@ -731,13 +731,19 @@ impl<'a> MapProofs<'a> {
         }
     }
 
-    fn vectors(&mut self, h_s: &Subgroup, limits: &DriverLimits) -> &[ChainVector] {
+    fn vectors(&mut self, h_s: &Subgroup, limits: &DriverLimits) -> &[(ChainVector, ClassProfile)] {
         let mut key = h_s.elements.clone();
         key.sort_unstable();
         let surface = self.surface;
-        self.by_class
-            .entry(key)
-            .or_insert_with(|| proof_vectors(surface, h_s, None, limits))
+        self.by_class.entry(key).or_insert_with(|| {
+            proof_vectors(surface, h_s, None, limits)
+                .into_iter()
+                .map(|v| {
+                    let profile = class_profile(&surface.group, h_s, &v.rotations);
+                    (v, profile)
+                })
+                .collect()
+        })
     }
 }
 
@@ -762,10 +768,10 @@ pub fn actions_differ(
     let map_group = &map.surface.group;
     let target_classes = class_profile(&ts.surface.group, &target.subgroup, &h0.rotations);
     let mut differs = |h_s: &Subgroup| {
-        map.vectors(h_s, limits).iter().any(|mv| {
+        map.vectors(h_s, limits).iter().any(|(mv, profile)| {
             // Braids replace entries by conjugates in H and isomorphisms keep classes, so
             // vectors whose entries' classes differ lie in different orbits: no walk needed.
-            if class_profile(map_group, h_s, &mv.rotations) != target_classes {
+            if *profile != target_classes {
                 return true;
             }
             let walk = braid_to(

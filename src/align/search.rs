@@ -447,7 +447,6 @@ struct Search<'a> {
 pub struct Tiling {
     pub triangle: Triangle,
     pub corners: Vec<CornerPoint>,
-    pub radius: f64,
 }
 
 impl Tiling {
@@ -458,11 +457,7 @@ impl Tiling {
         } else {
             Vec::new()
         };
-        Tiling {
-            triangle,
-            corners,
-            radius,
-        }
+        Tiling { triangle, corners }
     }
 }
 
@@ -482,7 +477,7 @@ pub fn align(
     )
 }
 
-/// [`align`] in a tiling already at hand (its radius, not the limits', bounds the corners).
+/// [`align`] in a tiling already at hand (the radius it was built with bounds the corners).
 pub fn align_in(
     tiling: &Tiling,
     group: &Group,

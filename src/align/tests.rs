@@ -1,7 +1,7 @@
 use super::isomorphism::extend;
 use super::*;
 use crate::catalog::Catalogue;
-use crate::group::{EnumerationLimits, Group, Word};
+use crate::group::{Element, EnumerationLimits, Group, Word};
 use crate::regular::RegularMap;
 
 /// The doubled base group G₀ × C2 = <a, b, c, d> of a spherical map {p, q}.
@@ -96,29 +96,53 @@ fn r5_6_aligns_on_the_doubled_4_hosohedron() {
     assert_eq!(found.polygon.len(), 8);
 }
 
-use crate::target::{Chops, TargetLimits, TargetSurface, targets_on};
+use crate::target::{Chops, Target, TargetLimits, TargetSurface, targets_on};
 
 fn target_surface(base: &str, chops: &str) -> TargetSurface {
     let map = Catalogue::shipped().find(base).unwrap();
     TargetSurface::build(map, Chops::parse(chops).unwrap()).unwrap()
 }
 
+/// The targets on these bases whose stored regions read as chains, with their chains.
+fn chained_targets(bases: &[(&str, &str)]) -> Vec<(TargetSurface, Vec<(Target, chain::Chain)>)> {
+    bases
+        .iter()
+        .map(|&(base, chops)| {
+            let ts = target_surface(base, chops);
+            let chained = targets_on(&ts, &TargetLimits::default())
+                .targets
+                .into_iter()
+                .filter_map(|t| {
+                    let c = chain::chain(&ts.surface, &t.subgroup, &t.region_tiles).ok()?;
+                    Some((t, c))
+                })
+                .collect();
+            (ts, chained)
+        })
+        .collect()
+}
+
+/// One seeded random braid move.
+fn random_braid_move(g: &Group, v: &mut [Element], orders: &mut [u32], seed: &mut u64) {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    let i = (*seed >> 33) as usize % (v.len() - 1);
+    super::driver::braid_move(g, v, orders, i, *seed & 1 == 1);
+}
+
 #[test]
 fn target_regions_read_as_chains_give_cone_vectors_of_their_signature() {
     let mut chains = 0;
-    for (base, chops) in [
+    for (ts, chained) in chained_targets(&[
         ("tetrahedron", "M"),
         ("tetrahedron", "MN"),
         ("hosohedron-4", "MN"),
         ("hosohedron-8", "M"),
         ("cube", "N"),
         ("octahedron", "M"),
-    ] {
-        let ts = target_surface(base, chops);
-        for t in targets_on(&ts, &TargetLimits::default()).targets {
-            let Ok(chain) = chain::chain(&ts.surface, &t.subgroup, &t.region_tiles) else {
-                continue;
-            };
+    ]) {
+        for (t, chain) in chained {
             chains += 1;
             let g = &ts.surface.group;
             let mut orders = chain.orders.clone();
@@ -445,29 +469,21 @@ fn the_tight_corner_walk_finds_every_corner_a_generous_walk_finds() {
 
 #[test]
 fn class_profiles_are_kept_by_braid_moves() {
-    use super::driver::{braid_move, class_profile};
+    use super::driver::class_profile;
     let mut walked = 0;
     let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
-    for (base, chops) in [
+    for (ts, chained) in chained_targets(&[
         ("tetrahedron", "M"),
         ("hosohedron-4", "MN"),
         ("cube", "N"),
         ("dihedron-6", "NO"),
-    ] {
-        let ts = target_surface(base, chops);
-        for t in targets_on(&ts, &TargetLimits::default()).targets {
-            let Ok(c) = chain::chain(&ts.surface, &t.subgroup, &t.region_tiles) else {
-                continue;
-            };
+    ]) {
+        for (t, c) in chained {
             let g = &ts.surface.group;
             let profile = class_profile(g, &t.subgroup, &c.rotations);
             let (mut v, mut orders) = (c.rotations.clone(), c.orders.clone());
             for _ in 0..40 {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                let i = (seed >> 33) as usize % (v.len() - 1);
-                braid_move(g, &mut v, &mut orders, i, seed & 1 == 1);
+                random_braid_move(g, &mut v, &mut orders, &mut seed);
                 assert_eq!(class_profile(g, &t.subgroup, &v), profile, "{}", t.id);
             }
             walked += 1;
@@ -478,22 +494,18 @@ fn class_profiles_are_kept_by_braid_moves() {
 
 #[test]
 fn braid_walks_in_a_multiplication_table_match_walks_in_the_group() {
-    use super::driver::{Cayley, braid_move, walk_orbit};
+    use super::driver::{Cayley, walk_orbit};
     let mut compared = 0;
     let mut seed: u64 = 12345;
-    for (base, chops) in [("tetrahedron", "M"), ("cube", "N"), ("hosohedron-4", "MN")] {
-        let ts = target_surface(base, chops);
-        for t in targets_on(&ts, &TargetLimits::default()).targets {
-            let Ok(c) = chain::chain(&ts.surface, &t.subgroup, &t.region_tiles) else {
-                continue;
-            };
+    for (ts, chained) in
+        chained_targets(&[("tetrahedron", "M"), ("cube", "N"), ("hosohedron-4", "MN")])
+    {
+        for (t, c) in chained {
             let g = &ts.surface.group;
             // A vector of the same orbit, some braid moves away.
             let (mut v, mut v_orders) = (c.rotations.clone(), c.orders.clone());
             for _ in 0..6 {
-                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-                let i = (seed >> 33) as usize % (v.len() - 1);
-                braid_move(g, &mut v, &mut v_orders, i, seed & 1 == 1);
+                random_braid_move(g, &mut v, &mut v_orders, &mut seed);
             }
             let pairs: Vec<u32> = v
                 .windows(2)
