@@ -174,3 +174,29 @@ fn a_reader_that_stops_early_is_no_error() {
     );
     assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
 }
+
+#[test]
+fn commands_that_print_a_few_lines_survive_a_closed_pipe() {
+    // The reader is gone before the command has written anything: every line meets the close.
+    let dir = std::env::temp_dir().join(format!("regmap-pipe-{}", std::process::id()));
+    let out_dir = dir.to_string_lossy().to_string();
+    let commands: [&[&str]; 3] = [
+        &["plane", "R2.1", "--output", &format!("{out_dir}/R2.1.svg")],
+        &["target", "tetrahedron+d/M/6a"],
+        &["model", "R2.1", "--out", &out_dir],
+    ];
+    for args in commands {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_regmap"))
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

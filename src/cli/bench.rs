@@ -303,53 +303,57 @@ fn run_enumerate(args: EnumerateArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    println!(
+    say!(
         "{} presentations (Conder's list, full groups over a, b, c)",
         report.presentations
-    );
-    println!(
+    )?;
+    say!(
         "  {:<20} {:>9} {:>9} {:>13} {:>12}",
-        "", "wall s", "cpu s", "wall÷regmap", "cpu÷regmap"
-    );
+        "",
+        "wall s",
+        "cpu s",
+        "wall÷regmap",
+        "cpu÷regmap"
+    )?;
     let cell =
         |x: Option<f64>, digits: usize| x.map_or("?".to_string(), |v| format!("{v:.digits$}"));
-    println!(
+    say!(
         "  {:<20} {:>9.3} {:>9} {:>13} {:>12}",
         "regmap",
         report.regmap_seconds,
         cell(report.regmap_cpu_seconds, 3),
         "1.0",
         "1.0"
-    );
+    )?;
     for p in &report.peers {
         match (&p.seconds, &p.error) {
-            (Some(s), _) => println!(
+            (Some(s), _) => say!(
                 "  {:<20} {:>9.3} {:>9} {:>13} {:>12}",
                 p.peer,
                 s,
                 cell(p.cpu_seconds, 3),
                 cell(p.ratio_to_regmap, 1),
                 cell(p.cpu_ratio_to_regmap, 1)
-            ),
-            (None, Some(e)) => println!("  {:<20} not run: {e}", p.peer),
+            )?,
+            (None, Some(e)) => say!("  {:<20} not run: {e}", p.peer)?,
             _ => {}
         }
     }
-    println!(
+    say!(
         "  regmap: {} cosets defined, peak memory {} MiB",
         report.regmap_cosets_defined,
         cell(report.regmap_peak_memory_mib, 0)
-    );
+    )?;
     if !report.slowest.is_empty() {
-        println!("  slowest for regmap:");
+        say!("  slowest for regmap:")?;
     }
     for (name, s, d) in &report.slowest {
-        println!("    {name:<10} {:>8.2} ms  {d} cosets defined", s * 1e3);
+        say!("    {name:<10} {:>8.2} ms  {d} cosets defined", s * 1e3)?;
     }
     for p in report.peers.iter().filter(|p| !p.slowest.is_empty()) {
-        println!("  slowest for {}:", p.peer);
+        say!("  slowest for {}:", p.peer)?;
         for (name, s) in &p.slowest {
-            println!("    {name:<10} {:>8.2} ms", s * 1e3);
+            say!("    {name:<10} {:>8.2} ms", s * 1e3)?;
         }
     }
     Ok(())

@@ -45,7 +45,7 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let passed = report.checks.passed;
     // One line per body: the watertightness table CI prints.
     for b in report.checks.bodies.iter().chain([&report.checks.union]) {
-        println!(
+        say!(
             "{:<10} {:<6} {:<14} {:>8} triangles  watertight {:<5} genus {:?} (expected {:?})  \
              self-intersections {}  min wall {}  {:.1} mm³",
             report.map.name,
@@ -58,9 +58,9 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
             b.self_intersections,
             b.wall.min.map_or("–".to_string(), |w| format!("{w:.2} mm")),
             b.volume
-        );
+        )?;
     }
-    println!("wrote {}", dir.display());
+    say!("wrote {}", dir.display())?;
     if passed {
         return Ok(());
     }

@@ -44,7 +44,7 @@ pub fn run(args: CheckArgs) -> Result<(), CliError> {
         print_json(&reports)?;
     } else {
         for r in &reports {
-            println!(
+            say!(
                 "{} [{}]: {} triangles, {} component(s), genus {:?}, watertight {}, 2-manifold {}, \
                  oriented {}, Manifold {}, self-intersections {}, min wall {}, volume {:.1} mm³ — {}",
                 r.file,
@@ -60,9 +60,9 @@ pub fn run(args: CheckArgs) -> Result<(), CliError> {
                 r.wall.min.map_or("–".to_string(), |w| format!("{w:.3} mm")),
                 r.volume,
                 if r.passed { "ok" } else { "FAILED" }
-            );
+            )?;
             for d in r.diagnosis() {
-                println!("  - {d}");
+                say!("  - {d}")?;
             }
         }
     }

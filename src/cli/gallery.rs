@@ -422,14 +422,14 @@ pub fn run(args: GalleryArgs) -> Result<(), CliError> {
         return print_json(&summary);
     }
     let prints = summary.models.iter().filter(|m| m.print).count();
-    println!(
+    say!(
         "{} models ({prints} with a print), {} not realized; {} files, {:.1} MiB → {}",
         summary.models.len(),
         summary.unrealized.len(),
         summary.files,
         summary.bytes as f64 / (1 << 20) as f64,
         summary.index.display()
-    );
+    )?;
     Ok(())
 }
 

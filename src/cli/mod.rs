@@ -1,6 +1,13 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file and only turns library
 //! results into text, JSON or files.
 
+/// `println!` through [`print_text`]: a reader that stops early is no error, a full disk is.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        crate::regmap_cli::print_text(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 mod align;
 mod bench;
 mod bench_peers;

@@ -182,7 +182,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
     if args.json {
         print_json(&report)?;
     } else {
-        println!(
+        say!(
             "{} on {} ({} , |H| = {}): {} triangles, V {} E {} F {} — verified → {}",
             map.name(),
             built.target.id,
@@ -193,7 +193,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
             verification.edges,
             verification.faces,
             dir.display()
-        );
+        )?;
     }
     Ok(())
 }

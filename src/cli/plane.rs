@@ -81,7 +81,7 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
             .join("plane.svg")
     });
     write_atomically(&svg_path, svg.as_bytes())?;
-    println!(
+    say!(
         "{} {{{p},{q}}} {:?}: {} triangles, {} boundary sides, {} colours → {}",
         map.name(),
         model.geometry,
@@ -89,16 +89,16 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
         model.pairings.len(),
         colouring.colours,
         svg_path.display()
-    );
+    )?;
     let counts: Vec<String> = candidates.iter().map(|c| c.colours.to_string()).collect();
-    println!(
+    say!(
         "  colourings by cosets found with {} colours",
         counts.join(", ")
-    );
+    )?;
     if let Some(png_path) = &args.png {
         let png = render_png(&svg, args.size).map_err(CliError::failure)?;
         write_atomically(png_path, &png)?;
-        println!("  PNG {}×{} → {}", args.size, args.size, png_path.display());
+        say!("  PNG {}×{} → {}", args.size, args.size, png_path.display())?;
     }
     Ok(())
 }

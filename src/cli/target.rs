@@ -59,14 +59,14 @@ pub fn run(args: TargetArgs) -> Result<(), CliError> {
     };
     let model =
         target_model(&surface, &target, &params).map_err(|e| CliError::failure(e.to_string()))?;
-    println!(
+    say!(
         "{}: genus {}, {} faces of {} tiles, {} triangles",
         target.id,
         target.genus,
         model.faces,
         target.tiles_per_face,
         model.mesh.triangles.len()
-    );
+    )?;
     if let Some(path) = &args.obj {
         let cells = SurfaceCells {
             vertex_count: model.mesh.positions.len(),
@@ -100,7 +100,7 @@ pub fn run(args: TargetArgs) -> Result<(), CliError> {
             mtl.push_str(&format!("newmtl colour_{k}\nKd {r:.4} {g:.4} {b:.4}\n\n"));
         }
         write_atomically(&mtl_name, mtl.as_bytes())?;
-        println!("  OBJ → {}", path.display());
+        say!("  OBJ → {}", path.display())?;
     }
     if let Some(path) = &args.glb {
         let colours: Vec<Colour> = PALETTE
@@ -126,7 +126,7 @@ pub fn run(args: TargetArgs) -> Result<(), CliError> {
             colours: &colours,
         };
         write_atomically(path, &glb(&coloured, &target.id))?;
-        println!("  GLB → {}", path.display());
+        say!("  GLB → {}", path.display())?;
     }
     Ok(())
 }

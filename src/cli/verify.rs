@@ -37,14 +37,20 @@ pub fn run(args: VerifyArgs) -> Result<(), CliError> {
     if args.json {
         print_json(&v)?;
     } else {
-        println!(
+        say!(
             "{shown}: V {} E {} F {}, {} flags; faces are disks: {}; relators hold: {}; one orbit: {}",
-            v.vertices, v.edges, v.faces, v.flags, v.faces_are_disks, v.relators_hold, v.one_orbit
-        );
+            v.vertices,
+            v.edges,
+            v.faces,
+            v.flags,
+            v.faces_are_disks,
+            v.relators_hold,
+            v.one_orbit
+        )?;
     }
     if v.is_proof() {
         if !args.json {
-            println!("{shown} carries {}: proved", map.name());
+            say!("{shown} carries {}: proved", map.name())?;
         }
         Ok(())
     } else {
