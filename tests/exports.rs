@@ -163,6 +163,7 @@ fn threemf_reads_back_with_paint_and_colour_group() {
         .unwrap()
         .read_to_string(&mut xml)
         .unwrap();
+    assert_prefixes_declared(&xml, "model.3mf");
     let mut reader = quick_xml::Reader::from_str(&xml);
     let (mut vertices, mut triangles, mut group) = (Vec::new(), Vec::new(), Vec::new());
     let mut unit = String::new();
@@ -228,6 +229,45 @@ fn threemf_reads_back_with_paint_and_colour_group() {
     std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
 }
 
+/// Every namespace prefix the 3MF model uses — in element and attribute names and in metadata
+/// names, which the 3MF core specification also qualifies — is declared on its `<model>`;
+/// strict readers (lib3mf) reject the file otherwise.
+fn assert_prefixes_declared(xml: &str, file: &str) {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut declared: Vec<String> = vec!["xml".into(), "xmlns".into()];
+    let mut used: Vec<String> = Vec::new();
+    let prefix = |name: &str| name.split_once(':').map(|(p, _)| p.to_string());
+    loop {
+        match reader.read_event().unwrap() {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let element = e.name().as_ref().to_string();
+                used.extend(prefix(&element));
+                for a in e.attributes() {
+                    let a = a.unwrap();
+                    let key = a.key.as_ref().to_string();
+                    let value = a
+                        .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                        .unwrap()
+                        .into_owned();
+                    match key.split_once(':') {
+                        Some(("xmlns", p)) => declared.push(p.to_string()),
+                        Some((p, _)) => used.push(p.to_string()),
+                        None if element == "metadata" && key == "name" => {
+                            used.extend(prefix(&value))
+                        }
+                        None => {}
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    for p in used {
+        assert!(declared.contains(&p), "{file}: prefix {p}: is not declared");
+    }
+}
+
 /// An object read back: name, extruder, vertices, triangles.
 type PartRead = (String, Option<usize>, Vec<DVec3>, Vec<[u32; 3]>);
 
@@ -243,6 +283,7 @@ fn threemf_parts_read_back_one_object_per_body_with_extruders() {
         .unwrap()
         .read_to_string(&mut xml)
         .unwrap();
+    assert_prefixes_declared(&xml, "model_parts.3mf");
     let mut reader = quick_xml::Reader::from_str(&xml);
     // Per object: name, extruder, vertices, triangles; and the assembly's components.
     let mut objects: Vec<PartRead> = Vec::new();

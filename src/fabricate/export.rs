@@ -192,7 +192,8 @@ pub fn threemf_parts_model(parts: &[Part], colours: &[Colour], title: &str) -> S
     x.push_str(
         "<model unit=\"millimeter\" xml:lang=\"en-US\" \
          xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\" \
-         xmlns:m=\"http://schemas.microsoft.com/3dmanufacturing/material/2015/02\">\n",
+         xmlns:m=\"http://schemas.microsoft.com/3dmanufacturing/material/2015/02\" \
+         xmlns:cura=\"http://software.ultimaker.com/xml/cura/3mf/2015/10\">\n",
     );
     let _ = writeln!(
         x,
