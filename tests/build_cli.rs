@@ -114,6 +114,20 @@ fn passes_with_the_default_profile(name: &str) -> serde_json::Value {
             .unwrap();
     assert_eq!(report["passed"], true);
     assert_eq!(report["profile"]["name"], "fdm-0.4mm");
+    // The layouts tried, in order: each one before the kept one failed or was skipped, and the
+    // build stopped at the first that passed.
+    let layouts: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("layout "))
+        .collect();
+    let (last, before) = layouts.split_last().expect("a layout line");
+    assert!(last.ends_with(": passes"), "{name}: {stderr}");
+    assert!(
+        before
+            .iter()
+            .all(|l| l.contains(": fails: ") || l.contains(": skipped: ")),
+        "{name}: {stderr}"
+    );
     std::fs::remove_dir_all(&out).unwrap();
     report
 }

@@ -7,7 +7,9 @@ use regmap::fabricate::bodies::fabricate;
 use regmap::fabricate::package::{BuildReport, Timings, peak_memory_mib, write_print};
 use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
 use regmap::fabricate::report::FabricationReport;
-use regmap::mapping::model::{BuiltModel, ModelOptions, build_on_some_target, targets_of_genus};
+use regmap::mapping::model::{
+    BuiltModel, LayoutScore, ModelOptions, build_on_some_target, build_ranked, targets_of_genus,
+};
 use regmap::regular::RegularMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -105,42 +107,32 @@ pub(super) fn build_print(
     timings.peak_memory_mib.group = peak_memory_mib();
 
     let started = Instant::now();
-    // Genus ≥ 2: the space models of the mapping stage — the layout that prints best, then,
-    // only should its print fail a check, the first one found (the layout score sees clearance
-    // and angles, not the curvature the shells meet).
+    // Genus ≥ 2: the space models of the mapping stage, best layout first, and should a print
+    // fail a check, others (the layout score sees clearance and angles, not where tubes pass
+    // through the tiles of a narrow tunnel or bend tighter than their radius).
     let targets = (map.genus() >= 2).then(|| targets_of_genus(map.genus() as i64));
-    let first_found = ModelOptions {
-        alignments: 1,
-        targets: 1,
-        ..Default::default()
+    let layouts: Vec<BuiltModel> = match &targets {
+        Some(targets) => {
+            build_ranked(map, ModelOptions::default(), targets)
+                .map_err(|(err, _)| CliError::input(format!("{name} has no space model: {err}")))?
+                .0
+        }
+        None => Vec::new(),
     };
-    let mut tried: Option<BuiltModel> = None;
-    let mut space_model = |options: ModelOptions, why: &str| -> Result<_, CliError> {
-        let targets = targets.as_ref().expect("genus ≥ 2");
-        let (built, _) = build_on_some_target(map, options, targets)
-            .map_err(|(err, _)| CliError::input(format!("{why}; {err}")))?;
-        let same = tried.as_ref().is_some_and(|m| {
-            m.target.id == built.target.id && m.alignment.polygon == built.alignment.polygon
-        });
-        let surface = (!same).then(|| {
-            DecoratedSurface::from_space_model(
-                &facts.name,
-                map.genus(),
-                (facts.p, facts.q),
-                &built.model,
-                profile.colours.limit as usize,
-            )
-        });
-        tried = Some(built);
-        Ok(surface)
+    let surface_of = |built: &BuiltModel| {
+        DecoratedSurface::from_space_model(
+            &facts.name,
+            map.genus(),
+            (facts.p, facts.q),
+            &built.model,
+            profile.colours.limit as usize,
+        )
     };
-    let first =
-        match DecoratedSurface::for_map(&facts.name, profile.tessellation.face_subdivision) {
-            Ok(s) => s,
-            Err(e) if map.genus() >= 2 => space_model(ModelOptions::default(), &e.to_string())?
-                .expect("the first model is new"),
-            Err(e) => return Err(CliError::input(e.to_string())),
-        };
+    let first = match layouts.first() {
+        Some(built) => surface_of(built),
+        None => DecoratedSurface::for_map(&facts.name, profile.tessellation.face_subdivision)
+            .map_err(|e| CliError::input(e.to_string()))?,
+    };
     timings.surface_ms = ms(started);
     timings.peak_memory_mib.surface = peak_memory_mib();
 
@@ -156,18 +148,62 @@ pub(super) fn build_print(
         timings.peak_memory_mib.checks = peak_memory_mib();
         Ok((fabrication, checks))
     };
+    // Each layout tried, on standard error: which target, and what failed.
+    let tell = |k: usize, built: &BuiltModel, checks: &FabricationReport| {
+        let verdict = if checks.passed {
+            "passes".to_string()
+        } else {
+            format!("fails: {}", checks.failures())
+        };
+        eprintln!("layout {k} on {}: {verdict}", built.target.id);
+    };
+    // The first print that passes; the best layout's when none does. After the best, the first
+    // layout found (with one alignment on the first target: often the plainest), then the rest.
     let mut kept = print(&first)?;
-    if !kept.1.passed && map.genus() >= 2 {
-        let started = Instant::now();
-        let fallback = space_model(first_found, "the first layout found")?;
-        let surface_ms = ms(started);
-        if let Some(surface) = fallback {
-            let other = print(&surface)?;
+    let mut layouts = layouts.into_iter();
+    if let Some(built) = layouts.next() {
+        tell(1, &built, &kept.1);
+        let mut rest: Vec<BuiltModel> = layouts.collect();
+        if let (false, Some(targets)) = (kept.1.passed, &targets) {
+            let started = Instant::now();
+            let first_found = ModelOptions {
+                alignments: 1,
+                targets: 1,
+                ..Default::default()
+            };
+            let same = |a: &BuiltModel, b: &BuiltModel| {
+                a.target.id == b.target.id && a.alignment.polygon == b.alignment.polygon
+            };
+            if let Ok((found, _)) = build_on_some_target(map, first_found, targets) {
+                rest.retain(|m| !same(m, &found));
+                if !same(&built, &found) {
+                    rest.insert(0, found);
+                }
+            }
+            timings.surface_ms += ms(started);
+        }
+        for (k, built) in rest.iter().enumerate() {
+            if kept.1.passed {
+                break;
+            }
+            // Scaled to the whole print size (more than its surface gets), a layout whose edges
+            // leave less room than the tubes cannot pass: no print is tried.
+            let room = LayoutScore::of(&built.model, (facts.p, facts.q)).clearance;
+            if room * profile.print.size < profile.wire.tube_radius {
+                eprintln!(
+                    "layout {} on {}: skipped: its edges leave room for tubes of r = {:.2} mm at most",
+                    k + 2,
+                    built.target.id,
+                    room * profile.print.size
+                );
+                continue;
+            }
+            let other = print(&surface_of(built))?;
+            tell(k + 2, built, &other.1);
             if other.1.passed {
                 kept = other;
             }
         }
-        timings.surface_ms += surface_ms;
     }
     let (fabrication, checks) = kept;
 

@@ -111,6 +111,20 @@ impl BodyReport {
     }
 }
 
+/// A list of genera as runs of equal values, sorted: "0×53, 1×5".
+fn runs(genera: &[i64]) -> String {
+    let mut sorted = genera.to_vec();
+    sorted.sort_unstable();
+    let mut out: Vec<String> = Vec::new();
+    for chunk in sorted.chunk_by(|a, b| a == b) {
+        out.push(match chunk.len() {
+            1 => chunk[0].to_string(),
+            n => format!("{}×{n}", chunk[0]),
+        });
+    }
+    out.join(", ")
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct FabricationReport {
     pub style: String,
@@ -124,6 +138,45 @@ pub struct FabricationReport {
 }
 
 impl FabricationReport {
+    /// What failed, in a line: each failing body with its failed checks (empty when passed).
+    pub fn failures(&self) -> String {
+        let mut out: Vec<String> = Vec::new();
+        for b in self.bodies.iter().chain([&self.union]) {
+            let mut why: Vec<String> = Vec::new();
+            if b.manifold_status != "ok" {
+                why.push(format!("Manifold {}", b.manifold_status));
+            }
+            if !(b.watertight && b.two_manifold && b.oriented) {
+                why.push("not a closed oriented 2-manifold".into());
+            }
+            if !b.genus_ok {
+                why.push(format!(
+                    "genus [{}] for [{}]",
+                    runs(&b.genus_measured),
+                    runs(&b.genus_expected)
+                ));
+            }
+            if b.self_intersections > 0 {
+                why.push(format!("{} self-intersections", b.self_intersections));
+            }
+            let judged = b.role == Role::Frame || b.role == Role::Union;
+            if judged && !b.walls_ok() {
+                why.push(format!(
+                    "{} triangles under the minimum wall",
+                    b.wall.thin_triangles
+                ));
+            }
+            if !why.is_empty() {
+                out.push(format!("{}: {}", b.name, why.join(", ")));
+            }
+        }
+        let tolerance = 1e-5 * self.union.volume.abs().max(1.0);
+        if self.overlap_volume.abs() > tolerance {
+            out.push(format!("bodies overlap by {:.3} mm³", self.overlap_volume));
+        }
+        out.join("; ")
+    }
+
     pub fn of(f: &Fabrication, profile: &Profile) -> FabricationReport {
         // Walls against the minimum wall; the frame, standing alone in the wire style, also
         // against the minimum feature (its wires' diameter).
@@ -287,5 +340,17 @@ impl ObjectReport {
             ));
         }
         d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn genera_read_as_sorted_runs() {
+        assert_eq!(runs(&[1, 0, 0, 2, 0, 1]), "0×3, 1×2, 2");
+        assert_eq!(runs(&[25]), "25");
+        assert_eq!(runs(&[]), "");
     }
 }

@@ -418,23 +418,37 @@ impl LayoutScore {
 
 /// The best of several models by `score`, with its tag; a single model is not scored.
 fn best_layout<T: Sync>(
-    mut models: Vec<(T, SpaceModel)>,
+    models: Vec<(T, SpaceModel)>,
     score: impl Fn(&SpaceModel) -> LayoutScore + Sync,
 ) -> Option<(T, SpaceModel)> {
+    ranked_layouts(models, score).into_iter().next()
+}
+
+/// Models by `score`, best first; among equals the earlier stays first. A single model is not
+/// scored.
+fn ranked_layouts<T: Sync>(
+    mut models: Vec<(T, SpaceModel)>,
+    score: impl Fn(&SpaceModel) -> LayoutScore + Sync,
+) -> Vec<(T, SpaceModel)> {
     if models.len() <= 1 {
-        return models.pop();
+        return models;
     }
     let scores: Vec<LayoutScore> = models.par_iter().map(|(_, m)| score(m)).collect();
-    let best = (0..models.len())
-        .reduce(|b, k| {
-            if scores[k].better_than(&scores[b]) {
-                k
-            } else {
-                b
-            }
-        })
-        .expect("two or more models");
-    Some(models.swap_remove(best))
+    let mut order: Vec<usize> = (0..models.len()).collect();
+    // Insertion by "better than" keeps the earlier of two equals first, as the best-of did.
+    let mut sorted: Vec<usize> = Vec::with_capacity(order.len());
+    for k in order.drain(..) {
+        let at = sorted
+            .iter()
+            .position(|&j| scores[k].better_than(&scores[j]))
+            .unwrap_or(sorted.len());
+        sorted.insert(at, k);
+    }
+    let mut slots: Vec<Option<(T, SpaceModel)>> = models.drain(..).map(Some).collect();
+    sorted
+        .into_iter()
+        .map(|k| slots[k].take().expect("each model once"))
+        .collect()
 }
 
 /// The alignments worth mapping, by index, in order: one of each region and placement of the
@@ -548,6 +562,20 @@ pub fn build_on_some_target(
     options: ModelOptions,
     candidates: &[(TargetSurface, Target)],
 ) -> Result<(BuiltModel, Vec<TargetFailure>), (ModelError, Vec<TargetFailure>)> {
+    let (mut ranked, failures) = build_ranked(map, options, candidates)?;
+    Ok((ranked.swap_remove(0), failures))
+}
+
+/// Models best layout first (never empty), with the failures met before the best one's target.
+pub type RankedModels = (Vec<BuiltModel>, Vec<TargetFailure>);
+
+/// The models of up to `options.targets` targets, best layout first, with the failures met
+/// before the best one's target.
+pub fn build_ranked(
+    map: MapRef,
+    options: ModelOptions,
+    candidates: &[(TargetSurface, Target)],
+) -> Result<RankedModels, (ModelError, Vec<TargetFailure>)> {
     let order = map.entry.rotation_order as usize;
     let mut failures = Vec::new();
     let mut fitting: Vec<&(TargetSurface, Target)> = candidates
@@ -619,15 +647,19 @@ pub fn build_on_some_target(
             ((b, tried), model)
         })
         .collect();
-    match best_layout(models, |m| LayoutScore::of(m, map.pq())) {
-        Some(((mut built, tried), model)) => {
+    let ranked: Vec<(BuiltModel, usize)> = ranked_layouts(models, |m| LayoutScore::of(m, map.pq()))
+        .into_iter()
+        .map(|((mut built, tried), model)| {
             built.model = model;
-            // The failures met before the kept model's target, as when it was the first.
-            failures.truncate(tried);
-            Ok((built, failures))
-        }
-        None => Err((ModelError::NoTarget(map.name()), failures)),
-    }
+            (built, tried)
+        })
+        .collect();
+    let Some(&(_, tried)) = ranked.first() else {
+        return Err((ModelError::NoTarget(map.name()), failures));
+    };
+    // The failures met before the kept model's target, as when it was the first.
+    failures.truncate(tried);
+    Ok((ranked.into_iter().map(|(b, _)| b).collect(), failures))
 }
 
 /// Search nodes for each further target once one has given a model.
@@ -682,7 +714,8 @@ mod tests {
     }
 
     /// More alignments (on one target) and more targets never give a layout that prints worse
-    /// than the first, and every kept model is still its map: every map and dual of genus 2.
+    /// than the first, the layouts of several targets come best first, and every model is still
+    /// its map: every map and dual of genus 2.
     #[test]
     fn more_alignments_and_targets_never_give_a_worse_layout() {
         let targets = targets_of_genus(2);
@@ -704,9 +737,18 @@ mod tests {
                 LayoutScore::angles(&more.model, q),
             );
             assert!(!a.better_than(&b), "{}: {b:?} kept over {a:?}", map.name());
-            let (more, _) = build_on_some_target(map, options(1, 4), &targets).unwrap();
-            let (a, b) = (score(map, &one), score(map, &more));
+            let (ranked, _) = build_ranked(map, options(1, 4), &targets).unwrap();
+            let scores: Vec<LayoutScore> = ranked.iter().map(|b| score(map, b)).collect();
+            let (a, b) = (score(map, &one), scores[0]);
             assert!(!a.better_than(&b), "{}: {b:?} kept over {a:?}", map.name());
+            // Best first: no later layout scores better than an earlier one.
+            for (k, w) in scores.windows(2).enumerate() {
+                assert!(
+                    !w[1].better_than(&w[0]),
+                    "{}: layout {k} ranked",
+                    map.name()
+                );
+            }
             compared += 1;
         }
         assert!(compared >= 6, "{compared} maps of genus 2 have a model");
