@@ -8,6 +8,7 @@ use crate::fabricate::manifold::{Manifold, ManifoldError};
 use crate::fabricate::mesh::{TriMesh, UnionFind};
 use crate::fabricate::profile::{Profile, Style};
 use glam::DVec3;
+use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::{BTreeSet, HashMap};
 use std::f64::consts::TAU;
@@ -147,76 +148,19 @@ pub fn fabricate(
         name: EDGE_COLOUR.0.to_string(),
         rgb: EDGE_COLOUR.1,
     };
-    let mut solids = Vec::new();
-    let mut bodies = Vec::new();
-    if style != Style::Wire {
-        for (c, colour) in surface.palette.iter().enumerate() {
-            let faces: BTreeSet<u32> = (0..surface.mesh.triangles.len())
-                .filter(|&k| surface.colour_of_triangle[k] == c as u32)
-                .map(|k| surface.face_of_triangle[k])
-                .collect();
-            let tiles: Vec<Manifold> = faces
-                .iter()
-                .map(|&f| {
-                    let tile = tile(&surface, &normals, f, outer, inner);
-                    Manifold::from_mesh(&tile)
-                        .map_err(manifold_err(format!("the tile of face {f}")))
-                })
-                .collect::<Result<_, _>>()?;
-            // A piece smaller than a cube of the smallest feature cannot be printed.
-            let (tiles, debris) = Manifold::union_all(&tiles)
-                .and_then(|u| u.difference(&frame))
-                .and_then(|t| without_debris(t, profile.limits.min_feature.powi(3)))
-                .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
-            bodies.push(Body {
-                name: format!("tiles_{}", colour.name),
-                role: Role::Tiles,
-                colour: colour.clone(),
-                mesh: tiles.to_mesh().mesh,
-                expected_genus: vec![0; faces.len()],
-                manifold_volume: tiles.volume(),
-                debris,
-            });
-            solids.push(tiles);
-        }
-    }
-    if style == Style::Solid {
-        let mut core = surface.mesh.clone();
-        for (p, n) in core.positions.iter_mut().zip(&normals) {
-            *p -= *n * inner;
-        }
-        let core = Manifold::from_mesh(&core)
-            .and_then(|c| c.difference(&frame))
-            .map_err(manifold_err("the core"))?;
-        bodies.push(Body {
-            name: "core".into(),
-            role: Role::Core,
-            colour: edge_colour.clone(),
-            mesh: core.to_mesh().mesh,
-            expected_genus: vec![genus],
-            manifold_volume: core.volume(),
-            debris: Debris::default(),
-        });
-        solids.push(core);
-    }
     let e = surface.edges.len() as i64;
     let v = surface.vertices.len() as i64;
-    bodies.push(Body {
-        name: "frame".into(),
-        role: Role::Frame,
-        colour: edge_colour.clone(),
-        mesh: frame_mesh,
-        expected_genus: vec![e - v + 1],
-        manifold_volume: frame.volume(),
-        debris: Debris::default(),
-    });
-    solids.push(frame);
-
+    let frame_volume = frame.volume();
     // The union is built from whole surfaces, not from the bodies (whose cut faces coincide
     // with the frame's and would leave slivers): the closed shell (or the filled surface) with
     // one original ID per colour, and the frame with its own. The original IDs of the result
     // say which body each triangle belongs to.
-    let frame_body = bodies.len() - 1;
+    let colour_count = if style == Style::Wire {
+        0
+    } else {
+        surface.palette.len()
+    };
+    let frame_body = colour_count + usize::from(style == Style::Solid);
     let union_input = match style {
         Style::Wire => None,
         Style::Shell => {
@@ -236,21 +180,101 @@ pub fn fabricate(
         }
         Style::Solid => Some((surface.mesh.clone(), surface.colour_of_triangle.clone())),
     };
-    let frame_original = solids[frame_body].as_original();
-    let mut body_of_id: HashMap<u32, usize> = HashMap::new();
-    if let Some(id) = frame_original.original_id() {
-        body_of_id.insert(id, frame_body);
-    }
-    let union = match union_input {
-        None => frame_original,
-        Some((mesh, labels)) => {
-            let (skin, ids) = Manifold::from_labelled_mesh(&mesh, &labels)
-                .map_err(manifold_err("the thickened surface"))?;
-            body_of_id.extend(ids.into_iter().map(|(id, c)| (id, c as usize)));
-            skin.union(&frame_original)
-                .map_err(manifold_err("the union"))?
-        }
-    };
+    // The colour bodies (and the core) and the union, side by side: the colour tasks make their
+    // own copies of the frame from its mesh, the union takes the frame itself.
+    let (cut, joined) = rayon::join(
+        || -> Result<Vec<Body>, FabricateError> {
+            let mut bodies = Vec::new();
+            if style != Style::Wire {
+                let colour_bodies: Vec<Result<Body, FabricateError>> = surface
+                    .palette
+                    .par_iter()
+                    .enumerate()
+                    .map(|(c, colour)| {
+                        let faces: BTreeSet<u32> = (0..surface.mesh.triangles.len())
+                            .filter(|&k| surface.colour_of_triangle[k] == c as u32)
+                            .map(|k| surface.face_of_triangle[k])
+                            .collect();
+                        let tiles: Vec<Manifold> = faces
+                            .iter()
+                            .map(|&f| {
+                                let tile = tile(&surface, &normals, f, outer, inner);
+                                Manifold::from_mesh(&tile)
+                                    .map_err(manifold_err(format!("the tile of face {f}")))
+                            })
+                            .collect::<Result<_, _>>()?;
+                        let frame =
+                            Manifold::from_mesh(&frame_mesh).map_err(manifold_err("the frame"))?;
+                        // A piece smaller than a cube of the smallest feature cannot be printed.
+                        let (tiles, debris) = Manifold::union_all(&tiles)
+                            .and_then(|u| u.difference(&frame))
+                            .and_then(|t| without_debris(t, profile.limits.min_feature.powi(3)))
+                            .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
+                        Ok(Body {
+                            name: format!("tiles_{}", colour.name),
+                            role: Role::Tiles,
+                            colour: colour.clone(),
+                            mesh: tiles.to_mesh().mesh,
+                            expected_genus: vec![0; faces.len()],
+                            manifold_volume: tiles.volume(),
+                            debris,
+                        })
+                    })
+                    .collect();
+                for body in colour_bodies {
+                    bodies.push(body?);
+                }
+            }
+            if style == Style::Solid {
+                let mut core = surface.mesh.clone();
+                for (p, n) in core.positions.iter_mut().zip(&normals) {
+                    *p -= *n * inner;
+                }
+                let core = Manifold::from_mesh(&core)
+                    .and_then(|c| c.difference(&Manifold::from_mesh(&frame_mesh)?))
+                    .map_err(manifold_err("the core"))?;
+                bodies.push(Body {
+                    name: "core".into(),
+                    role: Role::Core,
+                    colour: edge_colour.clone(),
+                    mesh: core.to_mesh().mesh,
+                    expected_genus: vec![genus],
+                    manifold_volume: core.volume(),
+                    debris: Debris::default(),
+                });
+            }
+            Ok(bodies)
+        },
+        move || -> Result<(Manifold, HashMap<u32, usize>), FabricateError> {
+            let frame_original = frame.as_original();
+            let mut body_of_id: HashMap<u32, usize> = HashMap::new();
+            if let Some(id) = frame_original.original_id() {
+                body_of_id.insert(id, frame_body);
+            }
+            let union = match union_input {
+                None => frame_original,
+                Some((mesh, labels)) => {
+                    let (skin, ids) = Manifold::from_labelled_mesh(&mesh, &labels)
+                        .map_err(manifold_err("the thickened surface"))?;
+                    body_of_id.extend(ids.into_iter().map(|(id, c)| (id, c as usize)));
+                    skin.union(&frame_original)
+                        .map_err(manifold_err("the union"))?
+                }
+            };
+            Ok((union, body_of_id))
+        },
+    );
+    let mut bodies = cut?;
+    let (union, body_of_id) = joined?;
+    bodies.push(Body {
+        name: "frame".into(),
+        role: Role::Frame,
+        colour: edge_colour.clone(),
+        mesh: frame_mesh,
+        expected_genus: vec![e - v + 1],
+        manifold_volume: frame_volume,
+        debris: Debris::default(),
+    });
     let out = union.to_mesh();
     let union_body_of_triangle = out
         .original_id
@@ -370,7 +394,12 @@ fn frame(
     r_ball: f64,
     segments: u32,
 ) -> Result<Manifold, FabricateError> {
-    let mut parts = Vec::with_capacity(surface.edges.len() + surface.vertices.len());
+    // The pieces as plain data first: tube meshes and balls, each with a point to sort by.
+    enum Piece {
+        Tube(usize, TriMesh),
+        Ball(DVec3, f64),
+    }
+    let mut pieces: Vec<(DVec3, Piece)> = Vec::new();
     for (k, line) in surface.edges.iter().enumerate() {
         let points: Vec<DVec3> = line
             .iter()
@@ -397,24 +426,38 @@ fn frame(
                 continue;
             }
             let mesh = tube(&points[from..=i], &ups[from..=i], r_tube, segments);
-            parts.push(
-                Manifold::from_mesh(&mesh)
-                    .map_err(manifold_err(format!("the tube of edge {k}")))?,
-            );
+            pieces.push(((points[from] + points[i]) / 2.0, Piece::Tube(k, mesh)));
             if bends {
-                parts.push(Manifold::sphere(points[i], r_tube * JOINT_BALL, segments));
+                pieces.push((points[i], Piece::Ball(points[i], r_tube * JOINT_BALL)));
             }
             from = i;
         }
     }
     for &v in &surface.vertices {
-        parts.push(Manifold::sphere(
-            surface.mesh.positions[v as usize],
-            r_ball,
-            segments,
-        ));
+        let centre = surface.mesh.positions[v as usize];
+        pieces.push((centre, Piece::Ball(centre, r_ball)));
     }
-    Manifold::union_all(&parts).map_err(manifold_err("the frame"))
+    // Two halves, split across the longest side of the box, unioned side by side (Manifold is
+    // built here without its own threads), then joined.
+    let axis = surface.mesh.bounding_box().map_or(0, |b| {
+        let size = b.size();
+        (0..3).fold(0, |a, i| if size[i] > size[a] { i } else { a })
+    });
+    pieces.sort_by(|a, b| a.0[axis].total_cmp(&b.0[axis]));
+    let right = pieces.split_off(pieces.len() / 2);
+    let union_of = |half: Vec<(DVec3, Piece)>| -> Result<Manifold, FabricateError> {
+        let solids = half
+            .into_iter()
+            .map(|(_, piece)| match piece {
+                Piece::Tube(k, mesh) => Manifold::from_mesh(&mesh)
+                    .map_err(manifold_err(format!("the tube of edge {k}"))),
+                Piece::Ball(centre, r) => Ok(Manifold::sphere(centre, r, segments)),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Manifold::union_all(&solids).map_err(manifold_err("the frame"))
+    };
+    let (left, right) = rayon::join(|| union_of(pieces), || union_of(right));
+    left?.union(&right?).map_err(manifold_err("the frame"))
 }
 
 /// The centre line of an edge's tube: the edge polyline crosses mesh triangles in short, kinked

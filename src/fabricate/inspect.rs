@@ -8,6 +8,7 @@ use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::Vector;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d_f64::query::{Ray, RayCast};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// The same point in parry's vector type (parry builds on a newer glam than the crate's).
@@ -32,8 +33,13 @@ pub fn intersecting_pairs(mesh: &TriMesh) -> Vec<(u32, u32)> {
         return Vec::new();
     }
     let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
-    bvh.leaf_pairs(&bvh, |a, b| a.intersects(b))
+    let candidates: Vec<(u32, u32)> = bvh
+        .leaf_pairs(&bvh, |a, b| a.intersects(b))
         .filter(|&(i, j)| i < j)
+        .collect();
+    // The exact tests, the costly part, side by side.
+    candidates
+        .into_par_iter()
         .filter(|&(i, j)| {
             let (ti, tj) = (mesh.triangles[i as usize], mesh.triangles[j as usize]);
             !ti.iter().any(|v| tj.contains(v))
@@ -109,21 +115,31 @@ pub fn wall_thickness(mesh: &TriMesh, limit: f64) -> WallThickness {
     };
     let reach = mesh.bounding_box().map_or(1.0, |b| b.longest_side()) * 2.0;
     let eps = 1e-7 * reach;
+    // Per triangle: its area and the wall its inward ray meets, rays cast side by side.
+    let walls: Vec<(f64, Option<f64>)> = (0..mesh.triangles.len())
+        .into_par_iter()
+        .map(|t| {
+            let [a, b, c] = mesh.corners(t);
+            let cross = (b - a).cross(c - a);
+            let tri_area = cross.length() / 2.0;
+            if tri_area <= eps * eps {
+                return (tri_area, None);
+            }
+            let n = cross.normalize();
+            let centre = (a + b + c) / 3.0;
+            let ray = Ray::new(pv(centre - n * eps), pv(-n));
+            (
+                tri_area,
+                shape
+                    .cast_local_ray(&ray, reach, false)
+                    .map(|toi| toi + eps),
+            )
+        })
+        .collect();
     let (mut thin_area, mut area) = (0.0, 0.0);
-    for t in 0..mesh.triangles.len() {
-        let [a, b, c] = mesh.corners(t);
-        let cross = (b - a).cross(c - a);
-        let tri_area = cross.length() / 2.0;
+    for (tri_area, wall) in walls {
         area += tri_area;
-        if tri_area <= eps * eps {
-            continue;
-        }
-        let n = cross.normalize();
-        let centre = (a + b + c) / 3.0;
-        let ray = Ray::new(pv(centre - n * eps), pv(-n));
-        let hit = shape.cast_local_ray(&ray, reach, false);
-        if let Some(toi) = hit {
-            let d = toi + eps;
+        if let Some(d) = wall {
             out.min = Some(out.min.map_or(d, |m: f64| m.min(d)));
             if d < limit * (1.0 - 1e-6) {
                 out.thin_triangles += 1;

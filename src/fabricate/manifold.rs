@@ -102,6 +102,12 @@ pub struct Manifold {
     _storage: Storage,
 }
 
+// SAFETY: a Manifold owns its C++ object and the storage it lives in, and nothing else refers to
+// them; Manifold's C++ solids are values (their shared state is reference-counted atomically)
+// with no tie to the thread that built them, so the owner may move to another thread. Not Sync:
+// two threads never use one handle at once.
+unsafe impl Send for Manifold {}
+
 impl Drop for Manifold {
     fn drop(&mut self) {
         // SAFETY: `ptr` points at a Manifold constructed in `_storage` by a C API constructor

@@ -131,32 +131,44 @@ pub fn write_print(
             colour_of_triangle: &per_triangle,
             colours: &colours,
         };
-        write_file(&tmp.join("model.stl"), |w| write_stl(w, &f.union.mesh))?;
-        for body in &f.bodies {
-            write_file(&tmp.join(body_file(&body.name)), |w| {
-                write_stl(w, &body.mesh)
-            })?;
-        }
-        let (obj, mtl) = obj_and_mtl(&coloured, "model.mtl");
-        fs::write(tmp.join("model.obj"), obj)?;
-        fs::write(tmp.join("model.mtl"), mtl)?;
-        write_3mf(fs::File::create(tmp.join("model.3mf"))?, &coloured, name)?;
-        let (_, body_colour) = body_colours(f);
-        let parts: Vec<Part> = f
-            .bodies
-            .iter()
-            .zip(&body_colour)
-            .map(|(b, &colour)| Part {
-                name: &b.name,
-                mesh: &b.mesh,
-                colour,
-            })
-            .collect();
-        let file = fs::File::create(tmp.join("model_parts.3mf"))?;
-        write_3mf_parts(file, &parts, &colours, name)?;
-        fs::write(tmp.join("model.glb"), glb(&coloured, name))?;
-        let image = render(&f.union.mesh, |t| colours[per_triangle[t]].rgb, 960, 720);
-        write_file(&tmp.join("preview.png"), |w| write_png(w, &image))?;
+        // Three groups of files written side by side: the meshes, the 3MF models, the glTF and
+        // the picture.
+        let meshes = || -> io::Result<()> {
+            write_file(&tmp.join("model.stl"), |w| write_stl(w, &f.union.mesh))?;
+            for body in &f.bodies {
+                write_file(&tmp.join(body_file(&body.name)), |w| {
+                    write_stl(w, &body.mesh)
+                })?;
+            }
+            let (obj, mtl) = obj_and_mtl(&coloured, "model.mtl");
+            fs::write(tmp.join("model.obj"), obj)?;
+            fs::write(tmp.join("model.mtl"), mtl)
+        };
+        let threemf = || -> io::Result<()> {
+            write_3mf(fs::File::create(tmp.join("model.3mf"))?, &coloured, name)?;
+            let (_, body_colour) = body_colours(f);
+            let parts: Vec<Part> = f
+                .bodies
+                .iter()
+                .zip(&body_colour)
+                .map(|(b, &colour)| Part {
+                    name: &b.name,
+                    mesh: &b.mesh,
+                    colour,
+                })
+                .collect();
+            let file = fs::File::create(tmp.join("model_parts.3mf"))?;
+            write_3mf_parts(file, &parts, &colours, name)
+        };
+        let pictures = || -> io::Result<()> {
+            fs::write(tmp.join("model.glb"), glb(&coloured, name))?;
+            let image = render(&f.union.mesh, |t| colours[per_triangle[t]].rgb, 960, 720);
+            write_file(&tmp.join("preview.png"), |w| write_png(w, &image))
+        };
+        let (a, (b, c)) = rayon::join(meshes, || rayon::join(threemf, pictures));
+        a?;
+        b?;
+        c?;
         report.timings.export_ms = export_started.elapsed().as_secs_f64() * 1e3;
         report.timings.peak_memory_mib.export = peak_memory_mib();
         let mut files = Vec::new();

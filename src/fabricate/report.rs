@@ -7,6 +7,7 @@ use crate::fabricate::inspect::{WallThickness, self_intersections, wall_thicknes
 use crate::fabricate::manifold::Manifold;
 use crate::fabricate::mesh::{BoundingBox, MeshCheck};
 use crate::fabricate::profile::{Profile, Style};
+use rayon::prelude::*;
 use serde::Serialize;
 
 #[derive(Clone, Debug, Serialize)]
@@ -187,12 +188,16 @@ impl FabricationReport {
             }
             _ => min_wall,
         };
-        let bodies: Vec<BodyReport> = f
-            .bodies
-            .iter()
-            .map(|b| BodyReport::of(b, limit(b)))
-            .collect();
-        let union = BodyReport::of(&f.union, limit(&f.union));
+        // Bodies are checked side by side; the union, the largest, alongside them.
+        let (bodies, union) = rayon::join(
+            || {
+                f.bodies
+                    .par_iter()
+                    .map(|b| BodyReport::of(b, limit(b)))
+                    .collect::<Vec<BodyReport>>()
+            },
+            || BodyReport::of(&f.union, limit(&f.union)),
+        );
         let tolerance = 1e-5 * union.volume.abs().max(1.0);
         // Tiles end in thin wedges against the tubes they are printed fused to: their walls are
         // reported, and judged on the union, which is what holds together.
