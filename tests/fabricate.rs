@@ -82,3 +82,45 @@ fn a_face_on_both_sides_of_its_edges_is_cut_open_into_one_tile() {
     assert_eq!(r.bodies[1].genus_measured, vec![2]);
     assert_eq!(r.union.genus_measured, vec![1, 1]);
 }
+
+/// The stages run side by side on the cores, and the print does not depend on which finishes
+/// first: two fabrications of each genus-0/1 surface, in every style, give the same bodies,
+/// triangle for triangle, and the same checks.
+#[test]
+fn fabrication_is_the_same_every_time() {
+    let profile = Profile::load("preview").unwrap();
+    for name in ["cube", "T44-3-0"] {
+        let surface =
+            DecoratedSurface::for_map(name, profile.tessellation.face_subdivision).unwrap();
+        for style in [Style::Shell, Style::Solid, Style::Wire] {
+            let [a, b] = [0, 1].map(|_| fabricate(&surface, &profile, Some(style)).unwrap());
+            for (x, y) in a
+                .bodies
+                .iter()
+                .chain([&a.union])
+                .zip(b.bodies.iter().chain([&b.union]))
+            {
+                assert_eq!(x.name, y.name);
+                assert_eq!(
+                    x.mesh.triangles, y.mesh.triangles,
+                    "{name} {style:?} {}",
+                    x.name
+                );
+                assert_eq!(
+                    x.mesh.positions, y.mesh.positions,
+                    "{name} {style:?} {}",
+                    x.name
+                );
+            }
+            assert_eq!(a.union_body_of_triangle, b.union_body_of_triangle);
+            let (ra, rb) = (
+                FabricationReport::of(&a, &profile),
+                FabricationReport::of(&b, &profile),
+            );
+            assert_eq!(
+                serde_json::to_string(&ra).unwrap(),
+                serde_json::to_string(&rb).unwrap()
+            );
+        }
+    }
+}

@@ -180,63 +180,89 @@ pub fn fabricate(
         }
         Style::Solid => Some((surface.mesh.clone(), surface.colour_of_triangle.clone())),
     };
-    // The colour bodies (and the core) and the union, side by side: the colour tasks make their
-    // own copies of the frame from its mesh, the union takes the frame itself.
+    // Manifold numbers each solid it makes from one counter, and its booleans' output depends on
+    // those numbers (solids made side by side gave a different frame each time), so every input
+    // is made here, in a fixed order; only the booleans run side by side. Each colour gets its
+    // own copy of the frame.
+    let mut colour_inputs: Vec<(usize, usize, Vec<Manifold>, Manifold)> = Vec::new();
+    if style != Style::Wire {
+        for c in 0..surface.palette.len() {
+            let faces: BTreeSet<u32> = (0..surface.mesh.triangles.len())
+                .filter(|&k| surface.colour_of_triangle[k] == c as u32)
+                .map(|k| surface.face_of_triangle[k])
+                .collect();
+            let tiles: Vec<Manifold> = faces
+                .iter()
+                .map(|&f| {
+                    let tile = tile(&surface, &normals, f, outer, inner);
+                    Manifold::from_mesh(&tile)
+                        .map_err(manifold_err(format!("the tile of face {f}")))
+                })
+                .collect::<Result<_, _>>()?;
+            let frame = Manifold::from_mesh(&frame_mesh).map_err(manifold_err("the frame"))?;
+            colour_inputs.push((c, faces.len(), tiles, frame));
+        }
+    }
+    let core_inputs = if style == Style::Solid {
+        let mut core = surface.mesh.clone();
+        for (p, n) in core.positions.iter_mut().zip(&normals) {
+            *p -= *n * inner;
+        }
+        let core = Manifold::from_mesh(&core).map_err(manifold_err("the core"))?;
+        let frame = Manifold::from_mesh(&frame_mesh).map_err(manifold_err("the frame"))?;
+        Some((core, frame))
+    } else {
+        None
+    };
+    let frame_original = frame.as_original();
+    let mut body_of_id: HashMap<u32, usize> = HashMap::new();
+    if let Some(id) = frame_original.original_id() {
+        body_of_id.insert(id, frame_body);
+    }
+    let skin = match union_input {
+        None => None,
+        Some((mesh, labels)) => {
+            let (skin, ids) = Manifold::from_labelled_mesh(&mesh, &labels)
+                .map_err(manifold_err("the thickened surface"))?;
+            body_of_id.extend(ids.into_iter().map(|(id, c)| (id, c as usize)));
+            Some(skin)
+        }
+    };
+    // The colour bodies (and the core) beside the union.
+    let (palette, core_colour, min_piece) = (
+        &surface.palette,
+        edge_colour.clone(),
+        profile.limits.min_feature.powi(3),
+    );
     let (cut, joined) = rayon::join(
-        || -> Result<Vec<Body>, FabricateError> {
-            let mut bodies = Vec::new();
-            if style != Style::Wire {
-                let colour_bodies: Vec<Result<Body, FabricateError>> = surface
-                    .palette
-                    .par_iter()
-                    .enumerate()
-                    .map(|(c, colour)| {
-                        let faces: BTreeSet<u32> = (0..surface.mesh.triangles.len())
-                            .filter(|&k| surface.colour_of_triangle[k] == c as u32)
-                            .map(|k| surface.face_of_triangle[k])
-                            .collect();
-                        let tiles: Vec<Manifold> = faces
-                            .iter()
-                            .map(|&f| {
-                                let tile = tile(&surface, &normals, f, outer, inner);
-                                Manifold::from_mesh(&tile)
-                                    .map_err(manifold_err(format!("the tile of face {f}")))
-                            })
-                            .collect::<Result<_, _>>()?;
-                        let frame =
-                            Manifold::from_mesh(&frame_mesh).map_err(manifold_err("the frame"))?;
-                        // A piece smaller than a cube of the smallest feature cannot be printed.
-                        let (tiles, debris) = Manifold::union_all(&tiles)
-                            .and_then(|u| u.difference(&frame))
-                            .and_then(|t| without_debris(t, profile.limits.min_feature.powi(3)))
-                            .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
-                        Ok(Body {
-                            name: format!("tiles_{}", colour.name),
-                            role: Role::Tiles,
-                            colour: colour.clone(),
-                            mesh: tiles.to_mesh().mesh,
-                            expected_genus: vec![0; faces.len()],
-                            manifold_volume: tiles.volume(),
-                            debris,
-                        })
+        move || -> Result<Vec<Body>, FabricateError> {
+            let colour_bodies: Vec<Result<Body, FabricateError>> = colour_inputs
+                .into_par_iter()
+                .map(|(c, faces, tiles, frame)| {
+                    let colour = &palette[c];
+                    // A piece smaller than a cube of the smallest feature cannot be printed.
+                    let (tiles, debris) = Manifold::union_all(&tiles)
+                        .and_then(|u| u.difference(&frame))
+                        .and_then(|t| without_debris(t, min_piece))
+                        .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
+                    Ok(Body {
+                        name: format!("tiles_{}", colour.name),
+                        role: Role::Tiles,
+                        colour: colour.clone(),
+                        mesh: tiles.to_mesh().mesh,
+                        expected_genus: vec![0; faces],
+                        manifold_volume: tiles.volume(),
+                        debris,
                     })
-                    .collect();
-                for body in colour_bodies {
-                    bodies.push(body?);
-                }
-            }
-            if style == Style::Solid {
-                let mut core = surface.mesh.clone();
-                for (p, n) in core.positions.iter_mut().zip(&normals) {
-                    *p -= *n * inner;
-                }
-                let core = Manifold::from_mesh(&core)
-                    .and_then(|c| c.difference(&Manifold::from_mesh(&frame_mesh)?))
-                    .map_err(manifold_err("the core"))?;
+                })
+                .collect();
+            let mut bodies = colour_bodies.into_iter().collect::<Result<Vec<_>, _>>()?;
+            if let Some((core, frame)) = core_inputs {
+                let core = core.difference(&frame).map_err(manifold_err("the core"))?;
                 bodies.push(Body {
                     name: "core".into(),
                     role: Role::Core,
-                    colour: edge_colour.clone(),
+                    colour: core_colour,
                     mesh: core.to_mesh().mesh,
                     expected_genus: vec![genus],
                     manifold_volume: core.volume(),
@@ -245,27 +271,17 @@ pub fn fabricate(
             }
             Ok(bodies)
         },
-        move || -> Result<(Manifold, HashMap<u32, usize>), FabricateError> {
-            let frame_original = frame.as_original();
-            let mut body_of_id: HashMap<u32, usize> = HashMap::new();
-            if let Some(id) = frame_original.original_id() {
-                body_of_id.insert(id, frame_body);
+        move || -> Result<Manifold, FabricateError> {
+            match skin {
+                None => Ok(frame_original),
+                Some(skin) => skin
+                    .union(&frame_original)
+                    .map_err(manifold_err("the union")),
             }
-            let union = match union_input {
-                None => frame_original,
-                Some((mesh, labels)) => {
-                    let (skin, ids) = Manifold::from_labelled_mesh(&mesh, &labels)
-                        .map_err(manifold_err("the thickened surface"))?;
-                    body_of_id.extend(ids.into_iter().map(|(id, c)| (id, c as usize)));
-                    skin.union(&frame_original)
-                        .map_err(manifold_err("the union"))?
-                }
-            };
-            Ok((union, body_of_id))
         },
     );
     let mut bodies = cut?;
-    let (union, body_of_id) = joined?;
+    let union = joined?;
     bodies.push(Body {
         name: "frame".into(),
         role: Role::Frame,
@@ -444,19 +460,21 @@ fn frame(
         (0..3).fold(0, |a, i| if size[i] > size[a] { i } else { a })
     });
     pieces.sort_by(|a, b| a.0[axis].total_cmp(&b.0[axis]));
-    let right = pieces.split_off(pieces.len() / 2);
-    let union_of = |half: Vec<(DVec3, Piece)>| -> Result<Manifold, FabricateError> {
-        let solids = half
-            .into_iter()
-            .map(|(_, piece)| match piece {
-                Piece::Tube(k, mesh) => Manifold::from_mesh(&mesh)
-                    .map_err(manifold_err(format!("the tube of edge {k}"))),
-                Piece::Ball(centre, r) => Ok(Manifold::sphere(centre, r, segments)),
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Manifold::union_all(&solids).map_err(manifold_err("the frame"))
-    };
-    let (left, right) = rayon::join(|| union_of(pieces), || union_of(right));
+    // Made here in one order (see `fabricate`: Manifold's booleans depend on the numbers it
+    // gives its solids), unioned in two halves side by side.
+    let mut solids = pieces
+        .into_iter()
+        .map(|(_, piece)| match piece {
+            Piece::Tube(k, mesh) => {
+                Manifold::from_mesh(&mesh).map_err(manifold_err(format!("the tube of edge {k}")))
+            }
+            Piece::Ball(centre, r) => Ok(Manifold::sphere(centre, r, segments)),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let right = solids.split_off(solids.len() / 2);
+    let union_of =
+        |half: Vec<Manifold>| Manifold::union_all(&half).map_err(manifold_err("the frame"));
+    let (left, right) = rayon::join(move || union_of(solids), move || union_of(right));
     left?.union(&right?).map_err(manifold_err("the frame"))
 }
 
