@@ -15,6 +15,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Build the printable model of a map: STL, OBJ + MTL, 3MF and a report of every check.
+///
+/// For a map of genus ≥ 2 the space model's layouts are printed best first until one passes
+/// (one line per layout tried on standard error); the files are those of the first that passes,
+/// or of the best layout when none does, and the exit status says which.
 #[derive(clap::Args)]
 pub struct BuildArgs {
     /// Map name: a catalogue map with a space model (R3.1, R5.6, …), or the genus-0/1 maps cube
