@@ -71,22 +71,29 @@ fn maps_without_a_space_model_and_bad_options_are_clear_errors() {
     assert!(stderr.contains("allowed shell, solid, wire"), "{stderr}");
 }
 
-/// A genus-3 print from the mapping stage: Klein's quartic on the tetrus passes every check —
-/// one tile body component per map face, the frame a single body of genus E − V + 1, the union
-/// the two boundary surfaces of genus 3.
-#[test]
-fn kleins_quartic_prints_and_passes_its_checks() {
-    let out = std::env::temp_dir().join(format!("regmap-build-r31-{}", std::process::id()));
+/// Builds `name` with the preview profile into a fresh folder (tagged `tag`), which it returns;
+/// the build must exit 0.
+fn built_with_the_preview(name: &str, tag: &str) -> std::path::PathBuf {
+    let out = std::env::temp_dir().join(format!("regmap-build-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let (code, _, stderr) = regmap(&[
         "build",
-        "R3.1",
+        name,
         "--profile",
         "preview",
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(code, 0, "{name}: {stderr}");
+    out
+}
+
+/// A genus-3 print from the mapping stage: Klein's quartic on the tetrus passes every check —
+/// one tile body component per map face, the frame a single body of genus E − V + 1, the union
+/// the two boundary surfaces of genus 3.
+#[test]
+fn kleins_quartic_prints_and_passes_its_checks() {
+    let out = built_with_the_preview("R3.1", "r31");
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("R3.1/report.json")).unwrap()).unwrap();
     assert_eq!(report["passed"], true);
@@ -149,4 +156,27 @@ fn kleins_quartic_prints_with_the_default_profile() {
 fn r5_6_prints_with_the_default_profile() {
     let report = passes_with_the_default_profile("R5.6");
     assert_eq!(report["union"]["genus_measured"], serde_json::json!([5, 5]));
+}
+
+/// Two builds of a map of genus ≥ 2, in two processes, write the same files byte for byte (the
+/// layout's sums once ran in hash-map order, which changes from run to run).
+#[test]
+fn a_print_is_the_same_in_every_run() {
+    let dirs: Vec<std::path::PathBuf> = (0..2)
+        .map(|k| built_with_the_preview("R2.2", &format!("same-{k}")))
+        .collect();
+    for file in [
+        "model.stl",
+        "model.3mf",
+        "model_parts.3mf",
+        "model.obj",
+        "model.glb",
+        "preview.png",
+    ] {
+        let [a, b] = [0, 1].map(|k| std::fs::read(dirs[k].join("R2.2").join(file)).unwrap());
+        assert!(a == b, "{file} differs between two runs");
+    }
+    for dir in dirs {
+        std::fs::remove_dir_all(dir).unwrap();
+    }
 }

@@ -606,7 +606,12 @@ pub fn tile(
     }
     let mut uf = UnionFind::new(3 * tris.len());
     let mut boundary = Vec::new();
-    for (&(u, v), &(k, c)) in &owner {
+    // In triangle order, not the map's: the side walls come out in the same order every run.
+    let corners = tris.iter().enumerate().flat_map(|(k, &t)| {
+        let tri = mesh.triangles[t];
+        (0..3).map(move |c| ((tri[c], tri[(c + 1) % 3]), (k, c)))
+    });
+    for ((u, v), (k, c)) in corners {
         let uncut = !cut.contains(&(u.min(v), u.max(v)));
         match owner.get(&(v, u)) {
             Some(&(k2, c2)) if uncut => {

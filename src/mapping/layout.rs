@@ -53,9 +53,15 @@ pub fn mean_value_weights(
             *w.entry(b).or_default() += half / lb.max(1e-12);
         }
     }
+    // Each star in vertex order: the sweeps sum it in this order, and a hash map's order changes
+    // from run to run (and with it the last digits of the layout).
     weights
         .into_iter()
-        .map(|(v, w)| (v, w.into_iter().collect()))
+        .map(|(v, w)| {
+            let mut star: Vec<(u32, f64)> = w.into_iter().collect();
+            star.sort_unstable_by_key(|&(w, _)| w);
+            (v, star)
+        })
         .collect()
 }
 
@@ -146,7 +152,9 @@ pub fn smooth_periodic(
         }
         stars[i].extend(weights[&v].iter().map(|&(w, x)| (index[&w], None, x)));
     }
-    for (&v, p) in partners {
+    let mut partner_list: Vec<(u32, &Partner)> = partners.iter().map(|(&v, p)| (v, p)).collect();
+    partner_list.sort_unstable_by_key(|&(v, _)| v);
+    for (v, p) in partner_list {
         let rep = index[&p.rep];
         if pinned(p.rep) {
             continue;
