@@ -28,7 +28,7 @@ fn main() {
     let longest = decorated
         .mesh
         .bounding_box()
-        .map_or(f64::NAN, |b| b.size().into_iter().fold(0.0, f64::max));
+        .map_or(f64::NAN, |b| b.longest_side());
     let c = Clearance::of(&decorated);
     let gap = c.edge_gap.map_or(f64::NAN, |g| g.distance / longest);
     let opening = c.face_opening.map_or(f64::NAN, |f| f.distance / longest);

@@ -40,6 +40,16 @@ pub struct DriverLimits {
     pub direct_vectors: usize,
 }
 
+impl DriverLimits {
+    /// The limits of one braid walk: its states, and the search's deadline.
+    fn walk(&self) -> WalkLimits {
+        WalkLimits {
+            states: self.braid_states,
+            deadline: self.search.deadline,
+        }
+    }
+}
+
 impl Default for DriverLimits {
     fn default() -> Self {
         DriverLimits {
@@ -610,10 +620,7 @@ pub fn align_on_target(
                 sg,
                 &mv.rotations,
                 &mv.orders,
-                WalkLimits {
-                    states: limits.braid_states,
-                    deadline: limits.search.deadline,
-                },
+                limits.walk(),
             );
             failure.braid_states += walk.states;
             let Some((w, orders, braid)) = walk.found else {
@@ -803,10 +810,7 @@ pub fn actions_differ(
                 map_group,
                 &mv.rotations,
                 &mv.orders,
-                WalkLimits {
-                    states: limits.braid_states,
-                    deadline: limits.search.deadline,
-                },
+                limits.walk(),
             );
             walk.found.is_none() && walk.exhausted
         })

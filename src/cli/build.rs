@@ -192,7 +192,10 @@ pub(super) fn build_print(
             }
             // Scaled to the whole print size (more than its surface gets), a layout whose edges
             // leave less room than the tubes cannot pass: no print is tried.
-            let room = LayoutScore::of(&built.model, (facts.p, facts.q)).clearance;
+            let room = built
+                .score
+                .unwrap_or_else(|| LayoutScore::of(&built.model, (facts.p, facts.q)))
+                .clearance;
             if room * profile.print.size < profile.wire.tube_radius {
                 eprintln!(
                     "layout {} on {}: skipped: its edges leave room for tubes of r = {:.2} mm at most",

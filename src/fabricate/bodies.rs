@@ -155,12 +155,6 @@ pub fn fabricate(
     // with the frame's and would leave slivers): the closed shell (or the filled surface) with
     // one original ID per colour, and the frame with its own. The original IDs of the result
     // say which body each triangle belongs to.
-    let colour_count = if style == Style::Wire {
-        0
-    } else {
-        surface.palette.len()
-    };
-    let frame_body = colour_count + usize::from(style == Style::Solid);
     let union_input = match style {
         Style::Wire => None,
         Style::Shell => {
@@ -215,10 +209,8 @@ pub fn fabricate(
         None
     };
     let frame_original = frame.as_original();
+    let frame_id = frame_original.original_id();
     let mut body_of_id: HashMap<u32, usize> = HashMap::new();
-    if let Some(id) = frame_original.original_id() {
-        body_of_id.insert(id, frame_body);
-    }
     let skin = match union_input {
         None => None,
         Some((mesh, labels)) => {
@@ -282,6 +274,10 @@ pub fn fabricate(
     );
     let mut bodies = cut?;
     let union = joined?;
+    let frame_body = bodies.len();
+    if let Some(id) = frame_id {
+        body_of_id.insert(id, frame_body);
+    }
     bodies.push(Body {
         name: "frame".into(),
         role: Role::Frame,
@@ -454,14 +450,13 @@ fn frame(
         pieces.push((centre, Piece::Ball(centre, r_ball)));
     }
     // Two halves, split across the longest side of the box, unioned side by side (Manifold is
-    // built here without its own threads), then joined.
+    // built here without its own threads), then joined. The solids are made here in one order
+    // (see `fabricate`: Manifold's booleans depend on the numbers it gives its solids).
     let axis = surface.mesh.bounding_box().map_or(0, |b| {
         let size = b.size();
         (0..3).fold(0, |a, i| if size[i] > size[a] { i } else { a })
     });
     pieces.sort_by(|a, b| a.0[axis].total_cmp(&b.0[axis]));
-    // Made here in one order (see `fabricate`: Manifold's booleans depend on the numbers it
-    // gives its solids), unioned in two halves side by side.
     let mut solids = pieces
         .into_iter()
         .map(|(_, piece)| match piece {

@@ -106,10 +106,23 @@ impl BodyReport {
             && self.self_intersections == 0
     }
 
+    /// Whether this body's walls count toward passing: tiles end in thin wedges against the
+    /// tubes they are printed fused to, so their walls are reported, and judged on the union
+    /// (what holds together) and the frame.
+    pub fn walls_judged(&self) -> bool {
+        self.role == Role::Frame || self.role == Role::Union
+    }
+
     /// No wall thinner than the limit it was measured against.
     pub fn walls_ok(&self) -> bool {
         self.wall.thin_triangles == 0
     }
+}
+
+/// Whether the colour bodies overlap: Σ body volumes − union volume beyond rounding (relative
+/// 1e-5 of the union's volume).
+fn overlapping(overlap_volume: f64, union_volume: f64) -> bool {
+    overlap_volume.abs() > 1e-5 * union_volume.abs().max(1.0)
 }
 
 /// A list of genera as runs of equal values, sorted: "0×53, 1×5".
@@ -160,8 +173,7 @@ impl FabricationReport {
             if b.self_intersections > 0 {
                 why.push(format!("{} self-intersections", b.self_intersections));
             }
-            let judged = b.role == Role::Frame || b.role == Role::Union;
-            if judged && !b.walls_ok() {
+            if b.walls_judged() && !b.walls_ok() {
                 why.push(format!(
                     "{} triangles under the minimum wall",
                     b.wall.thin_triangles
@@ -171,8 +183,7 @@ impl FabricationReport {
                 out.push(format!("{}: {}", b.name, why.join(", ")));
             }
         }
-        let tolerance = 1e-5 * self.union.volume.abs().max(1.0);
-        if self.overlap_volume.abs() > tolerance {
+        if overlapping(self.overlap_volume, self.union.volume) {
             out.push(format!("bodies overlap by {:.3} mm³", self.overlap_volume));
         }
         out.join("; ")
@@ -198,17 +209,11 @@ impl FabricationReport {
             },
             || BodyReport::of(&f.union, limit(&f.union)),
         );
-        let tolerance = 1e-5 * union.volume.abs().max(1.0);
-        // Tiles end in thin wedges against the tubes they are printed fused to: their walls are
-        // reported, and judged on the union, which is what holds together.
-        let passed = bodies.iter().all(BodyReport::passed)
-            && union.passed()
-            && union.walls_ok()
-            && bodies
-                .iter()
-                .filter(|b| b.role == Role::Frame)
-                .all(BodyReport::walls_ok)
-            && f.overlap_volume.abs() <= tolerance;
+        let passed = bodies
+            .iter()
+            .chain([&union])
+            .all(|b| b.passed() && (!b.walls_judged() || b.walls_ok()))
+            && !overlapping(f.overlap_volume, union.volume);
         FabricationReport {
             style: f.style.to_string(),
             bodies,

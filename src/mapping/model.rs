@@ -64,6 +64,8 @@ pub struct BuiltModel {
     pub chain: Chain,
     pub times: StageTimes,
     pub resolution: usize,
+    /// The layout's score, when it was ranked against others (see [`build_ranked`]).
+    pub score: Option<LayoutScore>,
 }
 
 /// Chain regions of the target to try, at most this many.
@@ -340,6 +342,7 @@ fn build_at_radius(
         chain: ch,
         times,
         resolution,
+        score: None,
     })
 }
 
@@ -384,7 +387,7 @@ impl LayoutScore {
         let longest = decorated
             .mesh
             .bounding_box()
-            .map_or(0.0, |b| b.size().into_iter().fold(0.0, f64::max))
+            .map_or(0.0, |b| b.longest_side())
             .max(1e-300);
         LayoutScore {
             clearance: Clearance::of(&decorated).max_tube_radius() / longest,
@@ -421,33 +424,36 @@ fn best_layout<T: Sync>(
     models: Vec<(T, SpaceModel)>,
     score: impl Fn(&SpaceModel) -> LayoutScore + Sync,
 ) -> Option<(T, SpaceModel)> {
-    ranked_layouts(models, score).into_iter().next()
+    let (tag, model, _) = ranked_layouts(models, score).into_iter().next()?;
+    Some((tag, model))
 }
 
-/// Models by `score`, best first; among equals the earlier stays first. A single model is not
-/// scored.
+/// Models by `score`, best first, each with its score; among equals the earlier stays first. A
+/// single model is not scored.
 fn ranked_layouts<T: Sync>(
-    mut models: Vec<(T, SpaceModel)>,
+    models: Vec<(T, SpaceModel)>,
     score: impl Fn(&SpaceModel) -> LayoutScore + Sync,
-) -> Vec<(T, SpaceModel)> {
+) -> Vec<(T, SpaceModel, Option<LayoutScore>)> {
     if models.len() <= 1 {
-        return models;
+        return models.into_iter().map(|(t, m)| (t, m, None)).collect();
     }
     let scores: Vec<LayoutScore> = models.par_iter().map(|(_, m)| score(m)).collect();
-    let mut order: Vec<usize> = (0..models.len()).collect();
     // Insertion by "better than" keeps the earlier of two equals first, as the best-of did.
-    let mut sorted: Vec<usize> = Vec::with_capacity(order.len());
-    for k in order.drain(..) {
+    let mut sorted: Vec<usize> = Vec::with_capacity(models.len());
+    for k in 0..models.len() {
         let at = sorted
             .iter()
             .position(|&j| scores[k].better_than(&scores[j]))
             .unwrap_or(sorted.len());
         sorted.insert(at, k);
     }
-    let mut slots: Vec<Option<(T, SpaceModel)>> = models.drain(..).map(Some).collect();
+    let mut slots: Vec<Option<(T, SpaceModel)>> = models.into_iter().map(Some).collect();
     sorted
         .into_iter()
-        .map(|k| slots[k].take().expect("each model once"))
+        .map(|k| {
+            let (tag, model) = slots[k].take().expect("each model once");
+            (tag, model, Some(scores[k]))
+        })
         .collect()
 }
 
@@ -649,8 +655,9 @@ pub fn build_ranked(
         .collect();
     let ranked: Vec<(BuiltModel, usize)> = ranked_layouts(models, |m| LayoutScore::of(m, map.pq()))
         .into_iter()
-        .map(|((mut built, tried), model)| {
+        .map(|((mut built, tried), model, score)| {
             built.model = model;
+            built.score = score;
             (built, tried)
         })
         .collect();
