@@ -187,8 +187,7 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
     let mut tiling = Tiling::new(input.map_group, input.p, input.q);
     let mut pieces = Vec::new();
     for (t, tri) in region_tris.iter().enumerate() {
-        let klein = tri.map(|v| to_klein(plane[&v]));
-        pieces.extend(tiling.split(t, *tri, klein));
+        pieces.extend(tiling.split(t, *tri, tri.map(|v| plane[&v])));
     }
     let mut model = assemble(input, &region_tris, &slot, &pieces, &tile_index)?;
     model.smoothing_sweeps = sweeps;

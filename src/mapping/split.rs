@@ -167,25 +167,32 @@ impl<'a> Tiling<'a> {
         out
     }
 
-    /// Clips a mesh triangle (vertex ids and Klein positions) against the faces near it.
+    /// Clips a mesh triangle (vertex ids and Poincaré disk positions) against the faces near it.
+    /// Disk positions, as the layout holds them: 11 units out the round trip through Klein
+    /// coordinates would move a point by about 2e-7 along its radius.
     ///
     /// Each face is clipped in a Klein frame centred on that face, where it has its natural size
     /// and fixed tolerances mean the same everywhere: a long thin triangle (near a corner of the
     /// layout) can reach many units away from its centroid, and in a frame centred there the
     /// faces at its far end shrink below the clipping tolerances. Coverage and the barycentric
     /// weights are measured in one frame per triangle, centred on its centroid.
-    pub fn split(&mut self, triangle: usize, ids: [u32; 3], global: [Complex; 3]) -> Vec<Piece> {
+    pub fn split(&mut self, triangle: usize, ids: [u32; 3], disk: [Complex; 3]) -> Vec<Piece> {
         let mut candidates = Vec::new();
-        let centroid = (global[0] + global[1] + global[2]).scale(1.0 / 3.0);
-        for z in [global[0], global[1], global[2], centroid] {
-            for k in self.faces_near(from_klein(z)) {
+        // The centroid only picks faces and a frame, so the Klein mean is precise enough.
+        let centroid = from_klein(
+            disk.map(to_klein)
+                .iter()
+                .fold(Complex::ZERO, |s, &k| s + k)
+                .scale(1.0 / 3.0),
+        );
+        for z in [disk[0], disk[1], disk[2], centroid] {
+            for k in self.faces_near(z) {
                 if !candidates.contains(&k) {
                     candidates.push(k);
                 }
             }
         }
-        let disk = global.map(from_klein);
-        let to_local = Geometry::Hyperbolic.to_origin(from_klein(centroid));
+        let to_local = Geometry::Hyperbolic.to_origin(centroid);
         let klein = disk.map(|z| to_klein(to_local.apply(z)));
         let orientation = cross(klein[0], klein[1], klein[2]).signum();
         let whole = polygon_area(&klein).abs();
@@ -498,6 +505,29 @@ mod tests {
             .sum()
     }
 
+    /// How far a triangle's share of its pieces can be off from the precision of its corners
+    /// alone: one ulp of a disk coordinate at its farthest corner, in hyperbolic length, over
+    /// its smallest altitude (a corner moved by ε changes the area by about ε × the opposite
+    /// side, against an area of half that side × the altitude).
+    fn share_precision(z: [Complex; 3]) -> f64 {
+        let g = Geometry::Hyperbolic;
+        let ulp = z
+            .iter()
+            .map(|w| 2.0 * f64::EPSILON / (1.0 - w.norm_sqr()))
+            .fold(0.0, f64::max);
+        let altitude = (0..3)
+            .map(|i| {
+                // From corner i to the geodesic through corners j and k, in a frame at j.
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                let to = g.to_origin(z[j]);
+                let (u, v) = (to.apply(z[i]), to.apply(z[k]));
+                let sine = (u * v.conj()).im.abs() / (u.abs() * v.abs());
+                (g.distance(Complex::ZERO, u).sinh() * sine).asinh()
+            })
+            .fold(f64::MAX, f64::min);
+        ulp / altitude
+    }
+
     /// Where map edges cross the mesh edge (u, v) as seen from one triangle: the parameters of
     /// its points on that edge that end a piece side on a map edge, each once.
     fn crossings(pieces: &[Piece], u: u32, v: u32) -> Vec<f64> {
@@ -557,10 +587,15 @@ mod tests {
             let d = within(mirror(c, a, b), step(a, long / 2.0, toward - lean));
             let e = within(mirror(b, a, c), step(a, short / 2.0, toward + 1.0));
             let cut = |tiling: &mut Tiling, t: usize, ids: [u32; 3], z: [Complex; 3]| {
-                let pieces = tiling.split(t, ids, z.map(to_klein));
+                let pieces = tiling.split(t, ids, z);
                 let share = covered(&pieces);
-                // Barycentric weights of a flat triangle carry errors of about 1e-16 / its width.
-                prop_assert!((share - 1.0).abs() < 1e-4, "triangle {t} covered {share}");
+                // Beyond 1e-4 only by what the corners' own precision leaves open: 11 units out
+                // a needle 1e-8 wide is known to a few parts in 1e4 (one ulp there is 1e-11).
+                let open = share_precision(z);
+                prop_assert!(
+                    (share - 1.0).abs() < 1e-4 + 4.0 * open,
+                    "triangle {t} covered {share} (its corners' precision: {open:.1e})"
+                );
                 Ok(pieces)
             };
             let first = cut(&mut tiling, 0, [0, 1, 2], [a, b, c])?;
