@@ -95,8 +95,21 @@ fn passed_with_the_preview(name: &str) -> (serde_json::Value, String) {
         serde_json::from_slice(&std::fs::read(out.join(name).join("report.json")).unwrap())
             .unwrap();
     assert_eq!(report["passed"], true);
+    no_frame_touches(name, &report);
     std::fs::remove_dir_all(&out).unwrap();
     (report, stderr)
+}
+
+/// A print that passed has no touch of tubes and balls the map does not have: each would have
+/// given its frame a handle too many.
+fn no_frame_touches(name: &str, report: &serde_json::Value) {
+    let touches = &report["touches"];
+    for kind in ["refusions", "balls"] {
+        let list = touches[kind]
+            .as_array()
+            .unwrap_or_else(|| panic!("{name}: {touches}"));
+        assert!(list.is_empty(), "{name}: {kind} {list:?}");
+    }
 }
 
 /// A genus-3 print from the mapping stage: Klein's quartic on the tetrus passes every check —
@@ -151,6 +164,7 @@ fn passes_with_the_default_profile(name: &str) -> serde_json::Value {
         serde_json::from_slice(&std::fs::read(out.join(name).join("report.json")).unwrap())
             .unwrap();
     assert_eq!(report["passed"], true);
+    no_frame_touches(name, &report);
     assert_eq!(report["profile"]["name"], "fdm-0.4mm");
     // The layouts tried, in order: each one before the kept one failed or was skipped, and the
     // build stopped at the first that passed.

@@ -3,7 +3,8 @@
 use super::CliError;
 use regmap::catalog::Catalogue;
 use regmap::decorated::DecoratedSurface;
-use regmap::fabricate::bodies::fabricate;
+use regmap::fabricate::bodies::{fabricate, print_scale};
+use regmap::fabricate::clearance::FrameTouches;
 use regmap::fabricate::package::{BuildReport, Timings, peak_memory_mib, write_print};
 use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
 use regmap::fabricate::report::FabricationReport;
@@ -89,8 +90,13 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     } else {
         String::new()
     };
+    let touching = report
+        .checks
+        .touches
+        .summary()
+        .map_or(String::new(), |t| format!(" ({t})"));
     Err(CliError::failure(format!(
-        "checks failed{crowded}; see {}",
+        "checks failed{crowded}{touching}; see {}",
         dir.join("report.md").display()
     )))
 }
@@ -132,8 +138,33 @@ pub(super) fn build_print(
             profile.colours.limit as usize,
         )
     };
+    // Why a layout cannot pass, seen before any boolean: scaled to the whole print size (more
+    // than its surface gets), its edges leave less room than the tubes; or, at the scale it
+    // prints at, its tubes and balls touch where the map's edges and vertices do not (a handle
+    // the frame must not have).
+    let (r_tube, r_ball) = (profile.wire.tube_radius, profile.wire.ball_radius);
+    let hopeless = |built: &BuiltModel| -> Option<String> {
+        let room = built
+            .score
+            .unwrap_or_else(|| LayoutScore::of(&built.model, (facts.p, facts.q)))
+            .clearance;
+        if room * profile.print.size < r_tube {
+            return Some(format!(
+                "its edges leave room for tubes of r = {:.2} mm at most",
+                room * profile.print.size
+            ));
+        }
+        let surface = surface_of(built);
+        let scale = print_scale(&surface, &profile, style);
+        FrameTouches::of(&surface, scale, r_tube, r_ball).summary()
+    };
+    // Those that can pass first, each kind in the ranking's order.
+    let verdicts: Vec<Option<String>> = layouts.iter().map(&hopeless).collect();
+    let mut layouts: Vec<(BuiltModel, Option<String>)> =
+        layouts.into_iter().zip(verdicts).collect();
+    layouts.sort_by_key(|(_, why)| why.is_some());
     let first = match layouts.first() {
-        Some(built) => surface_of(built),
+        Some((built, _)) => surface_of(built),
         None => DecoratedSurface::for_map(&facts.name, profile.tessellation.face_subdivision)
             .map_err(|e| CliError::input(e.to_string()))?,
     };
@@ -165,9 +196,9 @@ pub(super) fn build_print(
     // layout found (with one alignment on the first target: often the plainest), then the rest.
     let mut kept = print(&first)?;
     let mut layouts = layouts.into_iter();
-    if let Some(built) = layouts.next() {
+    if let Some((built, _)) = layouts.next() {
         tell(1, &built, &kept.1);
-        let mut rest: Vec<BuiltModel> = layouts.collect();
+        let mut rest: Vec<(BuiltModel, Option<String>)> = layouts.collect();
         if let (false, Some(targets)) = (kept.1.passed, &targets) {
             let started = Instant::now();
             let first_found = ModelOptions {
@@ -179,30 +210,20 @@ pub(super) fn build_print(
                 a.target.id == b.target.id && a.alignment.polygon == b.alignment.polygon
             };
             if let Ok((found, _)) = build_on_some_target(map, first_found, targets) {
-                rest.retain(|m| !same(m, &found));
+                rest.retain(|(m, _)| !same(m, &found));
                 if !same(&built, &found) {
-                    rest.insert(0, found);
+                    let why = hopeless(&found);
+                    rest.insert(0, (found, why));
                 }
             }
             timings.surface_ms += ms(started);
         }
-        for (k, built) in rest.iter().enumerate() {
+        for (k, (built, why)) in rest.iter().enumerate() {
             if kept.1.passed {
                 break;
             }
-            // Scaled to the whole print size (more than its surface gets), a layout whose edges
-            // leave less room than the tubes cannot pass: no print is tried.
-            let room = built
-                .score
-                .unwrap_or_else(|| LayoutScore::of(&built.model, (facts.p, facts.q)))
-                .clearance;
-            if room * profile.print.size < profile.wire.tube_radius {
-                eprintln!(
-                    "layout {} on {}: skipped: its edges leave room for tubes of r = {:.2} mm at most",
-                    k + 2,
-                    built.target.id,
-                    room * profile.print.size
-                );
+            if let Some(why) = why {
+                eprintln!("layout {} on {}: skipped: {why}", k + 2, built.target.id);
                 continue;
             }
             let other = print(&surface_of(built))?;

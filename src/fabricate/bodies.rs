@@ -3,7 +3,7 @@
 //! frame, so that colour bodies never overlap; for the solid style a core; and their union.
 
 use crate::decorated::{Colour, DecoratedSurface, EDGE_COLOUR};
-use crate::fabricate::clearance::Clearance;
+use crate::fabricate::clearance::{Clearance, FrameTouches};
 use crate::fabricate::manifold::{Manifold, ManifoldError};
 use crate::fabricate::mesh::{TriMesh, UnionFind};
 use crate::fabricate::profile::{Profile, Style};
@@ -99,6 +99,8 @@ pub struct Fabrication {
     pub overlap_volume: f64,
     /// Edge gap and face opening of the surface scaled for the print, mm.
     pub clearance: Clearance,
+    /// Where the frame's tubes and balls touch as the map's edges and vertices do not.
+    pub touches: FrameTouches,
 }
 
 /// Builds the print of a decorated surface with a profile; `style` overrides the profile's.
@@ -123,11 +125,7 @@ pub fn fabricate(
         _ => (0.0, t / 2.0),
     };
     let normals = surface.mesh.vertex_normals();
-    let skin = if style == Style::Wire {
-        None
-    } else {
-        Some(outer)
-    };
+    let skin = skin_of(style, t);
     fit_print(
         &mut surface,
         &normals,
@@ -137,6 +135,7 @@ pub fn fabricate(
         r_ball,
     );
     let clearance = Clearance::of(&surface);
+    let touches = FrameTouches::of(&surface, 1.0, r_tube, r_ball);
     // In millimetres now: normals at the scale of the offset they carry.
     let normals = surface.mesh.normals_at_scale(t / 2.0);
     let segments = profile.tessellation.circle_segments;
@@ -333,6 +332,7 @@ pub fn fabricate(
         union_body_of_triangle,
         overlap_volume,
         clearance,
+        touches,
     })
 }
 
@@ -347,6 +347,45 @@ fn fit_print(
     r_tube: f64,
     r_ball: f64,
 ) {
+    let (scale, shift) = print_fit(surface, normals, size, skin, r_tube, r_ball);
+    surface.mesh.transform(scale, shift);
+}
+
+/// The scale at which a surface prints with a profile and style (see [`fit_print`]): what
+/// checks made before any boolean must measure at.
+pub fn print_scale(surface: &DecoratedSurface, profile: &Profile, style: Option<Style>) -> f64 {
+    let style = style.unwrap_or(profile.print.style);
+    let normals = surface.mesh.vertex_normals();
+    print_fit(
+        surface,
+        &normals,
+        profile.print.size,
+        skin_of(style, profile.shell.thickness),
+        profile.wire.tube_radius,
+        profile.wire.ball_radius,
+    )
+    .0
+}
+
+/// How far the tiles reach outward from the surface (shell: half the thickness; solid: not
+/// at all), or None where there are no tiles (wire).
+fn skin_of(style: Style, thickness: f64) -> Option<f64> {
+    match style {
+        Style::Wire => None,
+        Style::Shell => Some(thickness / 2.0),
+        Style::Solid => Some(0.0),
+    }
+}
+
+/// The scale and shift of [`fit_print`].
+fn print_fit(
+    surface: &DecoratedSurface,
+    normals: &[DVec3],
+    size: f64,
+    skin: Option<f64>,
+    r_tube: f64,
+    r_ball: f64,
+) -> (f64, DVec3) {
     let on_edges: BTreeSet<u32> = surface.edges.iter().flatten().copied().collect();
     let balls: BTreeSet<u32> = surface.vertices.iter().copied().collect();
     let extent = |s: f64| {
@@ -387,8 +426,10 @@ fn fit_print(
         if longest(m) < size { a = m } else { b = m }
     }
     let (lo, hi) = extent(a);
-    let shift = DVec3::new(-(lo.x + hi.x) / 2.0, -(lo.y + hi.y) / 2.0, -lo.z);
-    surface.mesh.transform(a, shift);
+    (
+        a,
+        DVec3::new(-(lo.x + hi.x) / 2.0, -(lo.y + hi.y) / 2.0, -lo.z),
+    )
 }
 
 /// cos 25°: rings of radius r in the bisecting planes of samples r/2 apart cross inside the tube

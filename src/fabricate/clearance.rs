@@ -1,7 +1,8 @@
 //! Clearance of a decorated surface at print scale: how close the frame's centre lines come
 //! where the map wants them apart. Tubes of radius r fuse where two edges without a common end
 //! come within 2r, and a face's hole closes where no point of the face is more than r from its
-//! boundary — either changes the frame's genus, whatever the tube construction does.
+//! boundary — either changes the frame's genus, whatever the tube construction does; so does a
+//! second touch of two edges with a common end, once their tubes have parted beyond its ball.
 
 use crate::decorated::DecoratedSurface;
 use glam::DVec3;
@@ -203,6 +204,245 @@ pub fn edge_gap(surface: &DecoratedSurface) -> Option<EdgeGap> {
     None
 }
 
+/// Where the tubes of two edges with a common end touch again after parting beyond the ball at
+/// that end: the touch closes a loop the map does not have, a handle of the frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Refusion {
+    /// Closest distance between the centre lines in the touch (at print scale).
+    pub distance: f64,
+    pub edges: [usize; 2],
+    /// The point of the first edge there.
+    pub at: [f64; 3],
+}
+
+/// Every pair of edges with a common end whose tubes (radius `r_tube`, balls of `r_ball` at
+/// the map's vertices) touch again away from the balls; closest first. Along each edge, its points within 2·r_tube of the other edge or within the
+/// ball's reach of a common end are fused; a run of them that reaches no common end is a touch.
+fn refusions(frame: &ScaledFrame) -> Vec<Refusion> {
+    let ScaledFrame {
+        surface,
+        r_tube,
+        r_ball,
+        ..
+    } = *frame;
+    let p = |v: u32| frame.at(v);
+    let ends = |e: usize| {
+        let line = &surface.edges[e];
+        [line[0], line[line.len() - 1]]
+    };
+    let mut at_vertex: HashMap<u32, Vec<usize>> = HashMap::new();
+    for e in 0..surface.edges.len() {
+        let [u, v] = ends(e);
+        at_vertex.entry(u).or_default().push(e);
+        if v != u {
+            at_vertex.entry(v).or_default().push(e);
+        }
+    }
+    let mut pairs: Vec<(usize, usize)> = at_vertex
+        .values()
+        .flat_map(|list| {
+            list.iter()
+                .flat_map(move |&a| list.iter().filter(move |&&b| b != a).map(move |&b| (a, b)))
+        })
+        .collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    let mut closest: HashMap<[usize; 2], Refusion> = HashMap::new();
+    for (a, b) in pairs {
+        let common: Vec<DVec3> = ends(a)
+            .into_iter()
+            .filter(|v| ends(b).contains(v))
+            .map(p)
+            .collect();
+        let line = &surface.edges[a];
+        let other: Vec<(DVec3, DVec3)> = surface.edges[b]
+            .windows(2)
+            .map(|w| (p(w[0]), p(w[1])))
+            .collect();
+        let distance = |x: DVec3| {
+            other
+                .iter()
+                .map(|&(c, d)| point_segment_distance(x, c, d))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let reach = r_ball + r_tube;
+        // Points along the edge at most half a tube radius apart: a touch shorter than a long
+        // segment of the polyline is not missed.
+        let mut points = vec![p(line[0])];
+        for w in line.windows(2) {
+            let (x, y) = (p(w[0]), p(w[1]));
+            let steps = ((y - x).length() / (0.5 * r_tube)).ceil().max(1.0) as usize;
+            points.extend((1..=steps).map(|k| x.lerp(y, k as f64 / steps as f64)));
+        }
+        let samples: Vec<(DVec3, f64, bool)> = points
+            .into_iter()
+            .map(|x| {
+                let d = distance(x);
+                let in_ball = common.iter().any(|&c| (x - c).length() < reach);
+                (x, d, in_ball || d < 2.0 * r_tube)
+            })
+            .collect();
+        let n = samples.len();
+        let (first_common, last_common) = (
+            common.contains(&p(line[0])),
+            common.contains(&p(line[line.len() - 1])),
+        );
+        let mut i = 0;
+        while i < n {
+            if !samples[i].2 {
+                i += 1;
+                continue;
+            }
+            let start = i;
+            while i < n && samples[i].2 {
+                i += 1;
+            }
+            let anchored = (start == 0 && first_common) || (i == n && last_common);
+            if anchored {
+                continue;
+            }
+            let (x, d, _) = samples[start..i]
+                .iter()
+                .copied()
+                .min_by(|s, t| s.1.total_cmp(&t.1))
+                .expect("a run has a sample");
+            let key = [a.min(b), a.max(b)];
+            let touch = Refusion {
+                distance: d,
+                edges: key,
+                at: x.to_array(),
+            };
+            if closest.get(&key).is_none_or(|r| d < r.distance) {
+                closest.insert(key, touch);
+            }
+        }
+    }
+    let mut out: Vec<Refusion> = closest.into_values().collect();
+    out.sort_by(|x, y| {
+        x.distance
+            .total_cmp(&y.distance)
+            .then(x.edges.cmp(&y.edges))
+    });
+    out
+}
+
+/// Where an edge's tube touches the ball of a map vertex that is not one of its ends (closer
+/// than r_ball + r_tube), closest first, one per vertex and edge.
+fn ball_touches(frame: &ScaledFrame) -> Vec<BallTouch> {
+    let surface = frame.surface;
+    let p = |v: u32| frame.at(v);
+    let reach = frame.r_ball + frame.r_tube;
+    let mut out = Vec::new();
+    for (e, line) in surface.edges.iter().enumerate() {
+        let ends = [line[0], line[line.len() - 1]];
+        let points: Vec<DVec3> = line.iter().map(|&v| p(v)).collect();
+        let (lo, hi) = points.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &x| (lo.min(x), hi.max(x)),
+        );
+        for &v in &surface.vertices {
+            let x = p(v);
+            if ends.contains(&v) || x.cmplt(lo - reach).any() || x.cmpgt(hi + reach).any() {
+                continue;
+            }
+            let distance = points
+                .windows(2)
+                .map(|w| point_segment_distance(x, w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            if distance < reach {
+                out.push(BallTouch {
+                    distance,
+                    edge: e,
+                    vertex: v,
+                    at: x.to_array(),
+                });
+            }
+        }
+    }
+    out.sort_by(|x, y| x.distance.total_cmp(&y.distance));
+    out
+}
+
+/// A surface's frame at print scale: its points scaled, with the tube and ball radii.
+#[derive(Clone, Copy)]
+struct ScaledFrame<'a> {
+    surface: &'a DecoratedSurface,
+    scale: f64,
+    r_tube: f64,
+    r_ball: f64,
+}
+
+impl ScaledFrame<'_> {
+    fn at(&self, v: u32) -> DVec3 {
+        self.surface.mesh.positions[v as usize] * self.scale
+    }
+}
+
+/// Where the frame's tubes and balls touch as the map's edges and vertices do not: each touch
+/// closes a loop the map does not have, so the frame would have a handle too many.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct FrameTouches {
+    pub refusions: Vec<Refusion>,
+    pub balls: Vec<BallTouch>,
+}
+
+impl FrameTouches {
+    /// The touches of tubes of radius `r_tube` and balls of `r_ball`, the surface scaled by
+    /// `scale`.
+    pub fn of(surface: &DecoratedSurface, scale: f64, r_tube: f64, r_ball: f64) -> FrameTouches {
+        let frame = ScaledFrame {
+            surface,
+            scale,
+            r_tube,
+            r_ball,
+        };
+        FrameTouches {
+            refusions: refusions(&frame),
+            balls: ball_touches(&frame),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.refusions.is_empty() && self.balls.is_empty()
+    }
+
+    /// What touches, in a line (None when nothing does).
+    pub fn summary(&self) -> Option<String> {
+        let mut parts = Vec::new();
+        if let Some(r) = self.refusions.first() {
+            parts.push(format!(
+                "the tubes of {} pairs of edges with a common end touch again away from its ball \
+                 (closest: edges {} and {}, {:.2} mm apart)",
+                self.refusions.len(),
+                r.edges[0],
+                r.edges[1],
+                r.distance
+            ));
+        }
+        if let Some(b) = self.balls.first() {
+            parts.push(format!(
+                "{} edges pass the ball of a vertex they do not end at (closest: edge {}, {:.2} mm \
+                 from its centre)",
+                self.balls.len(),
+                b.edge,
+                b.distance
+            ));
+        }
+        (!parts.is_empty()).then(|| parts.join("; "))
+    }
+}
+
+/// An edge passing a map vertex that is not its end closer than tube and ball allow.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BallTouch {
+    /// Distance from the vertex to the edge's centre line (at print scale).
+    pub distance: f64,
+    pub edge: usize,
+    /// The vertex as a mesh vertex index.
+    pub vertex: u32,
+    pub at: [f64; 3],
+}
+
 /// Length of the shortest path from vertex u to vertex v along the mesh's edges (Dijkstra).
 fn path_length(mesh: &crate::fabricate::mesh::TriMesh, u: u32, v: u32) -> f64 {
     use std::cmp::Reverse;
@@ -312,6 +552,73 @@ mod tests {
             (d([0., 0., 0.], [1., 0., 0.], [3., 1., 0.], [5., 1., 0.]) - 5f64.sqrt()).abs() < 1e-12
         );
         assert!(d([0., 0., 0.], [1., 1., 0.], [1., 0., 0.], [0., 1., 0.]) < 1e-12);
+    }
+
+    /// Map edges 0 and 1 leave vertex (0, 0, 0); edge 1 bulges away from edge 0 along the x
+    /// axis and comes back to `back` mm from it at x = 30 before ending at its own vertex.
+    /// Vertex 2 sits `aside` mm beside the middle of edge 0.
+    fn lens(back: f64, aside: f64) -> DecoratedSurface {
+        let mut positions: Vec<DVec3> = (0..=40).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+        let bulge = |x: f64| {
+            if x <= 30.0 {
+                back + (10.0 - back) * (std::f64::consts::PI * x / 30.0).sin()
+            } else {
+                back + (x - 30.0)
+            }
+        };
+        let start = positions.len() as u32;
+        positions.extend((1..=40).map(|i| {
+            let x = i as f64;
+            // Edge 1 starts at the common vertex, rising steeply to its bulge.
+            DVec3::new(x, bulge(x) * (x / 2.0).min(1.0), 0.0)
+        }));
+        positions.push(DVec3::new(20.0, aside, 0.0));
+        let edge0: Vec<u32> = (0..=40).collect();
+        let edge1: Vec<u32> = std::iter::once(0).chain(start..start + 40).collect();
+        let far_vertex = positions.len() as u32 - 1;
+        DecoratedSurface {
+            name: "lens".into(),
+            genus: 0,
+            p: 3,
+            q: 3,
+            mesh: crate::fabricate::mesh::TriMesh {
+                positions,
+                triangles: Vec::new(),
+            },
+            face_of_triangle: Vec::new(),
+            colour_of_triangle: Vec::new(),
+            palette: Vec::new(),
+            edges: vec![edge0, edge1],
+            vertices: vec![0, 40, start + 39, far_vertex],
+        }
+    }
+
+    #[test]
+    fn edges_with_a_common_end_touch_again_only_where_their_tubes_meet_away_from_its_ball() {
+        // Tubes of r = 1.6 (2r = 3.2) meet again where edge 1 comes back to 1 mm.
+        let refusions =
+            |s: &DecoratedSurface, scale, r, ball| FrameTouches::of(s, scale, r, ball).refusions;
+        let touches = refusions(&lens(1.0, 50.0), 1.0, 1.6, 2.4);
+        assert_eq!(touches.len(), 1, "{touches:?}");
+        assert_eq!(touches[0].edges, [0, 1]);
+        assert!((touches[0].distance - 1.0).abs() < 0.05, "{touches:?}");
+        assert!((touches[0].at[0] - 30.0).abs() < 1.0, "{touches:?}");
+        // Thinner tubes pass by, and so do tubes that never come back closer than 2r.
+        assert!(refusions(&lens(1.0, 50.0), 1.0, 0.4, 0.6).is_empty());
+        assert!(refusions(&lens(4.0, 50.0), 1.0, 1.6, 2.4).is_empty());
+        // Scaled up 4 times, 1 mm becomes 4 mm, more than 2r.
+        assert!(refusions(&lens(1.0, 50.0), 4.0, 1.6, 2.4).is_empty());
+    }
+
+    #[test]
+    fn an_edge_touches_the_ball_of_a_vertex_it_passes_closer_than_tube_and_ball() {
+        // Vertex 3 is 3.5 mm from edge 0, under r_tube + r_ball = 4.
+        let ball_touches =
+            |s: &DecoratedSurface, scale, r, ball| FrameTouches::of(s, scale, r, ball).balls;
+        let touches = ball_touches(&lens(4.0, 3.5), 1.0, 1.6, 2.4);
+        assert_eq!(touches.len(), 1, "{touches:?}");
+        assert_eq!((touches[0].edge, touches[0].distance), (0, 3.5));
+        assert!(ball_touches(&lens(4.0, 4.5), 1.0, 1.6, 2.4).is_empty());
     }
 
     #[test]

@@ -246,6 +246,12 @@ pub fn markdown(r: &BuildReport) -> String {
         r.profile.wire.tube_radius,
         c.smallest_size(r.profile.print.size, r.profile.wire.tube_radius)
     );
+    if let Some(touches) = r.checks.touches.summary() {
+        let _ = writeln!(
+            s,
+            "Frame touches the map does not have (each a handle too many): {touches}.\n"
+        );
+    }
     s.push_str(
         "| body | colour | triangles | Manifold | watertight | 2-manifold | oriented | genus expected | genus measured | self-intersections | min wall mm (thin area) | volume mm³ | area mm² | size mm |\n\
          |---|---|---:|---|---|---|---|---|---|---:|---|---:|---:|---|\n",

@@ -2,7 +2,7 @@
 //! genus of each component against the expected one, volume, area, bounding box.
 
 use crate::fabricate::bodies::{Body, Fabrication, Role};
-use crate::fabricate::clearance::Clearance;
+use crate::fabricate::clearance::{Clearance, FrameTouches};
 use crate::fabricate::inspect::{WallThickness, self_intersections, wall_thickness};
 use crate::fabricate::manifold::Manifold;
 use crate::fabricate::mesh::{BoundingBox, MeshCheck};
@@ -148,6 +148,8 @@ pub struct FabricationReport {
     pub overlap_volume: f64,
     /// How close the map's edges come at print scale, against the tube radius.
     pub clearance: Clearance,
+    /// Where the frame's tubes and balls touch as the map's edges and vertices do not.
+    pub touches: FrameTouches,
     pub passed: bool,
 }
 
@@ -220,6 +222,7 @@ impl FabricationReport {
             union,
             overlap_volume: f.overlap_volume,
             clearance: f.clearance,
+            touches: f.touches.clone(),
             passed,
         }
     }
