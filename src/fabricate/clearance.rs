@@ -1,8 +1,9 @@
 //! Clearance of a decorated surface at print scale: how close the frame's centre lines come
 //! where the map wants them apart. Tubes of radius r fuse where two edges without a common end
 //! come within 2r, and a face's hole closes where no point of the face is more than r from its
-//! boundary — either changes the frame's genus, whatever the tube construction does; so does a
-//! second touch of two edges with a common end, once their tubes have parted beyond its ball.
+//! boundary — either changes the frame's genus, whatever the tube construction does; so do two
+//! edges with a common end whose tubes part beyond its ball and touch again, and an edge passing
+//! the ball of a vertex it does not end at.
 
 use crate::decorated::DecoratedSurface;
 use glam::DVec3;
@@ -215,9 +216,9 @@ pub struct Refusion {
     pub at: [f64; 3],
 }
 
-/// Every pair of edges with a common end whose tubes (radius `r_tube`, balls of `r_ball` at
-/// the map's vertices) touch again away from the balls; closest first. Along each edge, its points within 2·r_tube of the other edge or within the
-/// ball's reach of a common end are fused; a run of them that reaches no common end is a touch.
+/// Every pair of edges with a common end whose tubes touch again away from the balls, closest
+/// first. Along each edge, its points within 2·r_tube of the other edge or within the ball's
+/// reach of a common end are fused; a run of them that reaches no common end is a touch.
 fn refusions(frame: &ScaledFrame) -> Vec<Refusion> {
     let ScaledFrame {
         surface,
@@ -249,11 +250,11 @@ fn refusions(frame: &ScaledFrame) -> Vec<Refusion> {
     pairs.dedup();
     let mut closest: HashMap<[usize; 2], Refusion> = HashMap::new();
     for (a, b) in pairs {
-        let common: Vec<DVec3> = ends(a)
+        let common: Vec<u32> = ends(a)
             .into_iter()
             .filter(|v| ends(b).contains(v))
-            .map(p)
             .collect();
+        let balls: Vec<DVec3> = common.iter().map(|&v| p(v)).collect();
         let line = &surface.edges[a];
         let other: Vec<(DVec3, DVec3)> = surface.edges[b]
             .windows(2)
@@ -278,14 +279,14 @@ fn refusions(frame: &ScaledFrame) -> Vec<Refusion> {
             .into_iter()
             .map(|x| {
                 let d = distance(x);
-                let in_ball = common.iter().any(|&c| (x - c).length() < reach);
+                let in_ball = balls.iter().any(|&c| (x - c).length() < reach);
                 (x, d, in_ball || d < 2.0 * r_tube)
             })
             .collect();
         let n = samples.len();
         let (first_common, last_common) = (
-            common.contains(&p(line[0])),
-            common.contains(&p(line[line.len() - 1])),
+            common.contains(&line[0]),
+            common.contains(&line[line.len() - 1]),
         );
         let mut i = 0;
         while i < n {
@@ -400,10 +401,6 @@ impl FrameTouches {
             refusions: refusions(&frame),
             balls: ball_touches(&frame),
         }
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.refusions.is_empty() && self.balls.is_empty()
     }
 
     /// What touches, in a line (None when nothing does).
