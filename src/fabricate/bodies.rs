@@ -120,12 +120,9 @@ pub fn fabricate(
     let t = profile.shell.thickness;
     // Tiles reach half the thickness to each side of the surface (shell), or only inward over
     // the core (solid); the tubes, thicker than that, cut them apart.
-    let (outer, inner) = match style {
-        Style::Shell => (t / 2.0, t / 2.0),
-        _ => (0.0, t / 2.0),
-    };
-    let normals = surface.mesh.vertex_normals();
     let skin = skin_of(style, t);
+    let (outer, inner) = (skin.unwrap_or(0.0), t / 2.0);
+    let normals = surface.mesh.vertex_normals();
     fit_print(
         &mut surface,
         &normals,

@@ -553,7 +553,7 @@ mod tests {
 
     /// Map edges 0 and 1 leave vertex (0, 0, 0); edge 1 bulges away from edge 0 along the x
     /// axis and comes back to `back` mm from it at x = 30 before ending at its own vertex.
-    /// Vertex 2 sits `aside` mm beside the middle of edge 0.
+    /// A fourth map vertex, on no edge, sits `aside` mm beside the middle of edge 0.
     fn lens(back: f64, aside: f64) -> DecoratedSurface {
         let mut positions: Vec<DVec3> = (0..=40).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
         let bulge = |x: f64| {
@@ -590,32 +590,34 @@ mod tests {
         }
     }
 
+    /// The touches of the lens (see [`lens`]) at a scale, with tubes and balls of these radii.
+    fn lens_touches(back: f64, aside: f64, scale: f64, r: f64, ball: f64) -> FrameTouches {
+        FrameTouches::of(&lens(back, aside), scale, r, ball)
+    }
+
     #[test]
     fn edges_with_a_common_end_touch_again_only_where_their_tubes_meet_away_from_its_ball() {
         // Tubes of r = 1.6 (2r = 3.2) meet again where edge 1 comes back to 1 mm.
-        let refusions =
-            |s: &DecoratedSurface, scale, r, ball| FrameTouches::of(s, scale, r, ball).refusions;
-        let touches = refusions(&lens(1.0, 50.0), 1.0, 1.6, 2.4);
+        let refusions = |back, scale, r, ball| lens_touches(back, 50.0, scale, r, ball).refusions;
+        let touches = refusions(1.0, 1.0, 1.6, 2.4);
         assert_eq!(touches.len(), 1, "{touches:?}");
         assert_eq!(touches[0].edges, [0, 1]);
         assert!((touches[0].distance - 1.0).abs() < 0.05, "{touches:?}");
         assert!((touches[0].at[0] - 30.0).abs() < 1.0, "{touches:?}");
         // Thinner tubes pass by, and so do tubes that never come back closer than 2r.
-        assert!(refusions(&lens(1.0, 50.0), 1.0, 0.4, 0.6).is_empty());
-        assert!(refusions(&lens(4.0, 50.0), 1.0, 1.6, 2.4).is_empty());
+        assert!(refusions(1.0, 1.0, 0.4, 0.6).is_empty());
+        assert!(refusions(4.0, 1.0, 1.6, 2.4).is_empty());
         // Scaled up 4 times, 1 mm becomes 4 mm, more than 2r.
-        assert!(refusions(&lens(1.0, 50.0), 4.0, 1.6, 2.4).is_empty());
+        assert!(refusions(1.0, 4.0, 1.6, 2.4).is_empty());
     }
 
     #[test]
     fn an_edge_touches_the_ball_of_a_vertex_it_passes_closer_than_tube_and_ball() {
         // Vertex 3 is 3.5 mm from edge 0, under r_tube + r_ball = 4.
-        let ball_touches =
-            |s: &DecoratedSurface, scale, r, ball| FrameTouches::of(s, scale, r, ball).balls;
-        let touches = ball_touches(&lens(4.0, 3.5), 1.0, 1.6, 2.4);
+        let touches = lens_touches(4.0, 3.5, 1.0, 1.6, 2.4).balls;
         assert_eq!(touches.len(), 1, "{touches:?}");
         assert_eq!((touches[0].edge, touches[0].distance), (0, 3.5));
-        assert!(ball_touches(&lens(4.0, 4.5), 1.0, 1.6, 2.4).is_empty());
+        assert!(lens_touches(4.0, 4.5, 1.0, 1.6, 2.4).balls.is_empty());
     }
 
     #[test]
