@@ -61,6 +61,52 @@ fn merged_shards_equal_a_single_run_and_every_realised_model_is_named() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A work allowance stops each map at the same place however the machine is loaded: one worker
+/// or two (and another search running beside them) give the same results, where the allowance
+/// is small enough that maps run out of it.
+#[test]
+fn a_work_allowance_gives_the_same_results_on_any_machine() {
+    let dir = std::env::temp_dir().join(format!("regmap-work-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let files: Vec<std::path::PathBuf> = (0..2).map(|k| dir.join(format!("run{k}.json"))).collect();
+    let outputs: Vec<std::process::Output> = std::thread::scope(|s| {
+        let runs: Vec<_> = files
+            .iter()
+            .zip(["1", "2"])
+            .map(|(file, jobs)| {
+                s.spawn(move || {
+                    let mut args = vec!["search", "--genus-max", "3", "--work", "300000"];
+                    args.extend_from_slice(&["--jobs", jobs, "--results", file.to_str().unwrap()]);
+                    regmap(&args)
+                })
+            })
+            .collect();
+        runs.into_iter().map(|r| r.join().unwrap()).collect()
+    });
+    for out in &outputs {
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let (one, two) = (results(&files[0]), results(&files[1]));
+    assert_eq!(one, two);
+    let ran_out = one
+        .iter()
+        .filter(|r| {
+            r["reason"]
+                .as_str()
+                .is_some_and(|w| w.contains("budget ran out"))
+        })
+        .count();
+    assert!(ran_out > 0, "the allowance never binds: {one:?}");
+    assert!(one.iter().any(|r| r["realized"] == true));
+    let both = regmap(&["search", "--work", "1", "--budget", "1"]);
+    assert_eq!(both.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn an_interrupted_run_resumes_from_its_progress_log_and_is_not_clobbered() {
     let dir = std::env::temp_dir().join(format!("regmap-resume-{}", std::process::id()));

@@ -5,7 +5,7 @@
 //! whose cone vectors lie elsewhere in the braid orbit than the convex regions' vectors do.
 
 use super::chain::{Chain, chain, cone_order, point_orbits};
-use super::search::past;
+use super::search::{past, spend};
 use crate::group::{Element, Partition, Subgroup};
 use crate::surface::Surface;
 use std::collections::HashSet;
@@ -185,6 +185,9 @@ impl PathWalk<'_> {
                 continue;
             }
             self.steps += 1;
+            if self.steps.is_multiple_of(1024) {
+                spend(1024);
+            }
             self.on_path[next] = true;
             self.path_sides.push(side);
             self.extend(start, next, cones_on_path + usize::from(q.cone[next]));

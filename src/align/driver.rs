@@ -14,7 +14,7 @@ use super::chain::{Chain, boundary, chain, star_vector};
 use super::cut::{CutLimits, cut_chains};
 use super::isomorphism::extend;
 use super::search::{
-    AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align, past,
+    AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align, past, spend,
 };
 use crate::factor::{RegionLimits, regions_where};
 use crate::group::{Element, Group, Subgroup};
@@ -433,12 +433,15 @@ pub(super) fn walk_orbit<C: Conjugation>(
     let (mut next, mut next_orders) = (vec![0; n], vec![0; n]);
     let mut head = 0;
     while head < came_from.len() {
-        if head % 4096 == 4095 && past(deadline) {
-            return BraidSearch {
-                found: None,
-                states: came_from.len(),
-                exhausted: false,
-            };
+        if head % 4096 == 4095 {
+            spend(4096);
+            if past(deadline) {
+                return BraidSearch {
+                    found: None,
+                    states: came_from.len(),
+                    exhausted: false,
+                };
+            }
         }
         let (w, orders) = (
             &vectors[head * n..(head + 1) * n],

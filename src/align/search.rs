@@ -12,6 +12,7 @@ use super::isomorphism::{Isomorphism, extend};
 use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
 use crate::group::{Element, Group, Word};
 use serde::Serialize;
+use std::cell::Cell;
 use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -36,9 +37,35 @@ pub struct SearchLimits {
     pub deadline: Option<Instant>,
 }
 
-/// The deadline has passed (never, without one).
+/// The deadline has passed (never, without one), or this thread's work allowance (see
+/// [`with_work`]) is spent.
 pub fn past(deadline: Option<Instant>) -> bool {
-    deadline.is_some_and(|d| Instant::now() >= d)
+    deadline.is_some_and(|d| Instant::now() >= d) || WORK_LEFT.with(|w| w.get() == Some(0))
+}
+
+thread_local! {
+    /// Work units this thread may still spend (see [`with_work`]); None: no allowance set.
+    static WORK_LEFT: Cell<Option<u64>> = const { Cell::new(None) };
+}
+
+/// Runs `f` with `units` of work allowed on this thread, after which [`past`] holds: a search
+/// candidate tried, a braid state or a cut-path step is one unit, so the work stops at the same
+/// place on every machine, where a clock stops wherever the machine has got to. The enclosing
+/// allowance is restored afterwards (a worker may run another map's task while it waits).
+pub fn with_work<T>(units: u64, f: impl FnOnce() -> T) -> T {
+    let outer = WORK_LEFT.with(|w| w.replace(Some(units)));
+    let out = f();
+    WORK_LEFT.with(|w| w.set(outer));
+    out
+}
+
+/// Spends work units of the allowance, if one is set.
+pub fn spend(units: u64) {
+    WORK_LEFT.with(|w| {
+        if let Some(left) = w.get() {
+            w.set(Some(left.saturating_sub(units)));
+        }
+    });
 }
 
 impl Default for SearchLimits {
@@ -259,7 +286,7 @@ impl std::fmt::Display for FailureReason {
             FailureReason::NotConvex => "every closed polygon was non-convex",
             FailureReason::NoIsomorphism => "no closed convex polygon gave an isomorphism",
             FailureReason::NodeLimit => "the node limit was reached",
-            FailureReason::OutOfTime => "the time budget ran out",
+            FailureReason::OutOfTime => "the budget ran out",
         })
     }
 }
@@ -445,6 +472,8 @@ struct Search<'a> {
     node_cap: u64,
     saw_closed_convex: bool,
     out_of_time: bool,
+    /// Work spent from the allowance so far (see [`spend`]).
+    spent: u64,
 }
 
 /// A map's tiling around the origin: its fundamental triangle and the corners within a radius,
@@ -534,6 +563,7 @@ pub fn align_many(
         node_cap: limits.max_nodes,
         saw_closed_convex: false,
         out_of_time: false,
+        spent: 0,
     };
     let n = target.orders.len();
     let usable = |c: &CornerPoint, m: u32| c.order.is_multiple_of(m);
@@ -611,8 +641,13 @@ impl Search<'_> {
         {
             return true;
         }
-        if self.stats.nodes.is_multiple_of(1024) && past(self.limits.deadline) {
-            self.out_of_time = true;
+        // Candidates tried (descended or not) since the last reading, read at the start and
+        // then every 1024.
+        let work = self.stats.nodes + self.stats.backtracks;
+        if work == 0 || work - self.spent >= 1024 {
+            spend(work - self.spent);
+            self.spent = work;
+            self.out_of_time = past(self.limits.deadline);
         }
         self.out_of_time
     }

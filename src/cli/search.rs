@@ -4,6 +4,7 @@
 use super::{CliError, print_json, print_text, write_atomically};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
+use regmap::align::search::with_work;
 use regmap::align::{FailureReason, SearchLimits};
 use regmap::catalog::{Catalogue, MapRef};
 use regmap::mapping::model::{ModelOptions, build_on_some_target, targets_of_genus};
@@ -46,6 +47,12 @@ pub struct SearchArgs {
     /// hour on two cores.
     #[arg(long, default_value_t = 2.0)]
     budget: f64,
+    /// Work units each map may spend instead of seconds (a search candidate tried, a braid
+    /// state or a cut-path step is one unit, a target mesh triangle mapped 150): the same maps
+    /// realize on every machine, where the seconds of --budget realize more on a faster one.
+    /// 2700000 takes about as long as --budget 2 on two cores.
+    #[arg(long, value_name = "UNITS", conflicts_with = "budget")]
+    work: Option<u64>,
     /// Farthest search radius tried when a target's cone points do not close or map within the
     /// usual 3.5 (each retry 1 farther): 5.5 realizes R29.10 and its dual, and 5 more of genus
     /// 21–30, for about 14 % more time. The default tries no farther.
@@ -96,17 +103,28 @@ fn maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
     Catalogue::shipped().maps_with_duals(min, max)
 }
 
+/// How much each map may spend: seconds, work units, or no limit.
+#[derive(Clone, Copy, Debug)]
+enum Allowance {
+    Seconds(Duration),
+    Work(u64),
+    Unlimited,
+}
+
 fn try_map(
     map: MapRef,
     (limits, max_radius): (SearchLimits, f64),
-    budget: Option<Duration>,
+    allowance: Allowance,
     targets: &[(TargetSurface, Target)],
 ) -> SearchResult {
     let clock = Instant::now();
     let (p, q) = map.pq();
     let options = ModelOptions {
         search: SearchLimits {
-            deadline: budget.map(|b| clock + b),
+            deadline: match allowance {
+                Allowance::Seconds(b) => Some(clock + b),
+                _ => None,
+            },
             ..limits
         },
         // The catalogue asks whether a model exists, not for its best layout.
@@ -115,7 +133,10 @@ fn try_map(
         max_radius,
         ..Default::default()
     };
-    let outcome = build_on_some_target(map, options, targets);
+    let outcome = match allowance {
+        Allowance::Work(units) => with_work(units, || build_on_some_target(map, options, targets)),
+        _ => build_on_some_target(map, options, targets),
+    };
     let (realized, target, reason) = match outcome {
         // The mapping keeps only models its file-level proof accepts.
         Ok((built, _)) => (true, Some(built.target.id), None),
@@ -224,7 +245,11 @@ fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliEr
         max_nodes: args.max_nodes,
         ..Default::default()
     };
-    let budget = (args.budget > 0.0).then(|| Duration::from_secs_f64(args.budget));
+    let allowance = match args.work {
+        Some(units) => Allowance::Work(units),
+        None if args.budget > 0.0 => Allowance::Seconds(Duration::from_secs_f64(args.budget)),
+        None => Allowance::Unlimited,
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
@@ -244,7 +269,12 @@ fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliEr
         all.par_iter()
             .progress_with(bar.clone())
             .map(|&m| {
-                let result = try_map(m, (limits, args.max_radius), budget, &targets[&m.genus()]);
+                let result = try_map(
+                    m,
+                    (limits, args.max_radius),
+                    allowance,
+                    &targets[&m.genus()],
+                );
                 // Each result is kept as it comes, so an interrupted run can resume.
                 if let Ok(line) = serde_json::to_string(&result) {
                     let mut log = log.lock().expect("no worker panics holding the log");

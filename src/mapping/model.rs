@@ -6,7 +6,7 @@ use crate::align::chain::{Chain, chain};
 use crate::align::cut::{CutLimits, cut_chains};
 use crate::align::driver::{DriverLimits, MapProofs, actions_differ, chain_vectors};
 use crate::align::matching::{TargetIndex, matches};
-use crate::align::search::{align_many, past};
+use crate::align::search::{align_many, past, spend};
 use crate::align::{Alignment, FailureReason, SearchLimits, Tiling};
 use crate::catalog::{Catalogue, MapRef};
 use crate::fabricate::clearance::Clearance;
@@ -153,6 +153,10 @@ fn farther_may_help(e: &ModelError) -> bool {
         _ => false,
     }
 }
+
+/// Work units (see [`crate::align::search::with_work`]) charged per target mesh triangle of
+/// each alignment mapped: about what the search does in the time mapping a triangle takes.
+const MAPPING_WORK_PER_TRIANGLE: u64 = 150;
 
 /// How much farther each retry of [`build_with`] searches.
 const WIDER_RADIUS: f64 = 1.0;
@@ -313,6 +317,10 @@ fn build_at_radius(
                 (k, proved)
             })
             .collect();
+        // Mapping is work too: without it a work allowance would let a map whose alignments
+        // keep failing the proof try target after target (charged on this thread, where the
+        // allowance is, whichever workers mapped).
+        spend((tried.len() * mesh.triangles.len()) as u64 * MAPPING_WORK_PER_TRIANGLE);
         let mut models = Vec::new();
         for (k, outcome) in tried {
             match outcome {
