@@ -152,10 +152,8 @@ pub fn fabricate(
     let union_input = match style {
         Style::Wire => None,
         Style::Shell => {
-            let mut shell = surface.mesh.clone();
-            let mut bottom = surface.mesh.clone();
-            shell.positions.clone_from(&layers.top);
-            bottom.positions.clone_from(&layers.bottom);
+            let mut shell = layers.top_mesh(&surface.mesh);
+            let mut bottom = layers.bottom_mesh(&surface.mesh);
             for t in &mut bottom.triangles {
                 t.swap(1, 2);
             }
@@ -192,9 +190,8 @@ pub fn fabricate(
         }
     }
     let core_inputs = if matches!(style, Style::Solid | Style::Painted) {
-        let mut core = surface.mesh.clone();
-        core.positions.clone_from(&layers.bottom);
-        let core = Manifold::from_mesh(&core).map_err(manifold_err("the core"))?;
+        let core = Manifold::from_mesh(&layers.bottom_mesh(&surface.mesh))
+            .map_err(manifold_err("the core"))?;
         let frame = Manifold::from_mesh(&frame_mesh).map_err(manifold_err("the frame"))?;
         Some((core, frame))
     } else {
@@ -673,6 +670,29 @@ impl Layers {
             bottom: unfolded_offset(mesh, normals, -inner),
         }
     }
+
+    /// The surface's triangles on the top layer.
+    pub fn top_mesh(&self, mesh: &TriMesh) -> TriMesh {
+        TriMesh {
+            positions: self.top.clone(),
+            triangles: mesh.triangles.clone(),
+        }
+    }
+
+    /// The surface's triangles on the bottom layer.
+    pub fn bottom_mesh(&self, mesh: &TriMesh) -> TriMesh {
+        TriMesh {
+            positions: self.bottom.clone(),
+            triangles: mesh.triangles.clone(),
+        }
+    }
+}
+
+/// Whether a triangle of the mesh faces the other way with its corners moved to `layer`.
+fn turned_over(mesh: &TriMesh, layer: &[DVec3], triangle: [u32; 3]) -> bool {
+    let [a, b, c] = triangle.map(|v| mesh.positions[v as usize]);
+    let [a2, b2, c2] = triangle.map(|v| layer[v as usize]);
+    (b - a).cross(c - a).dot((b2 - a2).cross(c2 - a2)) <= 0.0
 }
 
 /// Halvings of a vertex's move before a layer is taken as it is.
@@ -696,11 +716,9 @@ fn unfolded_offset(mesh: &TriMesh, normals: &[DVec3], distance: f64) -> Vec<DVec
     }
     for _ in 0..MOST_HALVINGS {
         let mut turned = vec![false; reach.len()];
-        for t in &mesh.triangles {
-            let [a, b, c] = t.map(|v| mesh.positions[v as usize]);
-            let [a2, b2, c2] = t.map(|v| layer[v as usize]);
-            if (b - a).cross(c - a).dot((b2 - a2).cross(c2 - a2)) <= 0.0 {
-                for &v in t {
+        for &t in &mesh.triangles {
+            if turned_over(mesh, &layer, t) {
+                for v in t {
                     turned[v as usize] = true;
                 }
             }
@@ -925,15 +943,6 @@ mod tests {
         size.into_iter().fold(0.0, f64::max)
     }
 
-    fn enclosed_volume(mesh: &TriMesh) -> f64 {
-        (0..mesh.triangles.len())
-            .map(|t| {
-                let [a, b, c] = mesh.corners(t);
-                a.dot(b.cross(c)) / 6.0
-            })
-            .sum()
-    }
-
     /// Moved inward up to twice as far as the cube's faces are from its centre, or outward, no
     /// offset layer turns a triangle over (the flat faces' vertices next to a corner, moved the
     /// whole way, would cross the centre); a move small against the surface keeps its length.
@@ -944,11 +953,9 @@ mod tests {
             let normals = mesh.vertex_normals();
             for fraction in [-1.0, -0.3, -0.01, 0.01, 0.3] {
                 let layer = unfolded_offset(mesh, &normals, fraction * size);
-                for (t, tri) in mesh.triangles.iter().enumerate() {
-                    let [a, b, c] = mesh.corners(t);
-                    let [a2, b2, c2] = tri.map(|v| layer[v as usize]);
+                for (t, &tri) in mesh.triangles.iter().enumerate() {
                     assert!(
-                        (b - a).cross(c - a).dot((b2 - a2).cross(c2 - a2)) > 0.0,
+                        !turned_over(mesh, &layer, tri),
                         "{} at {fraction} of its size: triangle {t} turned over",
                         surface.name
                     );
@@ -977,12 +984,10 @@ mod tests {
             let layers = Layers::offset(mesh, &normals, 0.0, 0.03 * size);
             let faces = surface.face_of_triangle.iter().max().map_or(0, |&f| f + 1);
             let tiles: f64 = (0..faces)
-                .map(|f| enclosed_volume(&tile(&surface, &layers, f)))
+                .map(|f| tile(&surface, &layers, f).volume())
                 .sum();
-            let mut core = mesh.clone();
-            core.positions.clone_from(&layers.bottom);
-            let whole = enclosed_volume(mesh);
-            let parts = tiles + enclosed_volume(&core);
+            let whole = mesh.volume();
+            let parts = tiles + layers.bottom_mesh(mesh).volume();
             assert!(
                 (parts - whole).abs() < 1e-12 * size.powi(3),
                 "{}: tiles and core {parts}, surface {whole}",
