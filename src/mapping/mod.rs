@@ -36,7 +36,8 @@ pub enum MappingError {
 
 /// Parameters along a mesh edge closer than this name one crossing by one map edge. Two lifts of
 /// one map edge cross a mesh edge at least about 1e-2 apart; the two readings of one crossing from
-/// the two sides of a paired region side differ by up to about 1e-5 far out in the plane.
+/// the two sides of a paired region side agree to the precision of `locate` (the partner side is
+/// carried through the tiling, see `carry_partners_exactly`).
 const SAME_CROSSING: f64 = 1e-3;
 
 /// The decorated surface of a space model.
@@ -183,8 +184,9 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
     } else {
         0
     };
-    // Cut every region triangle along the map.
     let mut tiling = Tiling::new(input.map_group, input.p, input.q);
+    carry_partners_exactly(input, &tiling, &side_lists, &mut plane);
+    // Cut every region triangle along the map.
     let mut pieces = Vec::new();
     for (t, tri) in region_tris.iter().enumerate() {
         pieces.extend(tiling.split(t, *tri, tri.map(|v| plane[&v])));
@@ -206,31 +208,16 @@ fn smooth_on_the_surface(
     plane: &mut HashMap<u32, crate::geometry::Complex>,
 ) -> usize {
     let pairings = input.alignment.pairings();
-    let sides = side_lists.len();
-    let mut partners: HashMap<u32, Partner> = HashMap::new();
-    for (k, pairing) in pairings.iter().enumerate() {
-        // Side k runs B_(k+1) → B_(k+2) (0-based k); its partner runs the other way.
-        let mine = &side_lists[k];
-        let theirs = &side_lists[(2 * sides - k - 1) % sides];
-        if mine.len() != theirs.len() {
-            return 0;
-        }
-        for (i, &v) in mine
-            .iter()
-            .enumerate()
-            .skip(1)
-            .take(mine.len().saturating_sub(2))
-        {
-            let w = theirs[theirs.len() - 1 - i];
-            partners.insert(
-                w,
-                Partner {
-                    rep: v,
-                    pairing: *pairing,
-                },
-            );
-        }
-    }
+    let Some(pairs) = side_partners(side_lists) else {
+        return 0;
+    };
+    let partners: HashMap<u32, Partner> = pairs
+        .iter()
+        .map(|&(w, rep, k)| {
+            let pairing = pairings[k];
+            (w, Partner { rep, pairing })
+        })
+        .collect();
     let corners: std::collections::HashSet<u32> = side_lists
         .iter()
         .flat_map(|l| [l[0], l[l.len() - 1]])
@@ -256,6 +243,65 @@ fn smooth_on_the_surface(
         return 0;
     }
     sweeps
+}
+
+/// Each vertex inside a partner side B′_(k+1) B′_k, with the vertex of side k whose image it
+/// is, and k. None when a side and its partner have different numbers of vertices.
+fn side_partners(side_lists: &[Vec<u32>]) -> Option<Vec<(u32, u32, usize)>> {
+    let sides = side_lists.len();
+    let mut out = Vec::new();
+    // The polygon B₁ … B_n B′_(n−1) … B′₂ has 2n − 2 sides, paired by P₁ … P_(n−1).
+    for k in 0..sides / 2 {
+        // Side k runs B_(k+1) → B_(k+2) (0-based k); its partner runs the other way.
+        let mine = &side_lists[k];
+        let theirs = &side_lists[(2 * sides - k - 1) % sides];
+        if mine.len() != theirs.len() {
+            return None;
+        }
+        for (i, &v) in mine
+            .iter()
+            .enumerate()
+            .skip(1)
+            .take(mine.len().saturating_sub(2))
+        {
+            out.push((theirs[theirs.len() - 1 - i], v, k));
+        }
+    }
+    Some(out)
+}
+
+/// Puts each corner of the region on its point of the tiling and each partner vertex at the
+/// exact image of its representative, through the map's tiling rather than the pairings'
+/// matrices: far out those are good to about 1e-5, and the two sides of a paired side must cut
+/// the map's edges at the same places for every map edge to come out as one curve.
+fn carry_partners_exactly(
+    input: &MappingInput,
+    tiling: &Tiling,
+    side_lists: &[Vec<u32>],
+    plane: &mut HashMap<u32, crate::geometry::Complex>,
+) {
+    for v in side_lists.iter().flat_map(|l| [l[0], l[l.len() - 1]]) {
+        if let Some(corner) = tiling.corner_near(plane[&v]) {
+            plane.insert(v, corner);
+        }
+    }
+    let Some(pairs) = side_partners(side_lists) else {
+        return;
+    };
+    // P_k = y₁⋯y_(k+1), as `Alignment::pairings` composes it.
+    let group = input.map_group;
+    let mut elements: Vec<Element> = Vec::new();
+    for cone in &input.alignment.cones {
+        let e = elements
+            .last()
+            .map_or(cone.element, |&prefix| group.mul(prefix, cone.element));
+        elements.push(e);
+    }
+    for (w, rep, k) in pairs {
+        if let Some(z) = tiling.carry(elements[k], plane[&rep], plane[&w]) {
+            plane.insert(w, z);
+        }
+    }
 }
 
 /// Copies the cut region to every face h·A_T and gathers the map's edges into polylines.

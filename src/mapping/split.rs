@@ -83,6 +83,46 @@ impl<'a> Tiling<'a> {
         Some((l.flag(self.group), l.transform))
     }
 
+    /// The image of `z` under the symmetry of the tiling whose element is `element`, given
+    /// `near`, an approximate image (the symmetry's matrix applied to z). A product of rotations
+    /// about far cone points is good only to about 1e-5 far out in the disk; the image taken
+    /// through the triangle of the wanted flag is as good as `locate`. None when no triangle of
+    /// that flag lies next to `near`.
+    pub fn carry(&self, element: Element, z: Complex, near: Complex) -> Option<Complex> {
+        let from = locate(&self.triangle, z)?;
+        let wanted = self.group.mul(element, from.flag(self.group));
+        let start = locate(&self.triangle, near)?;
+        let tri = &self.triangle;
+        let g = Geometry::Hyperbolic;
+        // Triangles whose centre lies within a triangle's diameter of `near` are its neighbours.
+        let reach = g.distance(tri.m, tri.n).max(g.distance(tri.m, tri.o)) + 1e-3;
+        let mut frontier = vec![(start.flag(self.group), start.transform)];
+        let mut seen = std::collections::HashSet::from([frontier[0].0]);
+        while let Some((f, t)) = frontier.pop() {
+            if f == wanted {
+                return Some(t.apply(from.base_point));
+            }
+            for s in 0..3 {
+                let next = (self.group.right(f, s), t.compose(&tri.reflection(s)));
+                if g.distance(next.1.apply(tri.centre), near) < reach && seen.insert(next.0) {
+                    frontier.push(next);
+                }
+            }
+        }
+        None
+    }
+
+    /// The corner (M, N or O) of the tiling nearest a point: where a cone point of the
+    /// alignment lies, recomputed from its triangle.
+    pub fn corner_near(&self, z: Complex) -> Option<Complex> {
+        let l = locate(&self.triangle, z)?;
+        let g = Geometry::Hyperbolic;
+        [self.triangle.m, self.triangle.n, self.triangle.o]
+            .map(|c| l.transform.apply(c))
+            .into_iter()
+            .min_by(|a, b| g.distance(*a, z).total_cmp(&g.distance(*b, z)))
+    }
+
     /// The face polygon around the face centre of the triangle (flag f, transform t).
     fn face(&mut self, f: Element, t: Isometry) -> (i64, i64) {
         let m = t.apply(self.triangle.m);
@@ -608,6 +648,39 @@ mod tests {
                     prop_assert!((s - t).abs() < 1e-7, "side {}-{}: {} vs {}", u, v, s, t);
                 }
             }
+        }
+
+        /// A tiling symmetry given by its element and an image 1e-6 off (as a product of
+        /// rotations far out gives it) carries a point, and a corner found from a point 1e-6
+        /// off, exactly: to the image the symmetry's reflections give one by one.
+        #[test]
+        fn a_symmetry_carries_a_point_exactly_from_an_image_that_is_off(
+            which in 0usize..3,
+            word in prop::collection::vec(0u8..3, 0..40),
+            r in 0.0f64..3.0,
+            angle in 0.0f64..std::f64::consts::TAU,
+            off in 0.0f64..std::f64::consts::TAU,
+            corner in 0usize..3,
+        ) {
+            let map = Catalogue::shipped().find(["R3.1", "R8.1", "R10.12'"][which]).unwrap();
+            let r_map = RegularMap::build(map).unwrap();
+            let (p, q) = map.pq();
+            let tiling = Tiling::new(&r_map.group, p, q);
+            let tri = &tiling.triangle;
+            let element = r_map.group.walk(r_map.group.eval(&crate::group::Word(Vec::new())), &word);
+            // The image one reflection at a time, innermost first: exact to the last few ulps.
+            let image = |z: Complex| word.iter().rev().fold(z, |w, &s| tri.reflection(s).apply(w));
+            let z = Complex::from_polar((r / 2.0).tanh(), angle);
+            let truth = image(z);
+            let near = step(truth, 1e-6, off);
+            let carried = tiling.carry(element, z, near);
+            prop_assert!(carried.is_some(), "no triangle of the image's flag next to it");
+            let g = Geometry::Hyperbolic;
+            let error = g.distance(carried.unwrap(), truth);
+            prop_assert!(error < 1e-9, "carried {error:e} from the exact image");
+            let c = image([tri.m, tri.n, tri.o][corner]);
+            let found = tiling.corner_near(step(c, 1e-6, off)).unwrap();
+            prop_assert!(g.distance(found, c) < 1e-9, "corner {:e} off", g.distance(found, c));
         }
     }
 }
