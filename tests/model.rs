@@ -12,6 +12,10 @@ fn models_written_by_the_command_are_proved_by_verify() {
         ("R5.6", "hosohedron-4+d/MN/16a"),
         // The genus-7 Hurwitz surface, on a region cut along a path through the quotient.
         ("R7.1", "T36-1-1+d/M/6a"),
+        // Faces of 40 sides: the region's far sides lie 8 units out, where the pairings'
+        // matrices are good only to about 1e-5 (its edges broke before the partner sides were
+        // carried through the tiling).
+        ("R10.12'", "dihedron-11+d/N/4a"),
     ] {
         let made = regmap(&["model", map, "--target", target, "--out", dir]);
         assert!(

@@ -667,15 +667,17 @@ mod tests {
             let (p, q) = map.pq();
             let tiling = Tiling::new(&r_map.group, p, q);
             let tri = &tiling.triangle;
-            let element = r_map.group.walk(r_map.group.eval(&crate::group::Word(Vec::new())), &word);
+            let element = r_map.group.eval(&crate::group::Word(word.clone()));
             // The image one reflection at a time, innermost first: exact to the last few ulps.
             let image = |z: Complex| word.iter().rev().fold(z, |w, &s| tri.reflection(s).apply(w));
             let z = Complex::from_polar((r / 2.0).tanh(), angle);
             let truth = image(z);
+            let g = Geometry::Hyperbolic;
+            // Where layouts reach (R8.1's 11.4); farther, a disk coordinate's ulp nears 1e-9.
+            prop_assume!(g.distance(Complex::ZERO, truth) < 12.0);
             let near = step(truth, 1e-6, off);
             let carried = tiling.carry(element, z, near);
             prop_assert!(carried.is_some(), "no triangle of the image's flag next to it");
-            let g = Geometry::Hyperbolic;
             let error = g.distance(carried.unwrap(), truth);
             prop_assert!(error < 1e-9, "carried {error:e} from the exact image");
             let c = image([tri.m, tri.n, tri.o][corner]);
