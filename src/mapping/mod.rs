@@ -179,13 +179,25 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
     };
     let weights = mean_value_weights(&region_tris, &position);
     let mut plane = tutte(&weights, &pinned);
+    let pairs = side_partners(&side_lists);
+    let corners: std::collections::HashSet<u32> = side_lists
+        .iter()
+        .flat_map(|l| [l[0], l[l.len() - 1]])
+        .collect();
     let sweeps = if input.smoothing_steps > 0 {
-        smooth_on_the_surface(input, &weights, &side_lists, &region_tris, &mut plane)
+        smooth_on_the_surface(
+            input,
+            &weights,
+            pairs.as_deref(),
+            &corners,
+            &region_tris,
+            &mut plane,
+        )
     } else {
         0
     };
     let mut tiling = Tiling::new(input.map_group, input.p, input.q);
-    carry_partners_exactly(input, &tiling, &side_lists, &mut plane);
+    carry_partners_exactly(input, &tiling, pairs.as_deref(), &corners, &mut plane);
     // Cut every region triangle along the map.
     let mut pieces = Vec::new();
     for (t, tri) in region_tris.iter().enumerate() {
@@ -203,12 +215,13 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
 fn smooth_on_the_surface(
     input: &MappingInput,
     weights: &HashMap<u32, Vec<(u32, f64)>>,
-    side_lists: &[Vec<u32>],
+    pairs: Option<&[(u32, u32, usize)]>,
+    corners: &std::collections::HashSet<u32>,
     region_tris: &[[u32; 3]],
     plane: &mut HashMap<u32, crate::geometry::Complex>,
 ) -> usize {
     let pairings = input.alignment.pairings();
-    let Some(pairs) = side_partners(side_lists) else {
+    let Some(pairs) = pairs else {
         return 0;
     };
     let partners: HashMap<u32, Partner> = pairs
@@ -217,10 +230,6 @@ fn smooth_on_the_surface(
             let pairing = pairings[k];
             (w, Partner { rep, pairing })
         })
-        .collect();
-    let corners: std::collections::HashSet<u32> = side_lists
-        .iter()
-        .flat_map(|l| [l[0], l[l.len() - 1]])
         .collect();
     let before = plane.clone();
     let sweeps = smooth_periodic(
@@ -277,15 +286,16 @@ fn side_partners(side_lists: &[Vec<u32>]) -> Option<Vec<(u32, u32, usize)>> {
 fn carry_partners_exactly(
     input: &MappingInput,
     tiling: &Tiling,
-    side_lists: &[Vec<u32>],
+    pairs: Option<&[(u32, u32, usize)]>,
+    corners: &std::collections::HashSet<u32>,
     plane: &mut HashMap<u32, crate::geometry::Complex>,
 ) {
-    for v in side_lists.iter().flat_map(|l| [l[0], l[l.len() - 1]]) {
+    for &v in corners {
         if let Some(corner) = tiling.corner_near(plane[&v]) {
             plane.insert(v, corner);
         }
     }
-    let Some(pairs) = side_partners(side_lists) else {
+    let Some(pairs) = pairs else {
         return;
     };
     // P_k = y₁⋯y_(k+1), as `Alignment::pairings` composes it.
@@ -297,7 +307,7 @@ fn carry_partners_exactly(
             .map_or(cone.element, |&prefix| group.mul(prefix, cone.element));
         elements.push(e);
     }
-    for (w, rep, k) in pairs {
+    for &(w, rep, k) in pairs {
         if let Some(z) = tiling.carry(elements[k], plane[&rep], plane[&w]) {
             plane.insert(w, z);
         }
