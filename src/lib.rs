@@ -14,6 +14,7 @@
 //! - [`target`]: target surfaces built by doubling and chopping genus-0 and genus-1 maps;
 //! - [`embed`]: genus-0 and genus-1 maps on the sphere and a torus of revolution;
 //! - [`target_mesh`]: doubled, chopped base maps as closed 3D meshes (the target surfaces);
+//! - [`allowance`]: the deadline or work units a long search may still spend;
 //! - [`align`]: target regions placed in a map's hyperbolic plane, proven by an isomorphism;
 //! - [`mapping`]: the aligned target mesh cut along the map and copied to every face;
 //! - [`verify`]: proof from a space-model file alone that it carries the named map;
@@ -22,6 +23,7 @@
 //! - [`gallery`]: the static web site of every model (index, pages, WebGL viewer).
 
 pub mod align;
+pub mod allowance;
 pub mod catalog;
 pub mod colouring;
 pub mod decorated;

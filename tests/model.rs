@@ -74,3 +74,18 @@ fn models_written_by_the_command_are_proved_by_verify() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("nonsense"));
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// A budget that runs out gives an error that says so and how to go on, and writes nothing.
+#[test]
+fn a_spent_budget_is_reported_and_leaves_no_files() {
+    let out = std::env::temp_dir().join(format!("regmap-budget-{}", std::process::id()));
+    let dir = out.to_str().unwrap();
+    let late = regmap(&["model", "R3.10", "--budget", "0.001", "--out", dir]);
+    assert_eq!(late.status.code(), Some(1));
+    let said = String::from_utf8_lossy(&late.stderr);
+    assert!(
+        said.contains("budget ran out") && said.contains("--budget"),
+        "{said}"
+    );
+    assert!(!out.exists());
+}

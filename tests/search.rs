@@ -56,8 +56,16 @@ fn merged_shards_equal_a_single_run_and_every_realised_model_is_named() {
         );
     }
     assert!(single.iter().any(|r| r["realized"] == true));
+    // Maps picked by name give the rows the whole run gave them, in catalogue order.
+    let picked = dir.join("picked.json");
+    let names = [&single[3], &single[0]].map(|r| r["name"].as_str().unwrap().to_string());
+    run(&["--map", &names[0], "--map", &names[1]], &picked);
+    assert_eq!(results(&picked), vec![single[0].clone(), single[3].clone()]);
     let bad = regmap(&["search", "--shard", "4/3"]);
     assert_eq!(bad.status.code(), Some(2));
+    let unknown = regmap(&["search", "--map", "R2.99"]);
+    assert_ne!(unknown.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("R2.99"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -5,7 +5,7 @@
 //! whose cone vectors lie elsewhere in the braid orbit than the convex regions' vectors do.
 
 use super::chain::{Chain, chain, cone_order, point_orbits};
-use super::search::{past, spend};
+use crate::allowance::{past, spend};
 use crate::group::{Element, Partition, Subgroup};
 use crate::surface::Surface;
 use std::collections::HashSet;

@@ -13,9 +13,8 @@
 use super::chain::{Chain, boundary, chain, star_vector};
 use super::cut::{CutLimits, cut_chains};
 use super::isomorphism::extend;
-use super::search::{
-    AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align, past, spend,
-};
+use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
+use crate::allowance::{past, spend};
 use crate::factor::{RegionLimits, regions_where};
 use crate::group::{Element, Group, Subgroup};
 use crate::surface::Surface;
@@ -159,6 +158,7 @@ pub fn chain_vectors(
         RegionLimits {
             max_regions: limits.regions,
             max_steps: limits.region_steps,
+            deadline: limits.search.deadline,
         },
         &accept,
     );
@@ -189,6 +189,7 @@ pub fn star_vectors(
             RegionLimits {
                 max_regions: 1,
                 max_steps: limits.region_steps,
+                deadline: limits.search.deadline,
             },
             &|_| true,
         );

@@ -9,10 +9,10 @@
 //! B₁ B₂ … B_n B′_{n−1} … B′₂ with B′_k = (y₁⋯y_{k−1})(B_k), required convex in the Klein model.
 
 use super::isomorphism::{Isomorphism, extend};
+use crate::allowance::{past, spend};
 use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
 use crate::group::{Element, Group, Word};
 use serde::Serialize;
-use std::cell::Cell;
 use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -35,37 +35,6 @@ pub struct SearchLimits {
     pub max_nodes: u64,
     /// When to give up whatever the nodes: the catalogue run's budget per map.
     pub deadline: Option<Instant>,
-}
-
-/// The deadline has passed (never, without one), or this thread's work allowance (see
-/// [`with_work`]) is spent.
-pub fn past(deadline: Option<Instant>) -> bool {
-    deadline.is_some_and(|d| Instant::now() >= d) || WORK_LEFT.with(|w| w.get() == Some(0))
-}
-
-thread_local! {
-    /// Work units this thread may still spend (see [`with_work`]); None: no allowance set.
-    static WORK_LEFT: Cell<Option<u64>> = const { Cell::new(None) };
-}
-
-/// Runs `f` with `units` of work allowed on this thread, after which [`past`] holds: a search
-/// candidate tried, a braid state or a cut-path step is one unit, so the work stops at the same
-/// place on every machine, where a clock stops wherever the machine has got to. The enclosing
-/// allowance is restored afterwards (a worker may run another map's task while it waits).
-pub fn with_work<T>(units: u64, f: impl FnOnce() -> T) -> T {
-    let outer = WORK_LEFT.with(|w| w.replace(Some(units)));
-    let out = f();
-    WORK_LEFT.with(|w| w.set(outer));
-    out
-}
-
-/// Spends work units of the allowance, if one is set.
-pub fn spend(units: u64) {
-    WORK_LEFT.with(|w| {
-        if let Some(left) = w.get() {
-            w.set(Some(left.saturating_sub(units)));
-        }
-    });
 }
 
 impl Default for SearchLimits {
@@ -472,7 +441,7 @@ struct Search<'a> {
     node_cap: u64,
     saw_closed_convex: bool,
     out_of_time: bool,
-    /// Work spent from the allowance so far (see [`spend`]).
+    /// Work spent from the allowance so far (see [`crate::allowance::spend`]).
     spent: u64,
 }
 

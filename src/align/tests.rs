@@ -67,11 +67,10 @@ fn kleins_quartic_aligns_on_the_tetrus() {
     assert_eq!(found.polygon.len(), 6);
 }
 
-/// A passed deadline, or a spent work allowance, stops a search that would succeed; an
-/// allowance holds only on its own thread, and an inner one leaves the outer one as it was.
+/// A passed deadline, or a spent work allowance, stops a search that would succeed.
 #[test]
 fn a_passed_deadline_or_spent_work_stops_a_search_that_would_succeed() {
-    use crate::align::search::{past, spend, with_work};
+    use crate::allowance::with_work;
     let g = doubled(3, 3);
     let target = vector(&g, &["bc", "ca", "ad", "db"], &[3, 2, 2, 2]);
     let m = Catalogue::shipped().find("R3.1").unwrap();
@@ -88,15 +87,6 @@ fn a_passed_deadline_or_spent_work_stops_a_search_that_would_succeed() {
     let failure = with_work(0, || align(&r.group, p, q, &target, limits)).unwrap_err();
     assert_eq!(failure.reason, FailureReason::OutOfTime);
     assert!(with_work(10_000_000, || align(&r.group, p, q, &target, limits)).is_ok());
-    with_work(5, || {
-        assert!(!past(None));
-        assert!(with_work(0, || past(None)));
-        assert!(!past(None), "the outer allowance is restored");
-        assert!(!std::thread::spawn(|| past(None)).join().unwrap());
-        spend(7);
-        assert!(past(None));
-    });
-    assert!(!past(None));
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 use super::{CliError, print_json, write_atomically};
 use glam::DVec3;
-use regmap::align::SearchLimits;
+use regmap::align::{FailureReason, SearchLimits};
 use regmap::catalog::Catalogue;
 use regmap::colouring::face_colouring;
 use regmap::decorated::Colour;
@@ -11,7 +11,7 @@ use regmap::fabricate::bodies::{centre_line, tube};
 use regmap::fabricate::export::{ColouredMesh, glb};
 use regmap::fabricate::mesh::TriMesh;
 use regmap::mapping::model::{
-    BuiltModel, ModelOptions, build_on_some_target, build_on_target, targets_of_genus,
+    BuiltModel, ModelOptions, build_on_target, build_ranked, targets_of_genus,
 };
 use regmap::plane::svg::shades;
 use regmap::regular::RegularMap;
@@ -57,6 +57,10 @@ pub struct ModelArgs {
     /// Without --target: targets that give a model compared, the best layout kept.
     #[arg(long, default_value_t = ModelOptions::default().targets as u32, value_parser = clap::value_parser!(u32).range(1..=64))]
     targets: u32,
+    /// Seconds the search may take before the map is given up (a model already aligned is still
+    /// mapped and verified); 0 for no limit.
+    #[arg(long, default_value_t = 0.0, value_name = "SECONDS")]
+    budget: f64,
     /// Print model.json to standard output as well.
     #[arg(long)]
     json: bool,
@@ -91,7 +95,9 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         search: SearchLimits {
             radius: args.radius,
             max_nodes: args.max_nodes,
-            deadline: None,
+            deadline: (args.budget > 0.0).then(|| {
+                std::time::Instant::now() + std::time::Duration::from_secs_f64(args.budget)
+            }),
         },
         resolution: args.resolution.map(|r| r as usize),
         smoothing_steps: args.smoothing,
@@ -100,21 +106,42 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         targets: args.targets as usize,
         max_radius: ModelOptions::default().max_radius.max(args.radius),
     };
-    let (built, tried): (BuiltModel, Vec<(String, String)>) = match &args.target {
-        Some(id) => (
-            build_on_target(map, id, options).map_err(|e| CliError::failure(e.to_string()))?,
-            Vec::new(),
-        ),
-        None => build_on_some_target(map, options, &targets_of_genus(map.genus() as i64)).map_err(
-            |(e, tried)| {
-                let lines: Vec<String> = tried
-                    .iter()
-                    .map(|(t, why)| format!("  {t}: {why}"))
-                    .collect();
-                CliError::failure(format!("{e}\n{}", lines.join("\n")))
-            },
-        )?,
+    let name = map.name();
+    let spinner = super::target_spinner(&name);
+    let outcome = match &args.target {
+        Some(id) => {
+            spinner.set_message(format!("{name}: target {id}"));
+            build_on_target(map, id, options)
+                .map(|built| (built, Vec::new()))
+                .map_err(|e| CliError::failure(e.to_string()))
+        }
+        None => build_ranked(
+            map,
+            options,
+            &targets_of_genus(map.genus() as i64),
+            &super::show_target(&spinner, &name),
+        )
+        .map(|(mut ranked, tried)| (ranked.swap_remove(0), tried))
+        .map_err(|(e, tried)| {
+            let out_of_time = FailureReason::OutOfTime.to_string();
+            let mut lines: Vec<String> = tried
+                .iter()
+                .filter(|(_, why)| !why.contains(&out_of_time))
+                .map(|(t, why)| format!("  {t}: {why}"))
+                .collect();
+            let late = tried.len() - lines.len();
+            if late > 0 {
+                lines.push(format!(
+                    "  {late} target(s): {out_of_time} after {} s; pass a larger --budget, or 0 \
+                     for no limit",
+                    args.budget
+                ));
+            }
+            CliError::failure(format!("{e}\n{}", lines.join("\n")))
+        }),
     };
+    spinner.finish_and_clear();
+    let (built, tried): (BuiltModel, Vec<(String, String)>) = outcome?;
     let regular = RegularMap::build(map)?;
     let facts = regular.facts();
     let expected = ExpectedMap::of(&regular);

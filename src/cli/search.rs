@@ -4,8 +4,8 @@
 use super::{CliError, print_json, print_text, write_atomically};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use regmap::align::search::with_work;
 use regmap::align::{FailureReason, SearchLimits};
+use regmap::allowance::with_work;
 use regmap::catalog::{Catalogue, MapRef};
 use regmap::mapping::model::{ModelOptions, build_on_some_target, targets_of_genus};
 use regmap::target::{Target, TargetSurface};
@@ -33,6 +33,9 @@ pub struct SearchArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
+    /// Only these maps (repeatable, e.g. `--map R18.13 --map "R7.1'"`), within the genus range.
+    #[arg(long = "map", value_name = "NAME")]
+    only: Vec<String>,
     /// Only the K-th of N parts, as K/N.
     #[arg(long, value_parser = parse_shard)]
     shard: Option<(usize, usize)>,
@@ -213,6 +216,13 @@ fn finished_maps(progress: &Path) -> Result<Vec<SearchResult>, CliError> {
 
 fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliError> {
     let mut all = maps(args.genus_min, args.genus_max);
+    if !args.only.is_empty() {
+        let mut wanted = Vec::new();
+        for name in &args.only {
+            wanted.push(Catalogue::shipped().find(name)?.name());
+        }
+        all.retain(|m| wanted.contains(&m.name()));
+    }
     if let Some((k, n)) = args.shard {
         all = all
             .into_iter()

@@ -11,9 +11,11 @@
 //! so every region comes out exactly once, and partial regions whose corners can no longer be
 //! convex are cut off early.
 
+use crate::allowance::{past, spend};
 use crate::group::{Element, IDENTITY, Subgroup};
 use crate::surface::Surface;
 use serde::Serialize;
+use std::time::Instant;
 use thiserror::Error;
 
 /// A fundamental region: its tiles in the order they were grown (identity first).
@@ -29,6 +31,8 @@ pub struct RegionLimits {
     pub max_regions: usize,
     /// Stop after this many take-or-leave decisions (the search is exponential in |A|).
     pub max_steps: u64,
+    /// Stop then, whatever the steps (read every 1024 steps, which spend as many work units).
+    pub deadline: Option<Instant>,
 }
 
 impl Default for RegionLimits {
@@ -36,6 +40,7 @@ impl Default for RegionLimits {
         RegionLimits {
             max_regions: 1,
             max_steps: 2_000_000,
+            deadline: None,
         }
     }
 }
@@ -271,6 +276,13 @@ impl Search<'_> {
         if self.steps > self.limits.max_steps {
             self.aborted = true;
             return;
+        }
+        if self.steps.is_multiple_of(1024) {
+            spend(1024);
+            if past(self.limits.deadline) {
+                self.aborted = true;
+                return;
+            }
         }
         if i == frontier.len() {
             self.next_layer(added);

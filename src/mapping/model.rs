@@ -6,8 +6,9 @@ use crate::align::chain::{Chain, chain};
 use crate::align::cut::{CutLimits, cut_chains};
 use crate::align::driver::{DriverLimits, MapProofs, actions_differ, chain_vectors};
 use crate::align::matching::{TargetIndex, matches};
-use crate::align::search::{align_many, past, spend};
+use crate::align::search::align_many;
 use crate::align::{Alignment, FailureReason, SearchLimits, Tiling};
+use crate::allowance::{past, spend};
 use crate::catalog::{Catalogue, MapRef};
 use crate::fabricate::clearance::Clearance;
 use crate::group::Subgroup;
@@ -154,7 +155,7 @@ fn farther_may_help(e: &ModelError) -> bool {
     }
 }
 
-/// Work units (see [`crate::align::search::with_work`]) charged per target mesh triangle of
+/// Work units (see [`crate::allowance::with_work`]) charged per target mesh triangle of
 /// each alignment mapped: about what the search does in the time mapping a triangle takes.
 const MAPPING_WORK_PER_TRIANGLE: u64 = 150;
 
@@ -175,11 +176,12 @@ fn build_at_radius(
     times.groups = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
-    let region_limits = DriverLimits {
+    let mut region_limits = DriverLimits {
         regions: CHAIN_REGIONS + 1,
         region_steps: 2_000_000,
         ..Default::default()
     };
+    region_limits.search.deadline = limits.deadline;
     // The stored region first, then other convex chain regions on the outer wall, then chain
     // regions cut along paths through the quotient (convex or not, on either wall): their cone
     // vectors reach other parts of the braid orbit. A cone vector seen once is tried once.
@@ -564,19 +566,29 @@ pub fn build_on_some_target(
     options: ModelOptions,
     candidates: &[(TargetSurface, Target)],
 ) -> Result<(BuiltModel, Vec<TargetFailure>), (ModelError, Vec<TargetFailure>)> {
-    let (mut ranked, failures) = build_ranked(map, options, candidates)?;
+    let (mut ranked, failures) = build_ranked(map, options, candidates, &|_| {})?;
     Ok((ranked.swap_remove(0), failures))
 }
 
 /// Models best layout first (never empty), with the failures met before the best one's target.
 pub type RankedModels = (Vec<BuiltModel>, Vec<TargetFailure>);
 
+/// Where [`build_ranked`] has got to: the target about to be tried, its place among the
+/// targets that fit the map, and their number.
+#[derive(Clone, Copy, Debug)]
+pub struct TargetProgress<'a> {
+    pub target: &'a str,
+    pub place: usize,
+    pub of: usize,
+}
+
 /// The models of up to `options.targets` targets, best layout first, with the failures met
-/// before the best one's target.
+/// before the best one's target. `progress` hears of each target before it is tried.
 pub fn build_ranked(
     map: MapRef,
     options: ModelOptions,
     candidates: &[(TargetSurface, Target)],
+    progress: &dyn Fn(TargetProgress),
 ) -> Result<RankedModels, (ModelError, Vec<TargetFailure>)> {
     let order = map.entry.rotation_order as usize;
     let mut failures = Vec::new();
@@ -611,13 +623,20 @@ pub fn build_ranked(
         ..options
     };
     let more_nodes = shorter.search.max_nodes < options.search.max_nodes;
-    // Targets that ran out of nodes, with the place of their failure in `failures`.
-    let mut out_of_nodes: Vec<(&TargetSurface, &Target, usize)> = Vec::new();
+    // Targets that ran out of nodes, with the place of their failure in `failures` and their
+    // own place among the fitting targets.
+    let mut out_of_nodes: Vec<(&TargetSurface, &Target, usize, usize)> = Vec::new();
+    let of = fitting.len();
     for (i, (ts, t)) in fitting.into_iter().enumerate() {
         if past(options.search.deadline) {
             failures.push((t.id.clone(), FailureReason::OutOfTime.to_string()));
             continue;
         }
+        progress(TargetProgress {
+            target: &t.id,
+            place: i + 1,
+            of,
+        });
         let subgroups: Vec<Subgroup> = found
             .iter()
             .filter(|m| m.target_index == i)
@@ -650,17 +669,22 @@ pub fn build_ranked(
             }
             Err(e) => {
                 if more_nodes && ran_out_of_nodes(&e) {
-                    out_of_nodes.push((ts, t, failures.len()));
+                    out_of_nodes.push((ts, t, failures.len(), i));
                 }
                 failures.push((t.id.clone(), e.to_string()));
             }
         }
     }
     if built.is_empty() {
-        for (ts, t, at) in out_of_nodes {
+        for (ts, t, at, i) in out_of_nodes {
             if past(options.search.deadline) {
                 break;
             }
+            progress(TargetProgress {
+                target: &t.id,
+                place: i + 1,
+                of,
+            });
             match build_with(map, ts, t, options) {
                 Ok(model) => {
                     // The failures met before it are those before its own first one.
@@ -775,7 +799,7 @@ mod tests {
                 LayoutScore::angles(&more.model, q),
             );
             assert!(!a.better_than(&b), "{}: {b:?} kept over {a:?}", map.name());
-            let (ranked, _) = build_ranked(map, options(1, 4), &targets).unwrap();
+            let (ranked, _) = build_ranked(map, options(1, 4), &targets, &|_| {}).unwrap();
             let scores: Vec<LayoutScore> = ranked.iter().map(|b| score(map, b)).collect();
             let (a, b) = (score(map, &one), scores[0]);
             assert!(!a.better_than(&b), "{}: {b:?} kept over {a:?}", map.name());

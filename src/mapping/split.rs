@@ -22,6 +22,48 @@ pub struct FacePolygon {
     pub is_vertex: Vec<bool>,
     /// The face centre M (Poincaré disk).
     pub centre: Complex,
+    /// A Euclidean disk of the Poincaré disk holding the face: the hyperbolic disk about its
+    /// centre through its farthest corner.
+    pub bound: Bound,
+}
+
+/// A Euclidean disk in the Poincaré disk, to tell cheaply that two shapes cannot meet.
+#[derive(Clone, Copy, Debug)]
+pub struct Bound {
+    pub centre: Complex,
+    pub radius: f64,
+}
+
+impl Bound {
+    /// The hyperbolic disk of radius `rho` about `c`, which is a Euclidean disk in this model:
+    /// its diameter along the ray through c runs between the points rho either side of c.
+    fn hyperbolic(c: Complex, rho: f64) -> Bound {
+        let (r, t) = (c.abs(), (rho / 2.0).tanh());
+        let (near, far) = ((r - t) / (1.0 - r * t), (r + t) / (1.0 + r * t));
+        let direction = if r > 0.0 {
+            c.scale(1.0 / r)
+        } else {
+            Complex::new(1.0, 0.0)
+        };
+        Bound {
+            centre: direction.scale((near + far) / 2.0),
+            radius: (far - near) / 2.0,
+        }
+    }
+
+    /// The hyperbolic disk about `c` through the farthest of `points`: it holds their convex
+    /// hull, since hyperbolic disks are convex.
+    fn around(c: Complex, points: &[Complex]) -> Bound {
+        let g = Geometry::Hyperbolic;
+        let reach = points.iter().map(|&z| g.distance(c, z)).fold(0.0, f64::max);
+        Bound::hyperbolic(c, reach)
+    }
+
+    /// Whether the disks may meet; the relative slack covers rounding.
+    fn may_meet(&self, other: &Bound) -> bool {
+        let reach = (self.radius + other.radius) * (1.0 + 1e-6);
+        (self.centre - other.centre).abs() <= reach
+    }
 }
 
 /// Where a piece vertex lies, naming it across triangles.
@@ -57,10 +99,16 @@ pub struct Piece {
 pub struct Tiling<'a> {
     group: &'a Group,
     triangle: Triangle,
-    faces: HashMap<(i64, i64), FacePolygon>,
+    faces: HashMap<FaceKey, FacePolygon>,
+    /// The faces sharing a corner with each face, once found: a face of {38,38} has about 1400
+    /// of them, too many to walk for every mesh triangle.
+    neighbourhoods: HashMap<FaceKey, Vec<(FaceKey, Bound)>>,
 }
 
-fn key(z: Complex) -> (i64, i64) {
+/// A face of the tiling, by its centre's disk coordinates rounded to 1e-8.
+type FaceKey = (i64, i64);
+
+fn key(z: Complex) -> FaceKey {
     ((z.re * 1e8).round() as i64, (z.im * 1e8).round() as i64)
 }
 
@@ -74,6 +122,7 @@ impl<'a> Tiling<'a> {
             group,
             triangle: Triangle::new(p, q),
             faces: HashMap::new(),
+            neighbourhoods: HashMap::new(),
         }
     }
 
@@ -123,11 +172,30 @@ impl<'a> Tiling<'a> {
             .min_by(|a, b| g.distance(*a, z).total_cmp(&g.distance(*b, z)))
     }
 
+    /// The key of the face centred at `m`. Keyed in the disk: far out, neighbouring faces' Klein
+    /// centres lie closer than the key. A face already met within rounding of `m` keeps its key:
+    /// two walks to one face can round to neighbouring keys, and the face would be cut twice.
+    fn key_of_centre(&self, m: Complex) -> FaceKey {
+        let (x, y) = key(m);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                let k = (x + dx, y + dy);
+                if self
+                    .faces
+                    .get(&k)
+                    .is_some_and(|f| (f.centre - m).abs() < 2e-8)
+                {
+                    return k;
+                }
+            }
+        }
+        (x, y)
+    }
+
     /// The face polygon around the face centre of the triangle (flag f, transform t).
-    fn face(&mut self, f: Element, t: Isometry) -> (i64, i64) {
+    fn face(&mut self, f: Element, t: Isometry) -> FaceKey {
         let m = t.apply(self.triangle.m);
-        // Keyed in the disk: far out, neighbouring faces' Klein centres lie closer than the key.
-        let centre = key(m);
+        let centre = self.key_of_centre(m);
         if self.faces.contains_key(&centre) {
             return centre;
         }
@@ -166,6 +234,7 @@ impl<'a> Tiling<'a> {
             sides.reverse();
             sides.rotate_left(1);
         }
+        let bound = Bound::around(m, &corners);
         self.faces.insert(
             centre,
             FacePolygon {
@@ -173,28 +242,32 @@ impl<'a> Tiling<'a> {
                 sides,
                 is_vertex,
                 centre: m,
+                bound,
             },
         );
         centre
     }
 
-    /// Faces of the triangles sharing a corner with the face of a point: the face itself and
-    /// every face meeting it along an edge or at a vertex.
-    fn faces_near(&mut self, z: Complex) -> Vec<(i64, i64)> {
-        let Some((f, t)) = self.locate(z) else {
-            return Vec::new();
-        };
+    /// The face of a point, with every face sharing a corner with it (itself included) found
+    /// and kept in `neighbourhoods`.
+    fn neighbourhood(&mut self, z: Complex) -> Option<FaceKey> {
+        let (f, t) = self.locate(z)?;
+        let home = self.face(f, t);
+        if self.neighbourhoods.contains_key(&home) {
+            return Some(home);
+        }
         let tri = self.triangle.clone();
         let (p, q) = (tri.p as usize, tri.q as usize);
-        let mut out = Vec::new();
+        let mut near = Vec::new();
+        let mut seen = std::collections::HashSet::new();
         let (mut g, mut tr) = (f, t);
         for i in 0..2 * p {
             // Around each N of the face, the q faces there.
             let (mut h, mut th) = (g, tr);
             for j in 0..2 * q {
                 let k = self.face(h, th);
-                if !out.contains(&k) {
-                    out.push(k);
+                if seen.insert(k) {
+                    near.push((k, self.faces[&k].bound));
                 }
                 let s = if j % 2 == 0 { 2 } else { 1 };
                 h = self.group.right(h, s);
@@ -204,7 +277,21 @@ impl<'a> Tiling<'a> {
             g = self.group.right(g, s);
             tr = tr.compose(&tri.reflection(s));
         }
-        out
+        self.neighbourhoods.insert(home, near);
+        Some(home)
+    }
+
+    /// Adds to `into` the faces sharing a corner with the face of `z` that may meet `bound` and
+    /// are not in `skip`.
+    fn faces_near(&mut self, z: Complex, bound: &Bound, skip: &[FaceKey], into: &mut Vec<FaceKey>) {
+        let Some(home) = self.neighbourhood(z) else {
+            return;
+        };
+        for &(k, b) in &self.neighbourhoods[&home] {
+            if b.may_meet(bound) && !skip.contains(&k) && !into.contains(&k) {
+                into.push(k);
+            }
+        }
     }
 
     /// Clips a mesh triangle (vertex ids and Poincaré disk positions) against the faces near it.
@@ -225,12 +312,10 @@ impl<'a> Tiling<'a> {
                 .fold(Complex::ZERO, |s, &k| s + k)
                 .scale(1.0 / 3.0),
         );
+        // A face whose bound misses the triangle's cannot meet it.
+        let bound = Bound::around(centroid, &disk);
         for z in [disk[0], disk[1], disk[2], centroid] {
-            for k in self.faces_near(z) {
-                if !candidates.contains(&k) {
-                    candidates.push(k);
-                }
-            }
+            self.faces_near(z, &bound, &[], &mut candidates);
         }
         let to_local = Geometry::Hyperbolic.to_origin(centroid);
         let klein = disk.map(|z| to_klein(to_local.apply(z)));
@@ -238,7 +323,7 @@ impl<'a> Tiling<'a> {
         let whole = polygon_area(&klein).abs();
         let mut pieces = Vec::new();
         let mut covered = 0.0;
-        let mut tried: Vec<(i64, i64)> = Vec::new();
+        let mut tried: Vec<FaceKey> = Vec::new();
         // A stretched triangle can reach past the faces around its corners: grow the candidate
         // faces by the neighbours of every face it meets until the pieces cover it.
         while !candidates.is_empty() {
@@ -303,11 +388,7 @@ impl<'a> Tiling<'a> {
                 break;
             }
             for z in met {
-                for k in self.faces_near(from_klein(z)) {
-                    if !tried.contains(&k) && !candidates.contains(&k) {
-                        candidates.push(k);
-                    }
-                }
+                self.faces_near(from_klein(z), &bound, &tried, &mut candidates);
             }
         }
         pieces
@@ -648,6 +729,51 @@ mod tests {
                     prop_assert!((s - t).abs() < 1e-7, "side {}-{}: {} vs {}", u, v, s, t);
                 }
             }
+        }
+
+        /// However many walks reach a face (around each of its corners, from each face near a
+        /// point), it is kept once: no two faces kept have centres nearer than a face's width.
+        /// R12.10 is {26,26}, where a face meets some 700 others at its corners.
+        #[test]
+        fn each_face_near_a_point_is_kept_once(
+            which in 0usize..2,
+            far in 0.0f64..11.4,
+            angle in 0.0f64..std::f64::consts::TAU,
+        ) {
+            let map = Catalogue::shipped().find(["R8.1", "R12.10"][which]).unwrap();
+            let r = RegularMap::build(map).unwrap();
+            let (p, q) = map.pq();
+            let mut tiling = Tiling::new(&r.group, p, q);
+            let z = Complex::from_polar((far / 2.0).tanh(), angle);
+            prop_assert!(tiling.neighbourhood(z).is_some());
+            let g = Geometry::Hyperbolic;
+            let width = g.distance(tiling.triangle.m, tiling.triangle.o);
+            let centres: Vec<Complex> = tiling.faces.values().map(|f| f.centre).collect();
+            for (i, a) in centres.iter().enumerate() {
+                for b in &centres[i + 1..] {
+                    prop_assert!(g.distance(*a, *b) > width, "two faces {:e} apart", g.distance(*a, *b));
+                }
+            }
+        }
+
+        /// A hyperbolic disk's Euclidean bound holds every point of it, and is no larger: the
+        /// disk's farthest point from the origin lies on the bound's circle.
+        #[test]
+        fn a_bound_holds_its_hyperbolic_disk_and_no_more(
+            far in 0.0f64..11.4,
+            angle in 0.0f64..std::f64::consts::TAU,
+            rho in 1e-4f64..4.0,
+            share in 0.0f64..=1.0,
+            towards in 0.0f64..std::f64::consts::TAU,
+        ) {
+            let c = Complex::from_polar((far / 2.0).tanh(), angle);
+            let bound = Bound::hyperbolic(c, rho);
+            let z = step(c, rho * share, towards);
+            let off = (z - bound.centre).abs() - bound.radius;
+            prop_assert!(off <= 1e-9 * bound.radius, "{off:e} outside a bound of {:e}", bound.radius);
+            let away = Geometry::Hyperbolic.to_origin(c).apply(Complex::ZERO).arg() + std::f64::consts::PI;
+            let rim = (step(c, rho, away) - bound.centre).abs();
+            prop_assert!((rim - bound.radius).abs() <= 1e-6 * bound.radius, "rim at {rim:e}, bound {:e}", bound.radius);
         }
 
         /// A tiling symmetry given by its element and an image 1e-6 off (as a product of

@@ -316,6 +316,7 @@ impl Default for TargetLimits {
                 max_regions: 1,
                 // enough to decide every candidate up to genus 101 (the hardest take ~10⁷)
                 max_steps: 50_000_000,
+                deadline: None,
             },
             mirror_steps: 20_000,
         }
