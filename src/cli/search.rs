@@ -51,10 +51,10 @@ pub struct SearchArgs {
     #[arg(long, default_value_t = 2.0)]
     budget: f64,
     /// Work units each map may spend instead of seconds (a search candidate tried, a braid
-    /// state or a cut-path step is one unit, a target mesh triangle mapped 150): the same maps
-    /// realize on every machine, where the seconds of --budget realize more on a faster one.
-    /// 2700000 takes about as long as --budget 2 up to genus 6, half as long again for the
-    /// whole catalogue.
+    /// state, a cut-path step or a region enumeration step is one unit, a target mesh triangle
+    /// mapped 150): the same maps realize on every machine, where the seconds of --budget
+    /// realize more on a faster one. 2700000 takes about as long as --budget 2 up to genus 6,
+    /// about twice as long for the whole catalogue (group and matching work is not charged).
     #[arg(long, value_name = "UNITS", conflicts_with = "budget")]
     work: Option<u64>,
     /// Farthest search radius tried when a target's cone points do not close or map within the
