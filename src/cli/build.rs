@@ -131,17 +131,11 @@ pub(super) fn build_print(
     let targets = (map.genus() >= 2).then(|| targets_of_genus(map.genus() as i64));
     let layouts: Vec<BuiltModel> = match &targets {
         Some(targets) => {
-            let spinner = super::target_spinner(name);
-            let ranked = build_ranked(
-                map,
-                ModelOptions::default(),
-                targets,
-                &super::show_target(&spinner, name),
-            );
-            spinner.finish_and_clear();
-            ranked
-                .map_err(|(err, _)| CliError::input(format!("{name} has no space model: {err}")))?
-                .0
+            super::showing_targets(name, |progress| {
+                build_ranked(map, ModelOptions::default(), targets, progress)
+            })
+            .map_err(|(err, _)| CliError::input(format!("{name} has no space model: {err}")))?
+            .0
         }
         None => Vec::new(),
     };

@@ -169,28 +169,24 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     result.map_err(fail)
 }
 
-/// A spinner on standard error (hidden when it is not a terminal) saying which target of a map
-/// is being tried: comparing targets can take minutes.
-pub fn target_spinner(map: &str) -> indicatif::ProgressBar {
+/// Runs `work` with a spinner on standard error (hidden when it is not a terminal) that names
+/// each target `work` reports trying: comparing targets can take minutes.
+pub fn showing_targets<T>(
+    map: &str,
+    work: impl FnOnce(&dyn Fn(regmap::mapping::model::TargetProgress)) -> T,
+) -> T {
     let spinner = indicatif::ProgressBar::new_spinner().with_style(
         indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
             .expect("constant template"),
     );
     spinner.set_message(format!("{map}: matching targets"));
     spinner.enable_steady_tick(std::time::Duration::from_millis(200));
-    spinner
-}
-
-/// Tells `spinner` of each target [`regmap::mapping::model::build_ranked`] tries.
-pub fn show_target(
-    spinner: &indicatif::ProgressBar,
-    map: &str,
-) -> impl Fn(regmap::mapping::model::TargetProgress) + use<> {
-    let (spinner, map) = (spinner.clone(), map.to_string());
-    move |at| {
+    let out = work(&|at| {
         spinner.set_message(format!(
             "{map}: target {}/{} {}",
             at.place, at.of, at.target
         ))
-    }
+    });
+    spinner.finish_and_clear();
+    out
 }

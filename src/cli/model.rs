@@ -11,7 +11,7 @@ use regmap::fabricate::bodies::{centre_line, tube};
 use regmap::fabricate::export::{ColouredMesh, glb};
 use regmap::fabricate::mesh::TriMesh;
 use regmap::mapping::model::{
-    BuiltModel, ModelOptions, build_on_target, build_ranked, targets_of_genus,
+    BuiltModel, ModelOptions, TargetProgress, build_on_target, build_ranked, targets_of_genus,
 };
 use regmap::plane::svg::shades;
 use regmap::regular::RegularMap;
@@ -106,11 +106,13 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         targets: args.targets as usize,
         max_radius: ModelOptions::default().max_radius.max(args.radius),
     };
-    let name = map.name();
-    let spinner = super::target_spinner(&name);
-    let outcome = match &args.target {
+    let outcome = super::showing_targets(&map.name(), |progress| match &args.target {
         Some(id) => {
-            spinner.set_message(format!("{name}: target {id}"));
+            progress(TargetProgress {
+                target: id,
+                place: 1,
+                of: 1,
+            });
             build_on_target(map, id, options)
                 .map(|built| (built, Vec::new()))
                 .map_err(|e| CliError::failure(e.to_string()))
@@ -119,7 +121,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
             map,
             options,
             &targets_of_genus(map.genus() as i64),
-            &super::show_target(&spinner, &name),
+            progress,
         )
         .map(|(mut ranked, tried)| (ranked.swap_remove(0), tried))
         .map_err(|(e, tried)| {
@@ -139,8 +141,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
             }
             CliError::failure(format!("{e}\n{}", lines.join("\n")))
         }),
-    };
-    spinner.finish_and_clear();
+    });
     let (built, tried): (BuiltModel, Vec<(String, String)>) = outcome?;
     let regular = RegularMap::build(map)?;
     let facts = regular.facts();

@@ -176,12 +176,15 @@ fn build_at_radius(
     times.groups = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
-    let mut region_limits = DriverLimits {
+    let region_limits = DriverLimits {
         regions: CHAIN_REGIONS + 1,
         region_steps: 2_000_000,
+        search: SearchLimits {
+            deadline: limits.deadline,
+            ..DriverLimits::default().search
+        },
         ..Default::default()
     };
-    region_limits.search.deadline = limits.deadline;
     // The stored region first, then other convex chain regions on the outer wall, then chain
     // regions cut along paths through the quotient (convex or not, on either wall): their cone
     // vectors reach other parts of the braid orbit. A cone vector seen once is tried once.
