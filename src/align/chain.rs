@@ -70,86 +70,183 @@ pub fn boundary(
     h: &Subgroup,
     region: &[Element],
 ) -> Result<Boundary, ChainError> {
-    let group = &surface.group;
-    let sides = &surface.polygon.sides;
-    let corners = &surface.polygon.corners;
-    let l = sides.len();
-    let mut inside = vec![false; group.order()];
-    for &t in region {
-        inside[t as usize] = true;
+    Regions::new(surface, h).boundary(region)
+}
+
+/// Reads a region as a chain polygon, trying every starting cone vertex.
+pub fn chain(surface: &Surface, h: &Subgroup, region: &[Element]) -> Result<Chain, ChainError> {
+    Regions::new(surface, h).chain(region)
+}
+
+/// Reads many regions of one surface and subgroup H: the points of each corner type (cosets
+/// t<u, v>) and their H-orbits are partitions of the whole group, found once here rather than
+/// for each of the thousands of regions an enumeration reads.
+pub struct Regions<'a> {
+    surface: &'a Surface,
+    h: &'a Subgroup,
+    points: Vec<Partition>,
+    orbits: Vec<Partition>,
+}
+
+impl<'a> Regions<'a> {
+    pub fn new(surface: &'a Surface, h: &'a Subgroup) -> Regions<'a> {
+        let group = &surface.group;
+        let points = surface
+            .polygon
+            .corners
+            .iter()
+            .map(|c| group.generator_cosets(&[c.u, c.v]))
+            .collect();
+        Regions {
+            surface,
+            h,
+            points,
+            orbits: point_orbits(surface, h),
+        }
     }
-    let boundary_sides: Vec<(Element, usize)> = region
-        .iter()
-        .flat_map(|&t| (0..l).map(move |i| (t, i)))
-        .filter(|&(t, i)| !inside[group.right(t, sides[i]) as usize])
-        .collect();
-    let Some(&first) = boundary_sides.first() else {
-        return Err(ChainError::NotADisk);
-    };
-    let orbits = point_orbits(surface, h);
-    let mut walk = Vec::new();
-    let mut vertices = Vec::new();
-    let (mut t, mut i) = first;
-    loop {
-        walk.push((t, i));
-        // Counter-clockwise, side i of an even tile runs from corner i − 1 to corner i.
-        let c = if parity(surface, t) {
-            (i + l - 1) % l
-        } else {
-            i
+
+    /// Walks the boundary of a region (a disk of tiles) with the region on the left.
+    pub fn boundary(&self, region: &[Element]) -> Result<Boundary, ChainError> {
+        let (surface, h, orbits) = (self.surface, self.h, &self.orbits);
+        let group = &surface.group;
+        let sides = &surface.polygon.sides;
+        let corners = &surface.polygon.corners;
+        let l = sides.len();
+        let mut inside = vec![false; group.order()];
+        for &t in region {
+            inside[t as usize] = true;
+        }
+        let boundary_sides: Vec<(Element, usize)> = region
+            .iter()
+            .flat_map(|&t| (0..l).map(move |i| (t, i)))
+            .filter(|&(t, i)| !inside[group.right(t, sides[i]) as usize])
+            .collect();
+        let Some(&first) = boundary_sides.first() else {
+            return Err(ChainError::NotADisk);
         };
-        let mut tiles_inside = 1;
-        let mut side = i;
-        let mut tile = t;
+        let mut walk = Vec::new();
+        let mut vertices = Vec::new();
+        let (mut t, mut i) = first;
         loop {
-            // Cross the other side of corner c while the next tile is in the region.
-            let other = if side == c { (c + 1) % l } else { c };
-            let next = group.right(tile, sides[other]);
-            if !inside[next as usize] {
+            walk.push((t, i));
+            // Counter-clockwise, side i of an even tile runs from corner i − 1 to corner i.
+            let c = if parity(surface, t) {
+                (i + l - 1) % l
+            } else {
+                i
+            };
+            let mut tiles_inside = 1;
+            let mut side = i;
+            let mut tile = t;
+            loop {
+                // Cross the other side of corner c while the next tile is in the region.
+                let other = if side == c { (c + 1) % l } else { c };
+                let next = group.right(tile, sides[other]);
+                if !inside[next as usize] {
+                    side = other;
+                    break;
+                }
+                tile = next;
                 side = other;
+                tiles_inside += 1;
+                if tiles_inside > 2 * corners[c].order as usize {
+                    return Err(ChainError::NotADisk);
+                }
+            }
+            vertices.push(BoundaryVertex {
+                tile: t,
+                corner: c,
+                cone_order: cone_order(surface, h, t, c),
+                orbit: (c, orbits[c].class_of[t as usize]),
+                tiles_inside,
+            });
+            (t, i) = (tile, side);
+            if (t, i) == first {
                 break;
             }
-            tile = next;
-            side = other;
-            tiles_inside += 1;
-            if tiles_inside > 2 * corners[c].order as usize {
+            if walk.len() > boundary_sides.len() {
                 return Err(ChainError::NotADisk);
             }
         }
-        vertices.push(BoundaryVertex {
-            tile: t,
-            corner: c,
-            cone_order: cone_order(surface, h, t, c),
-            orbit: (c, orbits[c].class_of[t as usize]),
-            tiles_inside,
-        });
-        (t, i) = (tile, side);
-        if (t, i) == first {
-            break;
-        }
-        if walk.len() > boundary_sides.len() {
+        if walk.len() != boundary_sides.len() {
             return Err(ChainError::NotADisk);
         }
-    }
-    if walk.len() != boundary_sides.len() {
-        return Err(ChainError::NotADisk);
-    }
-    // A closed disk meets each point of its boundary once; a region whose two boundary corners
-    // are one point of the surface is pinched there, and its polygon cannot be laid out.
-    let points: Vec<Partition> = corners
-        .iter()
-        .map(|c| group.generator_cosets(&[c.u, c.v]))
-        .collect();
-    let mut met = std::collections::HashSet::new();
-    for v in &vertices {
-        if !met.insert((v.corner, points[v.corner].class_of[v.tile as usize])) {
-            return Err(ChainError::NotADisk);
+        // A closed disk meets each point of its boundary once; a region whose two boundary corners
+        // are one point of the surface is pinched there, and its polygon cannot be laid out.
+        let points = &self.points;
+        let mut met = std::collections::HashSet::new();
+        for v in &vertices {
+            if !met.insert((v.corner, points[v.corner].class_of[v.tile as usize])) {
+                return Err(ChainError::NotADisk);
+            }
         }
+        Ok(Boundary {
+            sides: walk,
+            vertices,
+        })
     }
-    Ok(Boundary {
-        sides: walk,
-        vertices,
-    })
+
+    /// Reads a region as a chain polygon, trying every starting cone vertex.
+    pub fn chain(&self, region: &[Element]) -> Result<Chain, ChainError> {
+        let surface = self.surface;
+        let boundary = self.boundary(region)?;
+        let cones: Vec<usize> = (0..boundary.vertices.len())
+            .filter(|&i| boundary.vertices[i].cone_order > 1)
+            .collect();
+        let count = cones.len();
+        if count < 2 || !count.is_multiple_of(2) {
+            return Err(ChainError::NotAChain);
+        }
+        let n = count / 2 + 1;
+        let group = &surface.group;
+        let vertex = |j: usize| &boundary.vertices[cones[j % count]];
+        for start in 0..count {
+            let at = |k: usize| vertex(start + k);
+            // B_1 = at(0), B_k = at(k − 1), B_n = at(n − 1), B′_k = at(2n − 1 − k).
+            let mirrored = (2..n).all(|k| at(k - 1).orbit == at(2 * n - 1 - k).orbit);
+            let singles = [0, n - 1].iter().all(|&k| {
+                (0..count)
+                    .filter(|&j| vertex(j).orbit == at(k).orbit)
+                    .count()
+                    == 1
+            });
+            if !mirrored || !singles {
+                continue;
+            }
+            let orders: Vec<u32> = (0..n).map(|k| at(k).cone_order).collect();
+            let rotations: Vec<Element> = (0..n)
+                .map(|k| rotation(surface, at(k).tile, at(k).corner, orders[k]))
+                .collect();
+            let product = rotations.iter().fold(0, |x, &y| group.mul(x, y));
+            if product != 0 {
+                continue;
+            }
+            // B′_k is the image of B_k under h₁⋯h_{k−1}: the same point of the surface.
+            let mut prefix = 0;
+            let mut images_agree = true;
+            for k in 2..n {
+                prefix = group.mul(prefix, rotations[k - 2]);
+                let (b, b_primed) = (at(k - 1), at(2 * n - 1 - k));
+                let moved = group.mul(prefix, b.tile);
+                let points = &self.points[b.corner];
+                if b_primed.corner != b.corner
+                    || points.class_of[moved as usize] != points.class_of[b_primed.tile as usize]
+                {
+                    images_agree = false;
+                    break;
+                }
+            }
+            if images_agree {
+                return Ok(Chain {
+                    cone_vertices: (0..count).map(|j| cones[(start + j) % count]).collect(),
+                    boundary,
+                    rotations,
+                    orders,
+                });
+            }
+        }
+        Err(ChainError::NotAChain)
+    }
 }
 
 /// For each corner type, the H-orbits of its points: double cosets H t <u, v>.
@@ -194,68 +291,6 @@ fn rotation(surface: &Surface, t: Element, c: usize, m: u32) -> Element {
     };
     let tw = group.word(t);
     group.eval(&tw.then(&turn).then(&tw.inverse()))
-}
-
-/// Reads a region as a chain polygon, trying every starting cone vertex.
-pub fn chain(surface: &Surface, h: &Subgroup, region: &[Element]) -> Result<Chain, ChainError> {
-    let boundary = boundary(surface, h, region)?;
-    let cones: Vec<usize> = (0..boundary.vertices.len())
-        .filter(|&i| boundary.vertices[i].cone_order > 1)
-        .collect();
-    let count = cones.len();
-    if count < 2 || !count.is_multiple_of(2) {
-        return Err(ChainError::NotAChain);
-    }
-    let n = count / 2 + 1;
-    let group = &surface.group;
-    let vertex = |j: usize| &boundary.vertices[cones[j % count]];
-    for start in 0..count {
-        let at = |k: usize| vertex(start + k);
-        // B_1 = at(0), B_k = at(k − 1), B_n = at(n − 1), B′_k = at(2n − 1 − k).
-        let mirrored = (2..n).all(|k| at(k - 1).orbit == at(2 * n - 1 - k).orbit);
-        let singles = [0, n - 1].iter().all(|&k| {
-            (0..count)
-                .filter(|&j| vertex(j).orbit == at(k).orbit)
-                .count()
-                == 1
-        });
-        if !mirrored || !singles {
-            continue;
-        }
-        let orders: Vec<u32> = (0..n).map(|k| at(k).cone_order).collect();
-        let rotations: Vec<Element> = (0..n)
-            .map(|k| rotation(surface, at(k).tile, at(k).corner, orders[k]))
-            .collect();
-        let product = rotations.iter().fold(0, |x, &y| group.mul(x, y));
-        if product != 0 {
-            continue;
-        }
-        // B′_k is the image of B_k under h₁⋯h_{k−1}: the same point of the surface.
-        let mut prefix = 0;
-        let mut images_agree = true;
-        for k in 2..n {
-            prefix = group.mul(prefix, rotations[k - 2]);
-            let (b, b_primed) = (at(k - 1), at(2 * n - 1 - k));
-            let moved = group.mul(prefix, b.tile);
-            let c = &surface.polygon.corners[b.corner];
-            let points = group.generator_cosets(&[c.u, c.v]);
-            if b_primed.corner != b.corner
-                || points.class_of[moved as usize] != points.class_of[b_primed.tile as usize]
-            {
-                images_agree = false;
-                break;
-            }
-        }
-        if images_agree {
-            return Ok(Chain {
-                cone_vertices: (0..count).map(|j| cones[(start + j) % count]).collect(),
-                boundary,
-                rotations,
-                orders,
-            });
-        }
-    }
-    Err(ChainError::NotAChain)
 }
 
 /// A cone vector read off any region, chain or not: one boundary copy of each cone point, in

@@ -4,7 +4,7 @@
 //! tile graph yields every chain region made of whole tiles, convex or not — including the ones
 //! whose cone vectors lie elsewhere in the braid orbit than the convex regions' vectors do.
 
-use super::chain::{Chain, chain, cone_order, point_orbits};
+use super::chain::{Chain, Regions, cone_order, point_orbits};
 use crate::allowance::{past, spend};
 use crate::group::{Element, Partition, Subgroup};
 use crate::surface::Surface;
@@ -125,10 +125,11 @@ pub fn cut_chains(
     if cones.len() < 2 {
         return out;
     }
+    let reader = Regions::new(surface, h);
     let mut walk = PathWalk {
         quotient: &quotient,
         surface,
-        h,
+        reader: &reader,
         cones_total: cones.len(),
         on_path: vec![false; quotient.cone.len()],
         path_sides: Vec::new(),
@@ -151,7 +152,7 @@ pub fn cut_chains(
 struct PathWalk<'a> {
     quotient: &'a Quotient,
     surface: &'a Surface,
-    h: &'a Subgroup,
+    reader: &'a Regions<'a>,
     cones_total: usize,
     on_path: Vec<bool>,
     path_sides: Vec<usize>,
@@ -224,7 +225,7 @@ impl PathWalk<'_> {
         if region.len() != cosets.classes {
             return;
         }
-        if let Ok(c) = chain(self.surface, self.h, &region)
+        if let Ok(c) = self.reader.chain(&region)
             && self.seen_vectors.insert(c.rotations.clone())
         {
             self.out.push((region, c));

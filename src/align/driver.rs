@@ -10,7 +10,7 @@
 //! independently. When the orbit holds no such vector the actions differ and no alignment exists;
 //! when a region is no chain, the target's vectors go to the search directly.
 
-use super::chain::{Chain, boundary, chain, star_vector};
+use super::chain::{Chain, Regions, chain, star_vector};
 use super::cut::{CutLimits, cut_chains};
 use super::isomorphism::extend;
 use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
@@ -140,8 +140,9 @@ pub fn chain_vectors(
     limits: &DriverLimits,
 ) -> Vec<ChainVector> {
     let mut out: Vec<ChainVector> = Vec::new();
+    let reader = Regions::new(surface, h);
     let push = |region: &[Element], out: &mut Vec<ChainVector>| {
-        if let Ok(c) = chain(surface, h, region)
+        if let Ok(c) = reader.chain(region)
             && !out.iter().any(|v| v.rotations == c.rotations)
         {
             out.push(ChainVector::of_chain(c, region.to_vec()));
@@ -150,7 +151,7 @@ pub fn chain_vectors(
     if let Some(r) = first {
         push(r, &mut out);
     }
-    let accept = |tiles: &[Element]| chain(surface, h, tiles).is_ok();
+    let accept = |tiles: &[Element]| reader.chain(tiles).is_ok();
     let search = regions_where(
         surface,
         h,
@@ -196,8 +197,9 @@ pub fn star_vectors(
         regions.extend(found.regions.into_iter().map(|r| r.tiles));
     }
     let mut out: Vec<ChainVector> = Vec::new();
+    let reader = Regions::new(surface, h);
     for region in regions {
-        let Ok(b) = boundary(surface, h, &region) else {
+        let Ok(b) = reader.boundary(&region) else {
             continue;
         };
         let cones = b.vertices.iter().filter(|v| v.cone_order > 1).count();

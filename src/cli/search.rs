@@ -58,9 +58,9 @@ pub struct SearchArgs {
     #[arg(long, value_name = "UNITS", conflicts_with = "budget")]
     work: Option<u64>,
     /// Farthest search radius tried when a target's cone points do not close or map within the
-    /// usual 3.5 (each retry 1 farther): 5.5 realizes R29.10 and its dual, and 5 more of genus
-    /// 21–30, for about 14 % more time. The default tries no farther.
-    #[arg(long, default_value_t = SearchLimits::default().radius)]
+    /// usual 3.5 (each retry 1 farther): 5.5 realizes R29.10 and its dual among some 30 more
+    /// maps than 3.5, which tries no farther, in about the same time.
+    #[arg(long, default_value_t = ModelOptions::default().max_radius)]
     max_radius: f64,
     /// Continue an interrupted run from OUT/search/results.progress.jsonl.
     #[arg(long)]
