@@ -54,7 +54,7 @@ pub struct SearchArgs {
     /// state, a cut-path step or a region enumeration step is one unit, a target mesh triangle
     /// mapped 150): the same maps realize on every machine, where the seconds of --budget
     /// realize more on a faster one. 2700000 takes about as long as --budget 2 up to genus 6,
-    /// about twice as long for the whole catalogue (group and matching work is not charged).
+    /// about 1.4 times as long for the whole catalogue (group and matching work is not charged).
     #[arg(long, value_name = "UNITS", conflicts_with = "budget")]
     work: Option<u64>,
     /// Farthest search radius tried when a target's cone points do not close or map within the
