@@ -64,15 +64,6 @@ fn parity(surface: &Surface, t: Element) -> bool {
     surface.group.length(t) % 2 == 1
 }
 
-/// Walks the boundary of a region (a disk of tiles) with the region on the left.
-pub fn boundary(
-    surface: &Surface,
-    h: &Subgroup,
-    region: &[Element],
-) -> Result<Boundary, ChainError> {
-    Regions::new(surface, h).boundary(region)
-}
-
 /// Reads a region as a chain polygon, trying every starting cone vertex.
 pub fn chain(surface: &Surface, h: &Subgroup, region: &[Element]) -> Result<Chain, ChainError> {
     Regions::new(surface, h).chain(region)
@@ -103,6 +94,11 @@ impl<'a> Regions<'a> {
             points,
             orbits: point_orbits(surface, h),
         }
+    }
+
+    /// For each corner type, the H-orbits of its points.
+    pub fn point_orbits(&self) -> &[Partition] {
+        &self.orbits
     }
 
     /// Walks the boundary of a region (a disk of tiles) with the region on the left.
@@ -250,7 +246,7 @@ impl<'a> Regions<'a> {
 }
 
 /// For each corner type, the H-orbits of its points: double cosets H t <u, v>.
-pub(super) fn point_orbits(surface: &Surface, h: &Subgroup) -> Vec<Partition> {
+fn point_orbits(surface: &Surface, h: &Subgroup) -> Vec<Partition> {
     let group = &surface.group;
     surface
         .polygon

@@ -4,7 +4,7 @@
 //! tile graph yields every chain region made of whole tiles, convex or not — including the ones
 //! whose cone vectors lie elsewhere in the braid orbit than the convex regions' vectors do.
 
-use super::chain::{Chain, Regions, cone_order, point_orbits};
+use super::chain::{Chain, Regions, cone_order};
 use crate::allowance::{past, spend};
 use crate::group::{Element, Partition, Subgroup};
 use crate::surface::Surface;
@@ -47,12 +47,12 @@ struct Quotient {
 }
 
 impl Quotient {
-    fn new(surface: &Surface, h: &Subgroup) -> Quotient {
+    /// S/H from the H-orbits of the points of each corner type (`point_of`).
+    fn new(surface: &Surface, h: &Subgroup, point_of: &[Partition]) -> Quotient {
         let group = &surface.group;
         let corners = &surface.polygon.corners;
         let sides = &surface.polygon.sides;
         let l = sides.len();
-        let point_of = point_orbits(surface, h);
         let side_of: Vec<Partition> = sides
             .iter()
             .map(|&s| group.double_cosets(h, &group.subgroup(&[group.generator(s)])))
@@ -67,7 +67,7 @@ impl Quotient {
                 })
                 .collect()
         };
-        let point_base = bases(&point_of);
+        let point_base = bases(point_of);
         let side_base = bases(&side_of);
         let points: usize = point_of.iter().map(|p| p.classes).sum();
         let mut cone = vec![false; points];
@@ -117,7 +117,8 @@ pub fn cut_chains(
     h: &Subgroup,
     limits: CutLimits,
 ) -> Vec<(Vec<Element>, Chain)> {
-    let quotient = Quotient::new(surface, h);
+    let reader = Regions::new(surface, h);
+    let quotient = Quotient::new(surface, h, reader.point_orbits());
     let cones: Vec<usize> = (0..quotient.cone.len())
         .filter(|&p| quotient.cone[p])
         .collect();
@@ -125,7 +126,6 @@ pub fn cut_chains(
     if cones.len() < 2 {
         return out;
     }
-    let reader = Regions::new(surface, h);
     let mut walk = PathWalk {
         quotient: &quotient,
         surface,
