@@ -19,8 +19,9 @@ thread_local! {
 
 /// Runs `f` with `units` of work allowed on this thread, after which [`past`] holds: a search
 /// candidate tried, a braid state, a cut-path step or a region enumeration step is one unit, so
-/// the work stops at the same place on every machine, where a clock stops wherever the machine has got to. The enclosing
-/// allowance is restored afterwards (a worker may run another map's task while it waits).
+/// the work stops at the same place on every machine, where a clock stops wherever the machine
+/// has got to. The enclosing allowance is restored afterwards (a worker may run another map's
+/// task while it waits).
 pub fn with_work<T>(units: u64, f: impl FnOnce() -> T) -> T {
     let outer = WORK_LEFT.with(|w| w.replace(Some(units)));
     let out = f();

@@ -9,6 +9,7 @@
 use super::search::ConeVector;
 use crate::group::{Element, Partition, Subgroup, Word};
 use crate::surface::Surface;
+use std::cell::Cell;
 use thiserror::Error;
 
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
@@ -77,6 +78,9 @@ pub struct Regions<'a> {
     h: &'a Subgroup,
     points: Vec<Partition>,
     orbits: Vec<Partition>,
+    /// Per corner type, the cone order of each H-orbit of points, found when first met (0: not
+    /// yet): the stabiliser's order is the same all along an orbit.
+    cone_orders: Vec<Vec<Cell<u32>>>,
 }
 
 impl<'a> Regions<'a> {
@@ -88,12 +92,27 @@ impl<'a> Regions<'a> {
             .iter()
             .map(|c| group.generator_cosets(&[c.u, c.v]))
             .collect();
+        let orbits = point_orbits(surface, h);
+        let cone_orders = orbits
+            .iter()
+            .map(|o| vec![Cell::new(0); o.classes])
+            .collect();
         Regions {
             surface,
             h,
             points,
-            orbits: point_orbits(surface, h),
+            orbits,
+            cone_orders,
         }
+    }
+
+    /// The cone order of the point at corner c of tile t (see [`cone_order`]).
+    fn cone_order(&self, t: Element, c: usize) -> u32 {
+        let known = &self.cone_orders[c][self.orbits[c].class_of[t as usize] as usize];
+        if known.get() == 0 {
+            known.set(cone_order(self.surface, self.h, t, c));
+        }
+        known.get()
     }
 
     /// For each corner type, the H-orbits of its points.
@@ -103,7 +122,7 @@ impl<'a> Regions<'a> {
 
     /// Walks the boundary of a region (a disk of tiles) with the region on the left.
     pub fn boundary(&self, region: &[Element]) -> Result<Boundary, ChainError> {
-        let (surface, h, orbits) = (self.surface, self.h, &self.orbits);
+        let (surface, orbits) = (self.surface, &self.orbits);
         let group = &surface.group;
         let sides = &surface.polygon.sides;
         let corners = &surface.polygon.corners;
@@ -152,7 +171,7 @@ impl<'a> Regions<'a> {
             vertices.push(BoundaryVertex {
                 tile: t,
                 corner: c,
-                cone_order: cone_order(surface, h, t, c),
+                cone_order: self.cone_order(t, c),
                 orbit: (c, orbits[c].class_of[t as usize]),
                 tiles_inside,
             });

@@ -382,23 +382,23 @@ impl Search<'_> {
     /// The finished region, checked from scratch: every corner convex and χ = 1.
     fn is_disk(&self) -> bool {
         let inside: Vec<bool> = self.state.iter().map(|&s| s == State::Taken).collect();
-        convex_at_every_corner(self.surface, &self.order, &inside).is_ok()
-            && region_euler_characteristic(self.surface, &self.order, &inside) == 1
+        convex_at_every_corner(&self.cycles, &self.order, &inside).is_ok()
+            && region_euler_characteristic(self.surface, &self.cycles, &self.order, &inside) == 1
     }
 }
 
 /// At every corner point of the region its tiles form one arc of ≤ k tiles, or all 2k.
 fn convex_at_every_corner(
-    surface: &Surface,
+    cycles: &CornerCycles,
     tiles: &[Element],
     inside: &[bool],
 ) -> Result<(), RegionDefect> {
     for &t in tiles {
-        for (c, corner) in surface.polygon.corners.iter().enumerate() {
-            let around = surface.tiles_around(t, c);
+        for (c, &order) in cycles.order.iter().enumerate() {
+            let around = &cycles.cycle[c][cycles.point[c][t as usize] as usize];
             let taken: Vec<bool> = around.iter().map(|&x| inside[x as usize]).collect();
             let blocked: Vec<bool> = taken.iter().map(|&x| !x).collect();
-            if !arc_feasible(&taken, &blocked, corner.order as usize) {
+            if !arc_feasible(&taken, &blocked, order) {
                 return Err(RegionDefect::NotConvex { corner: c, tile: t });
             }
         }
@@ -407,7 +407,12 @@ fn convex_at_every_corner(
 }
 
 /// χ of the closed region made of the given tiles: points − sides + tiles.
-fn region_euler_characteristic(surface: &Surface, tiles: &[Element], inside: &[bool]) -> i64 {
+fn region_euler_characteristic(
+    surface: &Surface,
+    cycles: &CornerCycles,
+    tiles: &[Element],
+    inside: &[bool],
+) -> i64 {
     let sides = &surface.polygon.sides;
     let mut shared = 0usize;
     for &t in tiles {
@@ -419,17 +424,8 @@ fn region_euler_characteristic(surface: &Surface, tiles: &[Element], inside: &[b
     }
     let edges = tiles.len() * sides.len() - shared / 2;
     let mut points = 0usize;
-    for c in 0..surface.polygon.corners.len() {
-        let mut seen: Vec<u32> = tiles
-            .iter()
-            .map(|&t| {
-                surface
-                    .tiles_around(t, c)
-                    .into_iter()
-                    .min()
-                    .expect("a corner has tiles")
-            })
-            .collect();
+    for point in &cycles.point {
+        let mut seen: Vec<u32> = tiles.iter().map(|&t| point[t as usize]).collect();
         seen.sort_unstable();
         seen.dedup();
         points += seen.len();
@@ -546,8 +542,9 @@ pub fn check_region(
     if count != tiles.len() {
         return Err(RegionDefect::Disconnected);
     }
-    convex_at_every_corner(surface, tiles, &inside)?;
-    let chi = region_euler_characteristic(surface, tiles, &inside);
+    let cycles = CornerCycles::new(surface);
+    convex_at_every_corner(&cycles, tiles, &inside)?;
+    let chi = region_euler_characteristic(surface, &cycles, tiles, &inside);
     if chi != 1 {
         return Err(RegionDefect::NotDisk(chi));
     }
