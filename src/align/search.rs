@@ -357,6 +357,73 @@ fn corner_rotation(
     (rotation, element)
 }
 
+/// The rotations about the candidate corners, found once per search rather than at every node,
+/// and the candidates by the image of their rotation: once the images of h₁ … h_k generate a
+/// subgroup holding h_{k+1}, its image is known and only the corners with that image can follow.
+struct ImageIndex {
+    /// One per distinct order of the target's cone points.
+    orders: Vec<RotationsOfOrder>,
+}
+
+/// The rotations by 2π/m about the candidates, for one m.
+struct RotationsOfOrder {
+    m: u32,
+    /// Per candidate: its rotation and π of it; None where m does not divide its order.
+    rotations: Vec<Option<(Isometry, Element)>>,
+    /// The candidates of each image, nearest first.
+    by_image: HashMap<Element, Vec<usize>>,
+}
+
+impl ImageIndex {
+    fn new(group: &Group, geometry: Geometry, candidates: &[CornerPoint], orders: &[u32]) -> Self {
+        let mut distinct: Vec<u32> = orders.to_vec();
+        distinct.sort_unstable();
+        distinct.dedup();
+        let orders = distinct
+            .into_iter()
+            .map(|m| {
+                let rotations: Vec<Option<(Isometry, Element)>> = candidates
+                    .iter()
+                    .map(|c| {
+                        c.order
+                            .is_multiple_of(m)
+                            .then(|| corner_rotation(group, geometry, c, m))
+                    })
+                    .collect();
+                let mut by_image: HashMap<Element, Vec<usize>> = HashMap::new();
+                for (i, r) in rotations.iter().enumerate() {
+                    if let Some((_, e)) = r {
+                        by_image.entry(*e).or_default().push(i);
+                    }
+                }
+                RotationsOfOrder {
+                    m,
+                    rotations,
+                    by_image,
+                }
+            })
+            .collect();
+        ImageIndex { orders }
+    }
+
+    fn of(&self, m: u32) -> &RotationsOfOrder {
+        self.orders
+            .iter()
+            .find(|o| o.m == m)
+            .expect("every order of the target is indexed")
+    }
+
+    /// The rotation by 2π/m about candidate i (m divides its order).
+    fn rotation(&self, m: u32, i: usize) -> (Isometry, Element) {
+        self.of(m).rotations[i].expect("m divides the corner's order")
+    }
+
+    /// The candidates whose rotation by 2π/m has this image, nearest first.
+    fn with_image(&self, m: u32, image: Element) -> &[usize] {
+        self.of(m).by_image.get(&image).map_or(&[], |v| &v[..])
+    }
+}
+
 /// The fixed point inside the disk of an elliptic orientation-preserving isometry, if it is one.
 fn elliptic_fixed_point(y: &Isometry) -> Option<Complex> {
     if y.is_reflection() || y.geometry != Geometry::Hyperbolic {
@@ -430,11 +497,15 @@ struct Search<'a> {
     group: &'a Group,
     triangle: &'a Triangle,
     candidates: &'a [CornerPoint],
+    /// The candidates by the image of their rotation, for the levels whose image is forced.
+    by_image: &'a ImageIndex,
     limits: SearchLimits,
     stats: SearchStats,
     chosen: Vec<(usize, Isometry, Element)>,
     /// prefixes[i] = y₁⋯y_{i+1}, so B′_k = prefixes[k − 2](B_k).
     prefixes: Vec<Isometry>,
+    /// The partial isomorphisms of the levels that were not forced, innermost last.
+    partial: Vec<Isomorphism>,
     found: Vec<(Vec<PlacedCone>, Vec<Complex>, Isomorphism, SearchStats)>,
     /// Alignments wanted, and the nodes after which the search stops once it has one.
     wanted: usize,
@@ -515,6 +586,7 @@ pub fn align_many(
         return Err(fail(FailureReason::NotHyperbolic, SearchStats::default()));
     }
     let candidates = &tiling.corners[..];
+    let by_image = ImageIndex::new(group, triangle.geometry, candidates, &target.orders);
     let mut search = Search {
         target,
         group,
@@ -524,9 +596,11 @@ pub fn align_many(
             ..Default::default()
         },
         candidates,
+        by_image: &by_image,
         limits,
         chosen: Vec::new(),
         prefixes: Vec::new(),
+        partial: Vec::new(),
         found: Vec::new(),
         wanted: wanted.max(1),
         node_cap: limits.max_nodes,
@@ -555,9 +629,15 @@ pub fn align_many(
         }
         let c = search.candidates[first].clone();
         let (rotation, element) = corner_rotation(group, triangle.geometry, &c, target.orders[0]);
+        // h₁ ↦ π(y₁) alone must already be an isomorphism of the cyclic groups.
+        let Ok(phi) = extend(target.group, &target.rotations[..1], group, &[element]) else {
+            continue;
+        };
         search.chosen.push((first, rotation, element));
         search.prefixes.push(rotation);
+        search.partial.push(phi);
         search.descend(rotation);
+        search.partial.pop();
         search.prefixes.pop();
         search.chosen.pop();
     }
@@ -634,17 +714,37 @@ impl Search<'_> {
             return;
         }
         let m = self.target.orders[k];
-        for i in 0..self.candidates.len() {
-            if !self.candidates[i].order.is_multiple_of(m) || self.chosen.iter().any(|c| c.0 == i) {
+        // See ImageIndex: a forced image needs no isomorphism check either.
+        let forced = self
+            .partial
+            .last()
+            .and_then(|phi| phi.apply(self.target.rotations[k]));
+        let all: Vec<usize>;
+        let choices: &[usize] = match forced {
+            Some(e) => self.by_image.with_image(m, e),
+            None => {
+                all = (0..self.candidates.len())
+                    .filter(|&i| self.candidates[i].order.is_multiple_of(m))
+                    .collect();
+                &all
+            }
+        };
+        for &i in choices {
+            if self.chosen.iter().any(|c| c.0 == i) {
                 continue;
             }
-            let c = self.candidates[i].clone();
-            let (rotation, element) = corner_rotation(self.group, self.triangle.geometry, &c, m);
+            let (rotation, element) = self.by_image.rotation(m, i);
             self.chosen.push((i, rotation, element));
             let next = product.compose(&rotation);
             self.prefixes.push(next);
-            if self.chain_can_close() && self.partial_isomorphism().is_some() {
+            if !self.chain_can_close() {
+                self.stats.backtracks += 1;
+            } else if forced.is_some() {
                 self.descend(next);
+            } else if let Some(phi) = self.partial_isomorphism() {
+                self.partial.push(phi);
+                self.descend(next);
+                self.partial.pop();
             } else {
                 self.stats.backtracks += 1;
             }
@@ -786,5 +886,62 @@ impl Search<'_> {
             transform: location.transform,
             distance: geometry.distance(Complex::ZERO, z),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalog::{Catalogue, MapRef};
+    use crate::regular::RegularMap;
+
+    #[test]
+    fn the_image_index_lists_every_usable_corner_once_under_its_rotations_image() {
+        let catalogue = Catalogue::shipped();
+        let mut checked = 0;
+        for entry in catalogue
+            .entries
+            .iter()
+            .filter(|e| (2..=4).contains(&e.genus) && e.listed_reflexible)
+        {
+            let map = MapRef { entry, dual: false };
+            let (p, q) = map.pq();
+            let group = RegularMap::build(map).unwrap().group;
+            let tiling = Tiling::new(&group, p, q, 2.5);
+            let mut orders = vec![2, p, q];
+            orders.extend((2..p.max(q)).filter(|d| p % d == 0 || q % d == 0));
+            let index = ImageIndex::new(&group, tiling.triangle.geometry, &tiling.corners, &orders);
+            for &m in &orders {
+                let of = index.of(m);
+                let mut listed = vec![0; tiling.corners.len()];
+                for (&image, list) in &of.by_image {
+                    assert!(list.windows(2).all(|w| w[0] < w[1]), "nearest first");
+                    for &i in list {
+                        listed[i] += 1;
+                        let (rotation, element) = index.rotation(m, i);
+                        assert_eq!(element, image);
+                        assert_eq!(group.element_order(element), m);
+                        // The rotation turns about the corner, by 2π/m.
+                        let c = &tiling.corners[i];
+                        assert!((rotation.apply(c.point) - c.point).abs() < 1e-9);
+                        let mut power = Isometry::identity(tiling.triangle.geometry);
+                        for _ in 0..m {
+                            power = power.compose(&rotation);
+                        }
+                        assert!(power.approx_eq(&Isometry::identity(power.geometry), 1e-7));
+                    }
+                }
+                for (i, c) in tiling.corners.iter().enumerate() {
+                    assert_eq!(
+                        listed[i],
+                        usize::from(c.order.is_multiple_of(m)),
+                        "{}",
+                        map.name()
+                    );
+                }
+            }
+            checked += 1;
+        }
+        assert!(checked > 20, "only {checked} maps");
     }
 }
