@@ -246,6 +246,9 @@ pub(super) trait Conjugation {
     fn conjugate(&self, x: Element, y: Element) -> Element;
     fn inverse(&self, x: Element) -> Element;
     fn product_order(&self, x: Element, y: Element) -> u32;
+    /// Replaces a vector by one representative of its class under simultaneous conjugation,
+    /// where the walk may identify conjugate vectors (by default it does not).
+    fn canonical(&self, _v: &mut [Element]) {}
 }
 
 impl Conjugation for Group {
@@ -324,6 +327,87 @@ impl Conjugation for Cayley {
     }
 }
 
+/// A braid walk up to simultaneous conjugation by H: an isomorphism onto the map's vector
+/// extends from a vector exactly when it extends from its conjugates, so the walk keeps one of
+/// each class and covers |H : Z(H)| times as much of the orbit in the same states.
+pub(super) struct UpToConjugacy<'a> {
+    table: &'a Cayley,
+    /// Per element, the least of its conjugates, and the elements conjugating it there, one per
+    /// coset of the centre (the others conjugate every vector alike).
+    least: Vec<Element>,
+    to_least: Vec<Vec<Element>>,
+}
+
+impl<'a> UpToConjugacy<'a> {
+    pub(super) fn new(table: &'a Cayley) -> Self {
+        let m = table.elements.len() as Element;
+        let centre: Vec<Element> = (0..m)
+            .filter(|&z| (0..m).all(|x| table.mul(z, x) == table.mul(x, z)))
+            .collect();
+        let (mut least, mut to_least) = (Vec::new(), Vec::new());
+        for x in 0..m {
+            let conjugates: Vec<Element> = (0..m).map(|g| table.conjugate(x, g)).collect();
+            let low = *conjugates.iter().min().expect("a group is not empty");
+            let mut covered = vec![false; m as usize];
+            let mut by = Vec::new();
+            for g in (0..m).filter(|&g| conjugates[g as usize] == low) {
+                if !covered[g as usize] {
+                    by.push(g);
+                    for &z in &centre {
+                        covered[table.mul(g, z) as usize] = true;
+                    }
+                }
+            }
+            least.push(low);
+            to_least.push(by);
+        }
+        UpToConjugacy {
+            table,
+            least,
+            to_least,
+        }
+    }
+}
+
+impl Conjugation for UpToConjugacy<'_> {
+    fn conjugate(&self, x: Element, y: Element) -> Element {
+        self.table.conjugate(x, y)
+    }
+
+    fn inverse(&self, x: Element) -> Element {
+        self.table.inverse(x)
+    }
+
+    fn product_order(&self, x: Element, y: Element) -> u32 {
+        self.table.product_order(x, y)
+    }
+
+    /// The lexicographically least conjugate: its first entry is the least of its class, and
+    /// only the elements taking it there need comparing on the rest.
+    fn canonical(&self, v: &mut [Element]) {
+        let Some(&first) = v.first() else {
+            return;
+        };
+        debug_assert!(self.least[first as usize] <= first);
+        let by = &self.to_least[first as usize];
+        let mut best = by[0];
+        for &g in &by[1..] {
+            for &x in &v[1..] {
+                let (a, b) = (self.table.conjugate(x, g), self.table.conjugate(x, best));
+                if a != b {
+                    if a < b {
+                        best = g;
+                    }
+                    break;
+                }
+            }
+        }
+        for x in v.iter_mut() {
+            *x = self.table.conjugate(*x, best);
+        }
+    }
+}
+
 /// The result of a walk over a braid orbit.
 pub struct BraidSearch {
     pub found: Option<(Vec<Element>, Vec<u32>, Vec<i32>)>,
@@ -371,7 +455,7 @@ pub fn braid_to(
         Some(table) => {
             let start: Vec<Element> = h.iter().map(|x| table.number[x]).collect();
             let mut walk = walk_orbit(
-                &table,
+                &UpToConjugacy::new(&table),
                 &start,
                 h_orders,
                 v_orders,
@@ -385,9 +469,11 @@ pub fn braid_to(
                     )
                 },
             );
-            if let Some((w, _, _)) = &mut walk.found {
-                for x in w.iter_mut() {
-                    *x = table.elements[*x as usize];
+            // The walk found a conjugate of the braided vector: report the braided vector itself.
+            if let Some((w, orders, braid)) = &mut walk.found {
+                (*w, *orders) = (h.to_vec(), h_orders.to_vec());
+                for &mv in braid.iter() {
+                    braid_move(source, w, orders, mv.unsigned_abs() as usize - 1, mv < 0);
                 }
             }
             walk
@@ -429,10 +515,11 @@ pub(super) fn walk_orbit<C: Conjugation>(
     // States flat, n entries each, with the move that reached them; a new vector is copied only
     // once it is known to be new.
     let mut vectors: Vec<Element> = h.to_vec();
+    group.canonical(&mut vectors);
     let mut all_orders: Vec<u32> = h_orders.to_vec();
     let mut came_from: Vec<(usize, i32)> = vec![(usize::MAX, 0)];
     let mut seen: HashSet<Vec<Element>, BuildHasherDefault<VectorHasher>> = HashSet::default();
-    seen.insert(h.to_vec());
+    seen.insert(vectors.clone());
     let (mut next, mut next_orders) = (vec![0; n], vec![0; n]);
     let mut head = 0;
     while head < came_from.len() {
@@ -477,6 +564,7 @@ pub(super) fn walk_orbit<C: Conjugation>(
                 next.copy_from_slice(&vectors[head * n..(head + 1) * n]);
                 next_orders.copy_from_slice(&all_orders[head * n..(head + 1) * n]);
                 braid_move(group, &mut next, &mut next_orders, i, inverse);
+                group.canonical(&mut next);
                 if !seen.contains(&next[..]) {
                     seen.insert(next.clone());
                     vectors.extend_from_slice(&next);

@@ -568,3 +568,87 @@ fn braid_walks_in_a_multiplication_table_match_walks_in_the_group() {
     }
     assert!(compared > 10, "only {compared} walks compared");
 }
+
+#[test]
+fn braid_walks_up_to_conjugacy_reach_the_same_vectors_in_fewer_states() {
+    use super::driver::{Cayley, Conjugation, UpToConjugacy, WalkLimits, braid_move, walk_orbit};
+    let mut compared = 0;
+    let mut seed: u64 = 777;
+    for (ts, chained) in
+        chained_targets(&[("tetrahedron", "M"), ("cube", "N"), ("hosohedron-4", "MN")])
+    {
+        for (t, c) in chained {
+            let g = &ts.surface.group;
+            let table = Cayley::of(g, &c.rotations).unwrap();
+            let m = table.elements.len() as Element;
+            // A vector of the same orbit, some braid moves away, then conjugated.
+            let (mut v, mut v_orders) = (c.rotations.clone(), c.orders.clone());
+            for _ in 0..6 {
+                random_braid_move(g, &mut v, &mut v_orders, &mut seed);
+            }
+            let by = seed % m as u64;
+            let v: Vec<Element> = v
+                .iter()
+                .map(|x| table.conjugate(table.number[x], by as Element))
+                .collect();
+            let pairs: Vec<u32> = v
+                .windows(2)
+                .map(|p| table.product_order(p[0], p[1]))
+                .collect();
+            let conjugate_of_v = |w: &[Element]| {
+                (0..m).any(|h| w.iter().zip(&v).all(|(&x, &y)| table.conjugate(x, h) == y))
+            };
+            let start: Vec<_> = c.rotations.iter().map(|x| table.number[x]).collect();
+            let limits = WalkLimits::states(20_000);
+            let plain = walk_orbit(
+                &table,
+                &start,
+                &c.orders,
+                &v_orders,
+                &pairs,
+                limits,
+                conjugate_of_v,
+            );
+            let classes = UpToConjugacy::new(&table);
+            let quotient = walk_orbit(
+                &classes,
+                &start,
+                &c.orders,
+                &v_orders,
+                &pairs,
+                limits,
+                conjugate_of_v,
+            );
+            assert!(plain.found.is_some(), "{}", t.id);
+            let (_, _, braid) = quotient
+                .found
+                .expect("the walk up to conjugacy reaches v too");
+            assert!(
+                quotient.states <= plain.states,
+                "{}: {} > {}",
+                t.id,
+                quotient.states,
+                plain.states
+            );
+            // Its braid, applied to the start itself, gives a conjugate of v.
+            let (mut w, mut w_orders) = (start.clone(), c.orders.clone());
+            for &mv in &braid {
+                braid_move(
+                    &table,
+                    &mut w,
+                    &mut w_orders,
+                    mv.unsigned_abs() as usize - 1,
+                    mv < 0,
+                );
+            }
+            assert!(
+                conjugate_of_v(&w),
+                "{}: the braid reaches v up to conjugacy",
+                t.id
+            );
+            assert_eq!(w_orders, v_orders);
+            compared += 1;
+        }
+    }
+    assert!(compared > 10, "only {compared} walks compared");
+}
