@@ -517,55 +517,65 @@ fn class_profiles_are_kept_by_braid_moves() {
     assert!(walked > 10, "only {walked} vectors walked");
 }
 
-#[test]
-fn braid_walks_in_a_multiplication_table_match_walks_in_the_group() {
-    use super::driver::{Cayley, WalkLimits, walk_orbit};
-    let mut compared = 0;
-    let mut seed: u64 = 12345;
+/// Calls `f` with each chain vector of the small targets' regions (in its target's group) and a
+/// vector of the same braid orbit, six seeded random moves away, with its orders.
+fn with_braided_vectors(
+    seed: u64,
+    mut f: impl FnMut(&Group, &Target, &chain::Chain, Vec<Element>, Vec<u32>),
+) {
+    let mut seed = seed;
     for (ts, chained) in
         chained_targets(&[("tetrahedron", "M"), ("cube", "N"), ("hosohedron-4", "MN")])
     {
         for (t, c) in chained {
             let g = &ts.surface.group;
-            // A vector of the same orbit, some braid moves away.
             let (mut v, mut v_orders) = (c.rotations.clone(), c.orders.clone());
             for _ in 0..6 {
                 random_braid_move(g, &mut v, &mut v_orders, &mut seed);
             }
-            let pairs: Vec<u32> = v
-                .windows(2)
-                .map(|p| g.element_order(g.mul(p[0], p[1])))
-                .collect();
-            let in_group = walk_orbit(
-                g,
-                &c.rotations,
-                &c.orders,
-                &v_orders,
-                &pairs,
-                WalkLimits::states(5000),
-                |w| w == &v[..],
-            );
-            let table = Cayley::of(g, &c.rotations).unwrap();
-            let start: Vec<_> = c.rotations.iter().map(|x| table.number[x]).collect();
-            let in_table = walk_orbit(
-                &table,
-                &start,
-                &c.orders,
-                &v_orders,
-                &pairs,
-                WalkLimits::states(5000),
-                |w| {
-                    w.iter()
-                        .map(|&i| table.elements[i as usize])
-                        .eq(v.iter().copied())
-                },
-            );
-            assert_eq!(in_group.states, in_table.states, "{}", t.id);
-            let (a, b) = (in_group.found.unwrap(), in_table.found.unwrap());
-            assert_eq!(a.2, b.2, "{}: the same braid", t.id);
-            compared += 1;
+            f(g, &t, &c, v, v_orders);
         }
     }
+}
+
+#[test]
+fn braid_walks_in_a_multiplication_table_match_walks_in_the_group() {
+    use super::driver::{Cayley, WalkLimits, walk_orbit};
+    let mut compared = 0;
+    with_braided_vectors(12345, |g, t, c, v, v_orders| {
+        let pairs: Vec<u32> = v
+            .windows(2)
+            .map(|p| g.element_order(g.mul(p[0], p[1])))
+            .collect();
+        let in_group = walk_orbit(
+            g,
+            &c.rotations,
+            &c.orders,
+            &v_orders,
+            &pairs,
+            WalkLimits::states(5000),
+            |w| w == &v[..],
+        );
+        let table = Cayley::of(g, &c.rotations).unwrap();
+        let start: Vec<_> = c.rotations.iter().map(|x| table.number[x]).collect();
+        let in_table = walk_orbit(
+            &table,
+            &start,
+            &c.orders,
+            &v_orders,
+            &pairs,
+            WalkLimits::states(5000),
+            |w| {
+                w.iter()
+                    .map(|&i| table.elements[i as usize])
+                    .eq(v.iter().copied())
+            },
+        );
+        assert_eq!(in_group.states, in_table.states, "{}", t.id);
+        let (a, b) = (in_group.found.unwrap(), in_table.found.unwrap());
+        assert_eq!(a.2, b.2, "{}: the same braid", t.id);
+        compared += 1;
+    });
     assert!(compared > 10, "only {compared} walks compared");
 }
 
@@ -573,82 +583,72 @@ fn braid_walks_in_a_multiplication_table_match_walks_in_the_group() {
 fn braid_walks_up_to_conjugacy_reach_the_same_vectors_in_fewer_states() {
     use super::driver::{Cayley, Conjugation, UpToConjugacy, WalkLimits, braid_move, walk_orbit};
     let mut compared = 0;
-    let mut seed: u64 = 777;
-    for (ts, chained) in
-        chained_targets(&[("tetrahedron", "M"), ("cube", "N"), ("hosohedron-4", "MN")])
-    {
-        for (t, c) in chained {
-            let g = &ts.surface.group;
-            let table = Cayley::of(g, &c.rotations).unwrap();
-            let m = table.elements.len() as Element;
-            // A vector of the same orbit, some braid moves away, then conjugated.
-            let (mut v, mut v_orders) = (c.rotations.clone(), c.orders.clone());
-            for _ in 0..6 {
-                random_braid_move(g, &mut v, &mut v_orders, &mut seed);
-            }
-            let by = seed % m as u64;
-            let v: Vec<Element> = v
-                .iter()
-                .map(|x| table.conjugate(table.number[x], by as Element))
-                .collect();
-            let pairs: Vec<u32> = v
-                .windows(2)
-                .map(|p| table.product_order(p[0], p[1]))
-                .collect();
-            let conjugate_of_v = |w: &[Element]| {
-                (0..m).any(|h| w.iter().zip(&v).all(|(&x, &y)| table.conjugate(x, h) == y))
-            };
-            let start: Vec<_> = c.rotations.iter().map(|x| table.number[x]).collect();
-            let limits = WalkLimits::states(20_000);
-            let plain = walk_orbit(
+    with_braided_vectors(777, |g, t, c, v, v_orders| {
+        let table = Cayley::of(g, &c.rotations).unwrap();
+        let m = table.elements.len() as Element;
+        // The braided vector conjugated too, by an element of H picked from the vector.
+        let by = v.iter().fold(0, |s: u64, &x| s.wrapping_mul(31) + x as u64) % m as u64;
+        let v: Vec<Element> = v
+            .iter()
+            .map(|x| table.conjugate(table.number[x], by as Element))
+            .collect();
+        let pairs: Vec<u32> = v
+            .windows(2)
+            .map(|p| table.product_order(p[0], p[1]))
+            .collect();
+        let conjugate_of_v = |w: &[Element]| {
+            (0..m).any(|h| w.iter().zip(&v).all(|(&x, &y)| table.conjugate(x, h) == y))
+        };
+        let start: Vec<_> = c.rotations.iter().map(|x| table.number[x]).collect();
+        let limits = WalkLimits::states(20_000);
+        let plain = walk_orbit(
+            &table,
+            &start,
+            &c.orders,
+            &v_orders,
+            &pairs,
+            limits,
+            conjugate_of_v,
+        );
+        let classes = UpToConjugacy::new(&table);
+        let quotient = walk_orbit(
+            &classes,
+            &start,
+            &c.orders,
+            &v_orders,
+            &pairs,
+            limits,
+            conjugate_of_v,
+        );
+        assert!(plain.found.is_some(), "{}", t.id);
+        let (_, _, braid) = quotient
+            .found
+            .expect("the walk up to conjugacy reaches v too");
+        assert!(
+            quotient.states <= plain.states,
+            "{}: {} > {}",
+            t.id,
+            quotient.states,
+            plain.states
+        );
+        // Its braid, applied to the start itself, gives a conjugate of v.
+        let (mut w, mut w_orders) = (start.clone(), c.orders.clone());
+        for &mv in &braid {
+            braid_move(
                 &table,
-                &start,
-                &c.orders,
-                &v_orders,
-                &pairs,
-                limits,
-                conjugate_of_v,
+                &mut w,
+                &mut w_orders,
+                mv.unsigned_abs() as usize - 1,
+                mv < 0,
             );
-            let classes = UpToConjugacy::new(&table);
-            let quotient = walk_orbit(
-                &classes,
-                &start,
-                &c.orders,
-                &v_orders,
-                &pairs,
-                limits,
-                conjugate_of_v,
-            );
-            assert!(plain.found.is_some(), "{}", t.id);
-            let (_, _, braid) = quotient
-                .found
-                .expect("the walk up to conjugacy reaches v too");
-            assert!(
-                quotient.states <= plain.states,
-                "{}: {} > {}",
-                t.id,
-                quotient.states,
-                plain.states
-            );
-            // Its braid, applied to the start itself, gives a conjugate of v.
-            let (mut w, mut w_orders) = (start.clone(), c.orders.clone());
-            for &mv in &braid {
-                braid_move(
-                    &table,
-                    &mut w,
-                    &mut w_orders,
-                    mv.unsigned_abs() as usize - 1,
-                    mv < 0,
-                );
-            }
-            assert!(
-                conjugate_of_v(&w),
-                "{}: the braid reaches v up to conjugacy",
-                t.id
-            );
-            assert_eq!(w_orders, v_orders);
-            compared += 1;
         }
-    }
+        assert!(
+            conjugate_of_v(&w),
+            "{}: the braid reaches v up to conjugacy",
+            t.id
+        );
+        assert_eq!(w_orders, v_orders);
+        compared += 1;
+    });
     assert!(compared > 10, "only {compared} walks compared");
 }
