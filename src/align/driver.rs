@@ -332,9 +332,8 @@ impl Conjugation for Cayley {
 /// each class and covers |H : Z(H)| times as much of the orbit in the same states.
 pub(super) struct UpToConjugacy<'a> {
     table: &'a Cayley,
-    /// Per element, the least of its conjugates, and the elements conjugating it there, one per
-    /// coset of the centre (the others conjugate every vector alike).
-    least: Vec<Element>,
+    /// Per element, the elements conjugating it to the least of its conjugates, one per coset of
+    /// the centre (the others conjugate every vector alike).
     to_least: Vec<Vec<Element>>,
 }
 
@@ -344,7 +343,7 @@ impl<'a> UpToConjugacy<'a> {
         let centre: Vec<Element> = (0..m)
             .filter(|&z| (0..m).all(|x| table.mul(z, x) == table.mul(x, z)))
             .collect();
-        let (mut least, mut to_least) = (Vec::new(), Vec::new());
+        let mut to_least = Vec::new();
         for x in 0..m {
             let conjugates: Vec<Element> = (0..m).map(|g| table.conjugate(x, g)).collect();
             let low = *conjugates.iter().min().expect("a group is not empty");
@@ -358,14 +357,9 @@ impl<'a> UpToConjugacy<'a> {
                     }
                 }
             }
-            least.push(low);
             to_least.push(by);
         }
-        UpToConjugacy {
-            table,
-            least,
-            to_least,
-        }
+        UpToConjugacy { table, to_least }
     }
 }
 
@@ -388,7 +382,6 @@ impl Conjugation for UpToConjugacy<'_> {
         let Some(&first) = v.first() else {
             return;
         };
-        debug_assert!(self.least[first as usize] <= first);
         let by = &self.to_least[first as usize];
         let mut best = by[0];
         for &g in &by[1..] {
