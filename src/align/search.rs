@@ -370,6 +370,8 @@ struct RotationsOfOrder {
     m: u32,
     /// Per candidate: its rotation and π of it; None where m does not divide its order.
     rotations: Vec<Option<(Isometry, Element)>>,
+    /// The candidates m divides the order of, nearest first: the choices where no image is forced.
+    usable: Vec<usize>,
     /// The candidates of each image, nearest first.
     by_image: HashMap<Element, Vec<usize>>,
 }
@@ -396,9 +398,13 @@ impl ImageIndex {
                         by_image.entry(*e).or_default().push(i);
                     }
                 }
+                let usable = (0..rotations.len())
+                    .filter(|&i| rotations[i].is_some())
+                    .collect();
                 RotationsOfOrder {
                     m,
                     rotations,
+                    usable,
                     by_image,
                 }
             })
@@ -627,8 +633,7 @@ pub fn align_many(
         if search.stopped() {
             break;
         }
-        let c = search.candidates[first].clone();
-        let (rotation, element) = corner_rotation(group, triangle.geometry, &c, target.orders[0]);
+        let (rotation, element) = by_image.rotation(target.orders[0], first);
         // h₁ ↦ π(y₁) alone must already be an isomorphism of the cyclic groups.
         let Ok(phi) = extend(target.group, &target.rotations[..1], group, &[element]) else {
             continue;
@@ -719,15 +724,9 @@ impl Search<'_> {
             .partial
             .last()
             .and_then(|phi| phi.apply(self.target.rotations[k]));
-        let all: Vec<usize>;
         let choices: &[usize] = match forced {
             Some(e) => self.by_image.with_image(m, e),
-            None => {
-                all = (0..self.candidates.len())
-                    .filter(|&i| self.candidates[i].order.is_multiple_of(m))
-                    .collect();
-                &all
-            }
+            None => &self.by_image.of(m).usable,
         };
         for &i in choices {
             if self.chosen.iter().any(|c| c.0 == i) {
