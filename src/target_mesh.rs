@@ -625,9 +625,9 @@ pub struct TargetMesher<'a> {
 }
 
 enum Prepared {
-    // Boxed: one mesher per model build, and the wheel's variant is a number.
+    // Boxed: one mesher per model build, and the wheel's variant is two numbers.
     Doubled(Box<(Group, Embedding, [bool; 3])>),
-    Wheel(u32),
+    Wheel { spokes: u32, rings: u32 },
 }
 
 impl<'a> TargetMesher<'a> {
@@ -642,7 +642,7 @@ impl<'a> TargetMesher<'a> {
                 let chopped = [Chops::M, Chops::N, Chops::O].map(|c| chops.contains(c));
                 Prepared::Doubled(Box::new((base_map.group, embedding, chopped)))
             }
-            Shape::Wheel(spokes) => Prepared::Wheel(spokes),
+            Shape::Wheel { spokes, rings } => Prepared::Wheel { spokes, rings },
         };
         Ok(TargetMesher { surface, shape })
     }
@@ -655,7 +655,9 @@ impl<'a> TargetMesher<'a> {
                 let (group, embedding, chopped) = base.as_ref();
                 target_mesh(group, embedding, *chopped, params)
             }
-            Prepared::Wheel(spokes) => wheel::wheel_mesh(self.surface, *spokes, params),
+            Prepared::Wheel { spokes, rings } => {
+                wheel::wheel_mesh(self.surface, *spokes, *rings, params)
+            }
         }
     }
 }
@@ -758,18 +760,24 @@ mod tests {
     /// (that its tiles are rigid copies of one another is tested beside the wheel's mesh).
     #[test]
     fn every_wheel_mesh_is_a_closed_surface_of_its_genus() {
-        for n in 2..=crate::target::MAX_WHEEL_SPOKES {
+        let wheels = (1..=crate::target::MAX_WHEEL_RINGS)
+            .flat_map(|r| (2..=crate::target::most_spokes(r)).map(move |n| (n, r)));
+        for (n, r) in wheels {
             for resolution in 2..=wheel::MAX_RESOLUTION {
-                let ts = TargetSurface::wheel(n).unwrap();
+                let ts = TargetSurface::wheel(n, r).unwrap();
                 let params = MeshParams {
                     resolution,
                     ..Default::default()
                 };
                 let mesh = target_mesh_of(&ts, &params).unwrap();
-                let label = format!("wheel-{n} at resolution {resolution}");
+                let label = format!("{} at resolution {resolution}", ts.base);
                 Fans::new(mesh.positions.len(), &mesh.triangles, &[])
                     .unwrap_or_else(|err| panic!("{label}: {err}"));
-                assert_eq!(mesh.euler_characteristic(), 2 - 2 * n as i64, "{label}");
+                assert_eq!(
+                    mesh.euler_characteristic(),
+                    2 - 2 * (n * r) as i64,
+                    "{label}"
+                );
                 assert!(mesh.signed_volume() > 0.0, "{label}: faces point inward");
                 let solid = crate::fabricate::mesh::TriMesh {
                     positions: mesh.positions.clone(),

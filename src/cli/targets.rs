@@ -12,7 +12,8 @@ use std::fmt::Write as _;
 /// the chopped corner types (M face centres, N vertices, O edge midpoints), then the order of H_T
 /// and a letter among the classes of that order (ordered by signature, then by a shortlex key).
 /// `wheel-<n>/<|H_T|><letter>` is the thickened wheel of n spokes (a hub, n spokes, a ring), of
-/// genus n, whose rotations D_n are rotations of space.
+/// genus n, whose rotations D_n are rotations of space; `wheel-<n>x2/…` has a second ring outside
+/// the first, joined to it by n more spokes, and genus 2n.
 #[derive(clap::Args)]
 pub struct TargetsArgs {
     /// Only targets of this genus.

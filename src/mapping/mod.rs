@@ -10,6 +10,7 @@ pub mod split;
 
 use crate::align::Alignment;
 use crate::align::chain::Chain;
+use crate::geometry::{Complex, Geometry, Isometry};
 use crate::group::{Element, Group};
 use crate::target::TargetSurface;
 use crate::target_mesh::TargetMesh;
@@ -18,6 +19,7 @@ use glam::DVec3;
 use layout::{Partner, along, mean_value_weights, smooth_periodic, to_klein, tutte};
 use split::{PiecePoint, Tiling};
 use std::collections::HashMap;
+use std::f64::consts::TAU;
 use thiserror::Error;
 
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
@@ -117,6 +119,12 @@ pub struct MappingInput<'a> {
 
 /// Builds the space model.
 pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError> {
+    let mut tiling = Tiling::new(input.map_group, input.p, input.q);
+    let (alignment, shift) = recentred(input.alignment, input.map_group, &tiling);
+    let input = &MappingInput {
+        alignment: &alignment,
+        ..*input
+    };
     let n = input.resolution;
     let target_group = &input.target.surface.group;
     let sides = input.target.surface.polygon.sides.len();
@@ -133,7 +141,7 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
     }
     let walk = boundary.sides.len();
     let nominal = side_lengths(input, &tile_index);
-    let mut pinned: HashMap<u32, crate::geometry::Complex> = HashMap::new();
+    let mut pinned: HashMap<u32, Complex> = HashMap::new();
     // The mesh vertices of each polygon side, from its first corner to its second.
     let mut side_lists: Vec<Vec<u32>> = Vec::new();
     for (j, &start) in cones.iter().enumerate() {
@@ -196,16 +204,77 @@ pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError>
     } else {
         0
     };
-    let mut tiling = Tiling::new(input.map_group, input.p, input.q);
     carry_partners_exactly(input, &tiling, pairs.as_deref(), &corners, &mut plane);
     // Cut every region triangle along the map.
     let mut pieces = Vec::new();
     for (t, tri) in region_tris.iter().enumerate() {
         pieces.extend(tiling.split(t, *tri, tri.map(|v| plane[&v])));
     }
-    let mut model = assemble(input, &region_tris, &slot, &pieces, &tile_index)?;
+    let mut model = assemble(input, shift, &region_tris, &slot, &pieces, &tile_index)?;
     model.smoothing_sweeps = sweeps;
     Ok(model)
+}
+
+/// The alignment moved by a rotation of the map's tiling so that its polygon lies about the
+/// origin, and that rotation's element g (a flag f of the plane is g⁻¹·f after the move; the
+/// isomorphism is kept as it was, so φ(h)·g acts on the moved flags as φ(h) did). Far out the
+/// disk's points lose digits: the polygons of R6.10 and R10.3 on the two-ring wheels reach far
+/// from the origin, and there the two sides of a paired side cut map edges at different places.
+pub(crate) fn recentred(
+    alignment: &Alignment,
+    group: &Group,
+    tiling: &Tiling,
+) -> (Alignment, Element) {
+    let g = Geometry::Hyperbolic;
+    let origin = Complex::new(0.0, 0.0);
+    let points = alignment.polygon_points();
+    // The midpoint of the polygon's diameter.
+    let mut widest = (0.0, origin);
+    for (i, &z) in points.iter().enumerate() {
+        for &w in &points[i + 1..] {
+            let d = g.distance(z, w);
+            if d > widest.0 {
+                widest = (d, g.midpoint(z, w));
+            }
+        }
+    }
+    let Some((shift, rotation)) = tiling.rotation_near(widest.1) else {
+        return (alignment.clone(), crate::group::IDENTITY);
+    };
+    let back = rotation.inverse();
+    let unshift = group.inverse(shift);
+    let moved = |p: [f64; 2]| {
+        let z = back.apply(Complex::new(p[0], p[1]));
+        [z.re, z.im]
+    };
+    let mut out = alignment.clone();
+    for cone in &mut out.cones {
+        let from = Complex::new(cone.position[0], cone.position[1]);
+        cone.position = moved(cone.position);
+        let to = Complex::new(cone.position[0], cone.position[1]);
+        cone.distance = g.distance(origin, to);
+        cone.element = group.mul(unshift, group.mul(cone.element, shift));
+        cone.rotation = moved_rotation(&cone.rotation, from, to, cone.order);
+    }
+    out.polygon = out.polygon.iter().map(|&p| moved(p)).collect();
+    (out, shift)
+}
+
+/// The rotation about `to` by the angle `rotation` turns about `from`, a multiple of 2π/order:
+/// built afresh, as the conjugate's products lose digits far out (1e-4 where the rotation itself
+/// was good to 5e-6).
+fn moved_rotation(rotation: &Isometry, from: Complex, to: Complex, order: u32) -> Isometry {
+    let g = Geometry::Hyperbolic;
+    let there = g.to_origin(from);
+    let turned = there
+        .compose(rotation)
+        .compose(&there.inverse())
+        .apply(Complex::new(0.5, 0.0));
+    let steps = (turned.im.atan2(turned.re) * order as f64 / TAU).round();
+    let here = g.to_origin(to);
+    here.inverse()
+        .compose(&Isometry::rotation(g, steps * TAU / order as f64))
+        .compose(&here)
 }
 
 /// Smooths the Tutte layout with periodic boundary conditions: side B_k B_(k+1) and its partner
@@ -218,7 +287,7 @@ fn smooth_on_the_surface(
     pairs: Option<&[(u32, u32, usize)]>,
     corners: &std::collections::HashSet<u32>,
     region_tris: &[[u32; 3]],
-    plane: &mut HashMap<u32, crate::geometry::Complex>,
+    plane: &mut HashMap<u32, Complex>,
 ) -> usize {
     let pairings = input.alignment.pairings();
     let Some(pairs) = pairs else {
@@ -239,8 +308,8 @@ fn smooth_on_the_surface(
         &|v| corners.contains(&v),
         input.smoothing_steps,
     );
-    let turns = |plane: &HashMap<u32, crate::geometry::Complex>, t: &[u32; 3]| {
-        let frame = crate::geometry::Geometry::Hyperbolic.to_origin(plane[&t[0]]);
+    let turns = |plane: &HashMap<u32, Complex>, t: &[u32; 3]| {
+        let frame = Geometry::Hyperbolic.to_origin(plane[&t[0]]);
         let k = t.map(|v| to_klein(frame.apply(plane[&v])));
         (k[1] - k[0]).re * (k[2] - k[0]).im - (k[1] - k[0]).im * (k[2] - k[0]).re
     };
@@ -288,7 +357,7 @@ fn carry_partners_exactly(
     tiling: &Tiling,
     pairs: Option<&[(u32, u32, usize)]>,
     corners: &std::collections::HashSet<u32>,
-    plane: &mut HashMap<u32, crate::geometry::Complex>,
+    plane: &mut HashMap<u32, Complex>,
 ) {
     for &v in corners {
         if let Some(corner) = tiling.corner_near(plane[&v]) {
@@ -317,6 +386,7 @@ fn carry_partners_exactly(
 /// Copies the cut region to every face h·A_T and gathers the map's edges into polylines.
 fn assemble(
     input: &MappingInput,
+    shift: Element,
     region_tris: &[[u32; 3]],
     slot: &HashMap<u32, (Element, usize)>,
     pieces: &[split::Piece],
@@ -336,7 +406,8 @@ fn assemble(
     // The parameters of the crossings seen so far of (mesh edge, map edge).
     let mut crossings: HashMap<(u32, u32, u32), Vec<f64>> = HashMap::new();
     for &h in input.h {
-        let phi = iso.apply(h).ok_or(MappingError::Lost)?;
+        // φ(h) as it acts on the flags of the recentred plane.
+        let phi = map_group.mul(iso.apply(h).ok_or(MappingError::Lost)?, shift);
         // The copy of a region mesh vertex on the face h·A_T.
         let copy = |v: u32| -> u32 {
             let (x, k) = slot[&v];

@@ -741,7 +741,8 @@ mod tests {
     use super::*;
     use crate::verify::{ExpectedMap, verify};
 
-    fn proves(name: &str, target: &str) {
+    /// The model of `name` on `target`, asserted to be its map.
+    fn proved(name: &str, target: &str) -> BuiltModel {
         let map = Catalogue::shipped().find(name).unwrap();
         let built = build_on_target(map, target, ModelOptions::default())
             .unwrap_or_else(|e| panic!("{name} on {target}: {e}"));
@@ -749,6 +750,12 @@ mod tests {
         let expected = ExpectedMap::of(&r);
         let v = verify(&built.model.cells, &expected);
         assert!(v.is_proof(), "{name} on {target}: {:?}", v.problems);
+        built
+    }
+
+    /// Proved, and with the periodic smoothing kept.
+    fn proves(name: &str, target: &str) {
+        let built = proved(name, target);
         // The periodic smoothing converged without folding a triangle, so it was kept.
         let steps = ModelOptions::default().smoothing_steps;
         assert!(
@@ -860,5 +867,114 @@ mod tests {
     fn maps_are_proved_on_wheels() {
         proves("R7.1", "wheel-7/14a");
         proves("R5.8", "wheel-5/10a");
+    }
+
+    /// On wheels of two rings, where R6.10's and R10.3's edges broke until the alignment was
+    /// recentred before the layout (their polygons reach far out in the disk). Both smoothed
+    /// layouts fold a triangle and fall back to Tutte's.
+    #[test]
+    fn maps_are_proved_on_two_ring_wheels() {
+        proved("R6.10", "wheel-3x2/6a");
+        proved("R10.3", "wheel-5x2/10a");
+    }
+
+    /// R14.1, the next Hurwitz surface after R7.1 (PSL(2,13), 2184 flags, 364 triangles, 156
+    /// vertices of degree 7), on the two-ring wheel of 7 spokes, whose D7 is R14.1's of
+    /// signature (0; 2⁶, 7): its cone points close only at radius 6.5, and its polygon reaches 11
+    /// from the origin.
+    #[test]
+    fn the_hurwitz_surface_r14_1_is_proved_on_the_two_ring_wheel() {
+        let map = Catalogue::shipped().find("R14.1").unwrap();
+        let options = ModelOptions {
+            search: SearchLimits {
+                radius: 6.5,
+                ..ModelOptions::default().search
+            },
+            max_radius: 6.5,
+            ..Default::default()
+        };
+        let built = build_on_target(map, "wheel-7x2/14a", options).unwrap();
+        let expected = ExpectedMap::of(&RegularMap::build(map).unwrap());
+        let v = verify(&built.model.cells, &expected);
+        assert!(v.is_proof(), "R14.1: {:?}", v.problems);
+        // From the file's cells alone: the counts of the Hurwitz surface of genus 14.
+        assert_eq!(
+            (v.vertices, v.edges, v.faces, v.flags),
+            (156, 546, 364, 2184)
+        );
+    }
+
+    /// Recentring moves an alignment by a rotation of the map's tiling: each moved cone's
+    /// rotation fixes its moved point and takes the triangle of a flag f there to that of
+    /// y′·f, y′ its conjugated element (as the cone's own rotation does with y), and the polygon
+    /// ends within its diameter plus a triangle of the origin. Every map and dual of genus 2 on
+    /// its first target, and the two-ring wheels' models of genus 6 and 10.
+    #[test]
+    fn recentring_moves_an_alignment_by_a_rotation_of_the_tiling() {
+        let g = crate::geometry::Geometry::Hyperbolic;
+        let targets = targets_of_genus(2);
+        let options = ModelOptions {
+            alignments: 1,
+            targets: 1,
+            ..Default::default()
+        };
+        let mut built: Vec<(MapRef, BuiltModel)> = Catalogue::shipped()
+            .maps_with_duals(2, 2)
+            .into_iter()
+            .filter_map(|map| Some((map, build_on_some_target(map, options, &targets).ok()?.0)))
+            .collect();
+        for (name, target) in [("R6.10", "wheel-3x2/6a"), ("R10.3", "wheel-5x2/10a")] {
+            let map = Catalogue::shipped().find(name).unwrap();
+            built.push((map, build_on_target(map, target, options).unwrap()));
+        }
+        let mut cones = 0;
+        for (map, model) in &built {
+            let name = map.name();
+            let group = RegularMap::build(*map).unwrap().group;
+            let (p, q) = map.pq();
+            let tiling = crate::mapping::split::Tiling::new(&group, p, q);
+            let triangle = crate::geometry::Triangle::new(p, q);
+            let reach = g
+                .distance(triangle.m, triangle.n)
+                .max(g.distance(triangle.m, triangle.o));
+            let (moved, _) = crate::mapping::recentred(&model.alignment, &group, &tiling);
+            for (before, after) in [(&model.alignment, false), (&moved, true)] {
+                for cone in &before.cones {
+                    let at = crate::geometry::Complex::new(cone.position[0], cone.position[1]);
+                    let fixed = g.distance(cone.rotation.apply(at), at);
+                    // Far out a cone's rotation is good only to about 1e-5 (see `Tiling::carry`).
+                    assert!(
+                        fixed < 1e-4,
+                        "{name} (moved {after}): the rotation moves its cone {fixed}"
+                    );
+                    // A point off the cone, in general position.
+                    let off = g.midpoint(at, crate::geometry::Complex::new(0.1234, 0.0567));
+                    let (f, _) = tiling.locate(off).unwrap();
+                    let (image, _) = tiling.locate(cone.rotation.apply(off)).unwrap();
+                    assert_eq!(image, group.mul(cone.element, f), "{name} (moved {after})");
+                    cones += 1;
+                }
+            }
+            let points = model.alignment.polygon_points();
+            let diameter = points
+                .iter()
+                .flat_map(|&z| points.iter().map(move |&w| g.distance(z, w)))
+                .fold(0.0, f64::max);
+            let origin = crate::geometry::Complex::new(0.0, 0.0);
+            let farthest = moved
+                .polygon_points()
+                .iter()
+                .map(|&z| g.distance(origin, z))
+                .fold(0.0, f64::max);
+            assert!(
+                farthest <= diameter + reach + 1e-9,
+                "{name}: {farthest} from the origin, diameter {diameter}"
+            );
+        }
+        assert!(
+            cones > 2 * built.len(),
+            "{cones} cones in {} models",
+            built.len()
+        );
     }
 }

@@ -161,6 +161,21 @@ impl<'a> Tiling<'a> {
         None
     }
 
+    /// An orientation-preserving symmetry of the tiling taking the base triangle next to `z`,
+    /// with its element g: it takes the triangle of flag f to that of g·f.
+    pub fn rotation_near(&self, z: Complex) -> Option<(Element, Isometry)> {
+        let (flag, transform) = self.locate(z)?;
+        Some(if transform.is_reflection() {
+            // One reflection more: the neighbouring triangle across side a.
+            (
+                self.group.right(flag, 0),
+                transform.compose(&self.triangle.reflection(0)),
+            )
+        } else {
+            (flag, transform)
+        })
+    }
+
     /// The corner (M, N or O) of the tiling nearest a point: where a cone point of the
     /// alignment lies, recomputed from its triangle.
     pub fn corner_near(&self, z: Complex) -> Option<Complex> {

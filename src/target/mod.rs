@@ -13,12 +13,14 @@
 //! Targets of dual bases (hosohedron-n chopped at M, dihedron-n at N) are listed separately.
 //!
 //! Besides the doubled maps, the wheels: the boundary of a thickened wheel graph (a hub joined by
-//! n spokes to a ring), genus n, with D_n acting by rotations of space about the hub's axis and
-//! about n axes in the wheel's plane — a target whose H_T the 3D model carries as motions where
-//! no doubled map can (R7.1's D7 of signature (0; 2, 2, 2, 2, 7)). Its tile is the part of the
-//! top or bottom sheet between two neighbouring mirrors through the axis: a pentagon with sides
-//! a (the mirror through a spoke), d (the outer rim), b (the mirror through a hole, across the
-//! ring), d (the hole's rim), b (across the hub), G_T = D_n × C2.
+//! n spokes to a ring, and with r rings each joined to the next by n more spokes in line), genus
+//! n·r, with D_n acting by rotations of space about the hub's axis and about n axes in the
+//! wheel's plane — a target whose H_T the 3D model carries as motions where no doubled map can
+//! (R7.1's D7 of signature (0; 2, 2, 2, 2, 7), R14.1's of (0; 2, 2, 2, 2, 2, 2, 7) on two
+//! rings). Its tile is the part of the top or bottom sheet between two neighbouring mirrors
+//! through the axis: a (2r + 3)-gon with sides a (the mirror through the spokes), d (the outer
+//! rim), then b (the mirror through the holes, across a ring) and d (a hole's rim) for each
+//! ring, and b across the hub; G_T = D_n × C2, and H_T = G_T⁺ has signature (0; 2^(2r+2), n).
 
 use crate::catalog::{Catalogue, MapRef};
 use crate::factor::{
@@ -84,19 +86,27 @@ impl fmt::Display for Chops {
 /// cross at resolution 5).
 pub const MAX_WHEEL_SPOKES: u32 = 12;
 
+/// Most rings a wheel target has (its meshes are tested up to here).
+pub const MAX_WHEEL_RINGS: u32 = 2;
+
+/// Most spokes a wheel of this many rings has: two rings of 11 spokes cross at resolution 5.
+pub fn most_spokes(rings: u32) -> u32 {
+    if rings == 1 { MAX_WHEEL_SPOKES } else { 10 }
+}
+
 /// How a target surface is made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Shape {
     /// A base map doubled with d, these corner types chopped into tunnels.
     Doubled(Chops),
-    /// The thickened wheel of this many spokes.
-    Wheel(u32),
+    /// The thickened wheel of this many spokes and rings.
+    Wheel { spokes: u32, rings: u32 },
 }
 
 /// A doubled and chopped base map, or a wheel, before any subgroup is chosen.
 #[derive(Clone, Debug)]
 pub struct TargetSurface {
-    /// The base map's name, or `wheel-<n>`.
+    /// The base map's name, or `wheel-<n>` (one ring), `wheel-<n>x<r>` (r rings).
     pub base: String,
     pub shape: Shape,
     /// Genus of the base map (0 or 1).
@@ -174,9 +184,10 @@ impl TargetSurface {
         })
     }
 
-    /// The wheel of `spokes` spokes (at least 2): mirrors a (through a spoke) and b (through the
-    /// next hole) at angle π/n, d the plane of the wheel; c = a is not a side.
-    pub fn wheel(spokes: u32) -> Result<TargetSurface, EnumerationError> {
+    /// The wheel of `spokes` spokes (at least 2) and `rings` rings (at least 1): mirrors a
+    /// (through the spokes) and b (through the holes between them) at angle π/n, d the plane of
+    /// the wheel; c = a is not a side.
+    pub fn wheel(spokes: u32, rings: u32) -> Result<TargetSurface, EnumerationError> {
         let relators = vec![
             Word::dihedral(A, B, spokes as usize),
             Word::dihedral(A, D, 2),
@@ -184,17 +195,33 @@ impl TargetSurface {
             Word(vec![C, A]),
         ];
         let group = Group::from_presentation(4, &relators, EnumerationLimits::default())?;
-        // Corners after each side: the outer rim on a and on b, the hole's rim on b away from the
-        // hub and next to it, the hub's centre.
-        let labels = ["Ra", "Rb", "Hb", "Kb", "C"].map(String::from);
-        let polygon = Polygon::new(&group, &[A, D, B, D, B], &labels);
+        // Corners after each side: the outer rim on a and on b, each hole's rim on b away from
+        // the hub and next to it (outermost hole first), the hub's centre.
+        let mut sides = vec![A, D];
+        let mut labels = vec!["Ra".to_string(), "Rb".to_string()];
+        for ring in 1..=rings {
+            let hole = if rings == 1 {
+                String::new()
+            } else {
+                ring.to_string()
+            };
+            sides.extend([B, D]);
+            labels.extend([format!("H{hole}b"), format!("K{hole}b")]);
+        }
+        sides.push(B);
+        labels.push("C".to_string());
+        let polygon = Polygon::new(&group, &sides, &labels);
         let wall = walls(&group);
         Ok(TargetSurface {
-            base: format!("wheel-{spokes}"),
-            shape: Shape::Wheel(spokes),
+            base: if rings == 1 {
+                format!("wheel-{spokes}")
+            } else {
+                format!("wheel-{spokes}x{rings}")
+            },
+            shape: Shape::Wheel { spokes, rings },
             base_genus: 0,
-            // The outer face and the n holes, as tunnels of a doubled sphere: genus n.
-            chopped_points: spokes as usize + 1,
+            // The outer face and the n·r holes, as tunnels of a doubled sphere: genus n·r.
+            chopped_points: (spokes * rings) as usize + 1,
             mesh_tile: (0..group.order() as u32).collect(),
             surface: Surface::new(group, polygon),
             wall,
@@ -207,13 +234,22 @@ impl TargetSurface {
         base: &str,
         chops: &str,
     ) -> Result<TargetSurface, TargetError> {
-        if let Some(spokes) = base.strip_prefix("wheel-") {
+        if let Some(wheel) = base.strip_prefix("wheel-") {
+            let (spokes, rings) = wheel.split_once('x').unwrap_or((wheel, "1"));
+            let bad = || TargetError::BadId(base.to_string());
+            // "x1" is not how one ring is written: one id per target.
+            let rings = rings
+                .parse()
+                .ok()
+                .filter(|r: &u32| (1..=MAX_WHEEL_RINGS).contains(r))
+                .filter(|&r| (r == 1) != wheel.contains('x'))
+                .ok_or_else(bad)?;
             let spokes = spokes
                 .parse()
                 .ok()
-                .filter(|n: &u32| (2..=MAX_WHEEL_SPOKES).contains(n))
-                .ok_or_else(|| TargetError::BadId(base.to_string()))?;
-            return Ok(TargetSurface::wheel(spokes)?);
+                .filter(|n: &u32| (2..=most_spokes(rings)).contains(n))
+                .ok_or_else(bad)?;
+            return Ok(TargetSurface::wheel(spokes, rings)?);
         }
         let chops = Chops::parse(chops).ok_or_else(|| TargetError::BadId(chops.to_string()))?;
         let map = catalogue.find(base)?;
@@ -227,7 +263,7 @@ impl TargetSurface {
     pub fn chops_text(&self) -> String {
         match self.shape {
             Shape::Doubled(chops) => chops.to_string(),
-            Shape::Wheel(_) => String::new(),
+            Shape::Wheel { .. } => String::new(),
         }
     }
 
@@ -541,14 +577,16 @@ pub fn targets(catalogue: &Catalogue, limits: &TargetLimits) -> (Vec<Target>, Ve
             (limits.min_genus..=limits.max_genus).contains(&genus)
         })
         .collect();
-    let most = limits.max_genus.min(MAX_WHEEL_SPOKES as i64);
-    let wheels: Vec<u32> = (limits.min_genus.max(2)..=most).map(|g| g as u32).collect();
+    let wheels: Vec<(u32, u32)> = (1..=MAX_WHEEL_RINGS)
+        .flat_map(|rings| (2..=most_spokes(rings)).map(move |spokes| (spokes, rings)))
+        .filter(|&(n, r)| (limits.min_genus..=limits.max_genus).contains(&((n * r) as i64)))
+        .collect();
     let doubled = jobs.par_iter().map(|&(map, chops)| {
         let ts = TargetSurface::build(map, chops).expect("finite base groups enumerate");
         targets_on(&ts, limits)
     });
-    let wheeled = wheels.par_iter().map(|&n| {
-        let ts = TargetSurface::wheel(n).expect("dihedral groups enumerate");
+    let wheeled = wheels.par_iter().map(|&(spokes, rings)| {
+        let ts = TargetSurface::wheel(spokes, rings).expect("dihedral groups enumerate");
         targets_on(&ts, limits)
     });
     let results: Vec<SurfaceTargets> = doubled.chain(wheeled).collect();
@@ -566,7 +604,8 @@ pub fn targets(catalogue: &Catalogue, limits: &TargetLimits) -> (Vec<Target>, Ve
 pub enum TargetError {
     #[error(
         "a target id reads <base>+d/<chops>/<order><letter>, e.g. tetrahedron+d/M/24a, or \
-         wheel-<n>/<order><letter> (2 ≤ n ≤ 12), e.g. wheel-7/14a; found {0:?}"
+         wheel-<n>/<order><letter> or wheel-<n>x2/<order><letter> (2 ≤ n ≤ 12, two rings up to 10), e.g. \
+         wheel-7/14a; found {0:?}"
     )]
     BadId(String),
     #[error(transparent)]

@@ -28,27 +28,31 @@ fn target_surface(base: &str, chops: &str) -> TargetSurface {
     TargetSurface::named(Catalogue::shipped(), base, chops).unwrap()
 }
 
-/// The wheel of n spokes (up to the most meshed) has genus n, and its rotations D_n (order 2n) are a target with the
-/// hub's centre as the one cone point of order n and four of order 2 on each axis in the plane.
+/// The wheel of n spokes and r rings (up to the most meshed) has genus n·r, and its rotations D_n
+/// (order 2n) are a target with the hub's centre as the one cone point of order n and 2r + 2 of
+/// order 2 on the axes in the plane (where each axis leaves the wheel, and crosses each ring).
 #[test]
 fn wheels_carry_their_rotations_as_a_target() {
-    for n in 2..=MAX_WHEEL_SPOKES {
-        let ts = TargetSurface::wheel(n).unwrap();
-        assert_eq!(ts.surface.genus(), n as i64, "wheel-{n}");
-        assert_eq!(ts.expected_genus(), n as i64, "wheel-{n}");
+    let wheels = (1..=MAX_WHEEL_RINGS).flat_map(|r| (2..=most_spokes(r)).map(move |n| (n, r)));
+    for (n, r) in wheels {
+        let ts = TargetSurface::wheel(n, r).unwrap();
+        let name = ts.base.clone();
+        assert_eq!(ts.surface.genus(), (n * r) as i64, "{name}");
+        assert_eq!(ts.expected_genus(), (n * r) as i64, "{name}");
         assert_eq!(ts.surface.tiles(), 4 * n as usize);
         let found = targets_on(&ts, &TargetLimits::default());
         let rotations = found
             .targets
             .iter()
             .find(|t| t.h_order == 2 * n as usize)
-            .unwrap_or_else(|| panic!("wheel-{n}: no target of order {}", 2 * n));
+            .unwrap_or_else(|| panic!("{name}: no target of order {}", 2 * n));
         let mut orders = rotations.cone_orders.clone();
         orders.sort_unstable();
-        let mut expected = vec![2, 2, 2, 2, n];
+        let mut expected = vec![2; 2 * r as usize + 2];
+        expected.push(n);
         expected.sort_unstable();
-        assert_eq!(orders, expected, "wheel-{n}");
-        assert_eq!(rotations.id, format!("wheel-{n}/{}a", 2 * n));
+        assert_eq!(orders, expected, "{name}");
+        assert_eq!(rotations.id, format!("{name}/{}a", 2 * n));
         let (rebuilt, t) = target_by_id(
             Catalogue::shipped(),
             &rotations.id,
@@ -57,10 +61,24 @@ fn wheels_carry_their_rotations_as_a_target() {
         .unwrap();
         assert_eq!(
             (rebuilt.shape, t.h_order),
-            (Shape::Wheel(n), 2 * n as usize)
+            (
+                Shape::Wheel {
+                    spokes: n,
+                    rings: r
+                },
+                2 * n as usize
+            )
         );
     }
-    for bad in ["wheel-1/2a", "wheel-13/26a", "wheel-x/14a", "wheel-7"] {
+    for bad in [
+        "wheel-1/2a",
+        "wheel-13/26a",
+        "wheel-x/14a",
+        "wheel-7",
+        "wheel-7x1/14a",
+        "wheel-7x3/14a",
+        "wheel-7x/14a",
+    ] {
         assert!(
             matches!(
                 target_by_id(Catalogue::shipped(), bad, &TargetLimits::default()),

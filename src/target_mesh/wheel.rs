@@ -1,13 +1,14 @@
-//! The 3D mesh of a wheel target: a hub joined by n spokes to a ring, thickened into a closed
-//! surface of genus n that is symmetric under the wheel's D_n × C2 — its rotations are rotations
-//! of space, so H_T moves the target's faces rigidly onto each other.
+//! The 3D mesh of a wheel target: a hub joined by n spokes to a ring (and that ring by n more
+//! spokes in line to the next, for r rings), thickened into a closed surface of genus n·r that is
+//! symmetric under the wheel's D_n × C2 — its rotations are rotations of space, so H_T moves the
+//! target's faces rigidly onto each other.
 //!
 //! Each tile is laid out in strip coordinates: X the distance from the hub's axis, Y′ from 0 on
-//! the mirror a (through a spoke) to 1 on the mirror b (through a hole) or the hole's rim. Drawn
-//! as the quarter disk X·e^{iY′π/2} the pentagonal tile is convex, with the hub's centre a true
-//! corner, so every tile is meshed there as k quads around its centre like the doubled maps'
-//! tiles; the plane point is lifted to the top sheet (the bottom one is its image under d) with a
-//! round rim.
+//! the mirror a (through the spokes) to 1 on the mirror b (through the holes) or a hole's rim.
+//! Drawn as the quarter disk X·e^{iY′π/2} the (2r + 3)-gonal tile is convex, with the hub's
+//! centre a true corner, so every tile is meshed there as k quads around its centre like the
+//! doubled maps' tiles; the plane point is lifted to the top sheet (the bottom one is its image
+//! under d) with a round rim.
 
 use super::{GridPoint, MeshParams, TargetMesh, TileGrid, grid_triangles, smooth};
 use crate::group::Element;
@@ -36,61 +37,76 @@ const EXACT: f64 = 1e-12;
 /// Samples of the hole's rim for spacing its points by length.
 const RIM_SAMPLES: usize = 400;
 
-/// The wheel's proportions for n spokes.
+/// The wheel's proportions for n spokes and r rings.
 struct Wheel {
     /// Angle from the mirror a to the mirror b: π/n.
     half_period: f64,
-    /// Distance of the holes' centres from the axis.
-    hole_centre: f64,
-    /// Radii of the ring's outer and inner rims, and of the hub.
+    /// Distance of each ring's holes' centres from the axis, the outermost first.
+    holes: Vec<f64>,
+    /// Radius of the outermost ring's outer rim.
     outer: f64,
-    inner: f64,
-    hub: f64,
 }
 
 impl Wheel {
-    fn new(spokes: u32) -> Wheel {
+    fn new(spokes: u32, rings: u32) -> Wheel {
         let half_period = PI / spokes as f64;
-        // Along the circle through the holes' centres a half period holds half a spoke and half
-        // a hole.
-        let hole_centre = ((SPOKE + HOLE) / half_period).max(HUB + HOLE);
-        let inner = hole_centre + HOLE;
+        // Along the circle through the innermost holes' centres a half period holds half a
+        // spoke and half a hole; each further ring of holes lies one ring's width farther out.
+        let innermost = ((SPOKE + HOLE) / half_period).max(HUB + HOLE);
+        let mut holes: Vec<f64> = (0..rings)
+            .map(|i| innermost + i as f64 * 2.0 * (HOLE + RING))
+            .collect();
+        holes.reverse();
         Wheel {
             half_period,
-            hole_centre,
-            outer: inner + 2.0 * RING,
-            inner,
-            hub: hole_centre - HOLE,
+            outer: holes[0] + HOLE + 2.0 * RING,
+            holes,
         }
     }
 
-    /// How far the hole reaches below the mirror b at distance x from the axis (arc length along
-    /// the circle through the holes' centres).
+    /// The corners of the tile on the mirror b where the holes' rims leave it, outermost first:
+    /// each hole's far and near end.
+    fn rim_ends(&self) -> Vec<(f64, f64)> {
+        self.holes.iter().map(|&c| (c + HOLE, c - HOLE)).collect()
+    }
+
+    /// How far below the mirror b the hole reaches at distance x from the axis, as an angle (its
+    /// arc length along the circle through the hole's centre, over that circle's radius).
     fn bite(&self, x: f64) -> f64 {
-        let t = (x - self.hole_centre) / HOLE;
-        // The fourth root turns a rounding of t at the hole's ends (1 − 1e-16) into a bite of
-        // 1e-5, which moved the corners there off their mirror.
-        if t.abs() >= 1.0 - EXACT {
-            0.0
-        } else {
-            HOLE * (1.0 - t.powi(4)).powf(0.25)
-        }
+        self.holes
+            .iter()
+            .map(|&centre| {
+                let t = (x - centre) / HOLE;
+                // The fourth root turns a rounding of t at the hole's ends (1 − 1e-16) into a
+                // bite of 1e-5, which moved the corners there off their mirror.
+                if t.abs() >= 1.0 - EXACT {
+                    0.0
+                } else {
+                    HOLE * (1.0 - t.powi(4)).powf(0.25) / centre
+                }
+            })
+            .sum()
     }
 
     /// The plane point of strip coordinates (x, y′).
     fn plane(&self, x: f64, y: f64) -> DVec2 {
-        let top = self.hole_centre * self.half_period - self.bite(x);
-        let theta = y * top / self.hole_centre;
+        let theta = y * (self.half_period - self.bite(x));
         DVec2::new(x * theta.cos(), x * theta.sin())
     }
 
     /// Distance of a plane point of the first tile (between the two mirrors) from the wheel's
-    /// outline: the outer circle or the hole.
+    /// outline: the outer circle or a hole.
     fn inset(&self, p: DVec2) -> f64 {
         let (r, theta) = (p.length(), p.y.atan2(p.x));
-        let rho = r - self.hole_centre;
-        let sigma = self.hole_centre * (theta - self.half_period);
-        let hole = (rho.powi(4) + sigma.powi(4)).powf(0.25) - HOLE;
+        let hole = self
+            .holes
+            .iter()
+            .map(|&centre| {
+                let rho = r - centre;
+                let sigma = centre * (theta - self.half_period);
+                (rho.powi(4) + sigma.powi(4)).powf(0.25) - HOLE
+            })
+            .fold(f64::INFINITY, f64::min);
         (self.outer - r).min(hole).max(0.0)
     }
 
@@ -104,12 +120,13 @@ impl Wheel {
         DVec3::new(p.x, p.y, z)
     }
 
-    /// Strip points along the hole's rim from (inner, 1) to (hub, 1), spaced evenly in the plane.
-    fn rim_xs(&self, steps: usize) -> Vec<f64> {
+    /// Strip points along the rim of the hole centred at `centre` from its far end to its near
+    /// end on the mirror b, spaced evenly in the plane.
+    fn rim_xs(&self, centre: f64, steps: usize) -> Vec<f64> {
         // The rim as the bite curve, walked by the hole's own angle so its steep ends are dense.
         let at = |s: f64| {
             let c = (s * PI).cos();
-            self.hole_centre + HOLE * c.signum() * c.abs().sqrt()
+            centre + HOLE * c.signum() * c.abs().sqrt()
         };
         let points: Vec<(f64, DVec2)> = (0..=RIM_SAMPLES)
             .map(|i| {
@@ -165,9 +182,15 @@ enum Key {
     Inner { tile: Element, index: u32 },
 }
 
-/// Builds the 3D mesh of the wheel of `spokes` spokes; tile x of the surface is mesh tile x.
-pub fn wheel_mesh(surface: &TargetSurface, spokes: u32, params: &MeshParams) -> TargetMesh {
-    let wheel = Wheel::new(spokes);
+/// Builds the 3D mesh of the wheel of `spokes` spokes and `rings` rings; tile x of the surface is
+/// mesh tile x.
+pub fn wheel_mesh(
+    surface: &TargetSurface,
+    spokes: u32,
+    rings: u32,
+    params: &MeshParams,
+) -> TargetMesh {
+    let wheel = Wheel::new(spokes, rings);
     let group = &surface.surface.group;
     let polygon = &surface.surface.polygon;
     let n = params.resolution.clamp(1, MAX_RESOLUTION);
@@ -178,40 +201,49 @@ pub fn wheel_mesh(surface: &TargetSurface, spokes: u32, params: &MeshParams) -> 
         .map(|c| group.generator_cosets(&[c.u, c.v]).class_of)
         .collect();
     // The first tile in strip coordinates, drawn as the quarter disk. Mesh side i runs from
-    // corner i to corner i + 1 and is the polygon's side i + 1: the outer rim, across the ring,
-    // the hole's rim, across the hub, along the spoke's mirror; the hub's centre is the disk's.
+    // corner i to corner i + 1 and is the polygon's side i + 1: the outer rim, then across each
+    // ring and along its hole's rim, across the hub, along the spokes' mirror; the hub's centre
+    // is the disk's.
     let w = &wheel;
-    let corners = [
-        DVec2::new(w.outer, 0.0),
-        DVec2::new(w.outer, 1.0),
-        DVec2::new(w.inner, 1.0),
-        DVec2::new(w.hub, 1.0),
-        DVec2::ZERO,
-    ]
-    .map(to_quarter);
     let steps = 2 * n;
     let along = |a: f64, b: f64, j: usize| a + (b - a) * j as f64 / steps as f64;
-    let rim = w.rim_xs(steps);
-    let strip_sides: Vec<Vec<DVec2>> = vec![
+    let straight = |from: DVec2, to: DVec2| -> Vec<DVec2> {
         (0..=steps)
-            .map(|j| DVec2::new(w.outer, along(0.0, 1.0, j)))
-            .collect(),
-        (0..=steps)
-            .map(|j| DVec2::new(along(w.outer, w.inner, j), 1.0))
-            .collect(),
-        rim.iter().map(|&x| DVec2::new(x, 1.0)).collect(),
-        (0..=steps)
-            .map(|j| DVec2::new(along(w.hub, 0.0, j), 1.0))
-            .collect(),
-        (0..=steps)
-            .map(|j| DVec2::new(along(0.0, w.outer, j), 0.0))
-            .collect(),
-    ];
+            .map(|j| DVec2::new(along(from.x, to.x, j), along(from.y, to.y, j)))
+            .collect()
+    };
+    let mut strip_corners = vec![DVec2::new(w.outer, 0.0), DVec2::new(w.outer, 1.0)];
+    let mut strip_sides = vec![straight(strip_corners[0], strip_corners[1])];
+    for (&centre, (far, near)) in w.holes.iter().zip(w.rim_ends()) {
+        strip_sides.push(straight(
+            strip_corners[strip_corners.len() - 1],
+            DVec2::new(far, 1.0),
+        ));
+        strip_sides.push(
+            w.rim_xs(centre, steps)
+                .iter()
+                .map(|&x| DVec2::new(x, 1.0))
+                .collect(),
+        );
+        strip_corners.extend([DVec2::new(far, 1.0), DVec2::new(near, 1.0)]);
+    }
+    // Across the hub along the mirror b (y′ = 1 down to the axis, where every y′ is the centre).
+    strip_sides.push(straight(
+        strip_corners[strip_corners.len() - 1],
+        DVec2::new(0.0, 1.0),
+    ));
+    strip_corners.push(DVec2::ZERO);
+    strip_sides.push(straight(DVec2::ZERO, strip_corners[0]));
+    debug_assert_eq!((strip_corners.len(), strip_sides.len()), (k, k));
+    let corners: Vec<DVec2> = strip_corners.iter().map(|&p| to_quarter(p)).collect();
     let sides: Vec<Vec<DVec2>> = strip_sides
         .iter()
         .map(|side| side.iter().map(|&p| to_quarter(p)).collect())
         .collect();
-    let centre = to_quarter(DVec2::new(w.hole_centre, 0.5));
+    // Halfway between the mirrors, among the holes: the hub's centre and the holes' corners stay
+    // in view of it.
+    let among = w.holes.iter().sum::<f64>() / w.holes.len() as f64;
+    let centre = to_quarter(DVec2::new(among, 0.5));
     let frame = TileGrid {
         spokes: (0..k)
             .map(|i| {
@@ -220,7 +252,7 @@ pub fn wheel_mesh(surface: &TargetSurface, spokes: u32, params: &MeshParams) -> 
                     .collect()
             })
             .collect(),
-        corners: corners.to_vec(),
+        corners,
         sides,
         centre,
         n,
@@ -299,15 +331,18 @@ mod tests {
     /// 4e-5 off it, a rounding the fourth root of the hole's outline had magnified).
     #[test]
     fn every_tile_is_the_first_moved_by_its_mirrors() {
-        for spokes in 2..=crate::target::MAX_WHEEL_SPOKES {
-            let surface = TargetSurface::wheel(spokes).unwrap();
-            let wheel = Wheel::new(spokes);
+        let wheels = (1..=crate::target::MAX_WHEEL_RINGS).flat_map(|rings| {
+            (2..=crate::target::most_spokes(rings)).map(move |spokes| (spokes, rings))
+        });
+        for (spokes, rings) in wheels {
+            let surface = TargetSurface::wheel(spokes, rings).unwrap();
+            let wheel = Wheel::new(spokes, rings);
             for resolution in 2..=MAX_RESOLUTION {
                 let params = MeshParams {
                     resolution,
                     ..Default::default()
                 };
-                let mesh = wheel_mesh(&surface, spokes, &params);
+                let mesh = wheel_mesh(&surface, spokes, rings, &params);
                 let first = &mesh.tile_grids[0];
                 for (g, grid) in mesh.tile_grids.iter().enumerate() {
                     let word = surface.surface.group.word(g as Element).0;
@@ -316,7 +351,8 @@ mod tests {
                         let got = mesh.positions[v as usize];
                         assert!(
                             (want - got).length() < 1e-9,
-                            "wheel-{spokes} at resolution {resolution}, tile {g}: {got} for {want}"
+                            "{} at resolution {resolution}, tile {g}: {got} for {want}",
+                            surface.base
                         );
                     }
                 }
