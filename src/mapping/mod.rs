@@ -266,15 +266,11 @@ pub(crate) fn recentred(
 fn moved_rotation(rotation: &Isometry, from: Complex, to: Complex, order: u32) -> Isometry {
     let g = Geometry::Hyperbolic;
     let there = g.to_origin(from);
-    let turned = there
-        .compose(rotation)
-        .compose(&there.inverse())
-        .apply(Complex::new(0.5, 0.0));
+    let turned = there.conjugate(rotation).apply(Complex::new(0.5, 0.0));
     let steps = (turned.im.atan2(turned.re) * order as f64 / TAU).round();
     let here = g.to_origin(to);
     here.inverse()
-        .compose(&Isometry::rotation(g, steps * TAU / order as f64))
-        .compose(&here)
+        .conjugate(&Isometry::rotation(g, steps * TAU / order as f64))
 }
 
 /// Smooths the Tutte layout with periodic boundary conditions: side B_k B_(k+1) and its partner

@@ -64,12 +64,6 @@ impl Wheel {
         }
     }
 
-    /// The corners of the tile on the mirror b where the holes' rims leave it, outermost first:
-    /// each hole's far and near end.
-    fn rim_ends(&self) -> Vec<(f64, f64)> {
-        self.holes.iter().map(|&c| (c + HOLE, c - HOLE)).collect()
-    }
-
     /// How far below the mirror b the hole reaches at distance x from the axis, as an angle (its
     /// arc length along the circle through the hole's centre, over that circle's radius).
     fn bite(&self, x: f64) -> f64 {
@@ -214,7 +208,9 @@ pub fn wheel_mesh(
     };
     let mut strip_corners = vec![DVec2::new(w.outer, 0.0), DVec2::new(w.outer, 1.0)];
     let mut strip_sides = vec![straight(strip_corners[0], strip_corners[1])];
-    for (&centre, (far, near)) in w.holes.iter().zip(w.rim_ends()) {
+    for &centre in &w.holes {
+        // Where the hole's rim leaves the mirror b, away from the hub and next to it.
+        let (far, near) = (centre + HOLE, centre - HOLE);
         strip_sides.push(straight(
             strip_corners[strip_corners.len() - 1],
             DVec2::new(far, 1.0),
