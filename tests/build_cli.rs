@@ -69,21 +69,53 @@ fn maps_without_a_space_model_and_bad_options_are_clear_errors() {
     let (code, _, stderr) = regmap(&["build", "cube", "--style", "lattice"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("allowed shell, solid, wire"), "{stderr}");
+    let (code, _, stderr) = regmap(&["build", "R3.1", "--target", "tetrus/no-such"]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("--target tetrus/no-such") && stderr.contains("regmap targets --genus 3"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = regmap(&["build", "cube", "--target", "tetrus/no-such"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("cube has genus 0"), "{stderr}");
+}
+
+/// `--target` prints from that target's layouts alone: R2.2 on a doubled hosohedron rather than
+/// the torus its ranking would pick.
+#[test]
+fn a_build_on_a_named_target_prints_its_layouts_alone() {
+    let target = "hosohedron-3+d/M/12a";
+    let (out, stderr) = built_with_the_preview_and("R2.2", "target", &["--target", target]);
+    let layouts: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("layout "))
+        .collect();
+    assert!(!layouts.is_empty(), "{stderr}");
+    for line in layouts {
+        assert!(line.contains(&format!(" on {target}:")), "{line}");
+    }
+    assert!(out.join("R2.2/model.3mf").exists());
+    std::fs::remove_dir_all(&out).unwrap();
 }
 
 /// Builds `name` with the preview profile into a fresh folder (tagged `tag`), which it returns
 /// with the build's stderr; the build must exit 0.
 fn built_with_the_preview(name: &str, tag: &str) -> (std::path::PathBuf, String) {
+    built_with_the_preview_and(name, tag, &[])
+}
+
+/// [`built_with_the_preview`] with more options.
+fn built_with_the_preview_and(
+    name: &str,
+    tag: &str,
+    options: &[&str],
+) -> (std::path::PathBuf, String) {
     let out = std::env::temp_dir().join(format!("regmap-build-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let (code, _, stderr) = regmap(&[
-        "build",
-        name,
-        "--profile",
-        "preview",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let out_dir = out.to_str().unwrap().to_string();
+    let mut args = vec!["build", name, "--profile", "preview", "--out", &out_dir];
+    args.extend(options);
+    let (code, _, stderr) = regmap(&args);
     assert_eq!(code, 0, "{name}: {stderr}");
     (out, stderr)
 }

@@ -461,12 +461,70 @@ fn cross(p: (f64, f64), q: (f64, f64), r: (f64, f64)) -> f64 {
 
 /// Whether an open chain can still be part of a convex counter-clockwise polygon: every point
 /// lies on the left of (or on) the line of every edge of the chain.
+#[cfg(test)]
 fn is_convex_chain(chain: &[Complex]) -> bool {
     let k: Vec<(f64, f64)> = chain.iter().map(|&z| klein(z)).collect();
     k.windows(2).all(|e| {
         let length = ((e[1].0 - e[0].0).powi(2) + (e[1].1 - e[0].1).powi(2)).sqrt();
         length > 1e-12 && k.iter().all(|&r| cross(e[0], e[1], r) >= -1e-9 * length)
     })
+}
+
+/// The search's chain B′_k … B′₂ B₁ B₂ … B_k in the Klein model, grown at both ends one level
+/// at a time: a new level checks only what it adds (its two points against the old edges, its
+/// two edges against every point), where checking the whole chain again at every node was a
+/// third of R14.1's search time.
+#[derive(Default)]
+struct ConvexChain {
+    /// B′₂, B′₃, …: the chain's front, read backwards.
+    front: Vec<(f64, f64)>,
+    /// B₁, B₂, …: the chain's back.
+    back: Vec<(f64, f64)>,
+}
+
+impl ConvexChain {
+    fn points(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.front.iter().rev().chain(&self.back).copied()
+    }
+
+    /// Whether every point lies on the left of (or on) the line from `p` to `q`.
+    fn left_of(&self, p: (f64, f64), q: (f64, f64), new: [(f64, f64); 2]) -> bool {
+        let length = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
+        length > 1e-12
+            && self
+                .points()
+                .chain(new)
+                .all(|r| cross(p, q, r) >= -1e-9 * length)
+    }
+
+    /// Adds B′_k (`front`) and B_k (`back`) if the chain stays convex, or B₁ alone to an
+    /// empty chain; false leaves it as it was.
+    fn extend(&mut self, front: Complex, back: Complex) -> bool {
+        let (f, b) = (klein(front), klein(back));
+        let (Some(&first), Some(&last)) =
+            (self.front.last().or(self.back.first()), self.back.last())
+        else {
+            self.back.push(b);
+            return true;
+        };
+        let old_edges_hold = self.points().zip(self.points().skip(1)).all(|(p, q)| {
+            let length = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
+            cross(p, q, f) >= -1e-9 * length && cross(p, q, b) >= -1e-9 * length
+        });
+        if !(old_edges_hold && self.left_of(f, first, [f, b]) && self.left_of(last, b, [f, b])) {
+            return false;
+        }
+        self.front.push(f);
+        self.back.push(b);
+        true
+    }
+
+    /// Takes off the last level added.
+    fn retract(&mut self) {
+        if self.back.pop().is_some() && !self.back.is_empty() {
+            self.front.pop();
+        }
+    }
 }
 
 /// Whether the polygon (Poincaré disk) is convex, simple and counter-clockwise, as its Klein
@@ -510,6 +568,7 @@ struct Search<'a> {
     chosen: Vec<(usize, Isometry, Element)>,
     /// prefixes[i] = y₁⋯y_{i+1}, so B′_k = prefixes[k − 2](B_k).
     prefixes: Vec<Isometry>,
+    chain: ConvexChain,
     /// The partial isomorphisms of the levels that were not forced, innermost last.
     partial: Vec<Isomorphism>,
     found: Vec<(Vec<PlacedCone>, Vec<Complex>, Isomorphism, SearchStats)>,
@@ -606,6 +665,7 @@ pub fn align_many(
         limits,
         chosen: Vec::new(),
         prefixes: Vec::new(),
+        chain: ConvexChain::default(),
         partial: Vec::new(),
         found: Vec::new(),
         wanted: wanted.max(1),
@@ -638,6 +698,8 @@ pub fn align_many(
         let Ok(phi) = extend(target.group, &target.rotations[..1], group, &[element]) else {
             continue;
         };
+        let point = search.candidates[first].point;
+        search.chain.extend(point, point);
         search.chosen.push((first, rotation, element));
         search.prefixes.push(rotation);
         search.partial.push(phi);
@@ -645,6 +707,7 @@ pub fn align_many(
         search.partial.pop();
         search.prefixes.pop();
         search.chosen.pop();
+        search.chain.retract();
     }
     let mut stats = search.stats.clone();
     stats.seconds = start.elapsed().as_secs_f64();
@@ -732,13 +795,20 @@ impl Search<'_> {
             if self.chosen.iter().any(|c| c.0 == i) {
                 continue;
             }
+            // B_k and B′_k = y₁⋯y_{k−1}(B_k) must keep the chain convex.
+            let point = self.candidates[i].point;
+            if !self.chain.extend(product.apply(point), point) {
+                self.stats.backtracks += 1;
+                if self.stopped() {
+                    return;
+                }
+                continue;
+            }
             let (rotation, element) = self.by_image.rotation(m, i);
             self.chosen.push((i, rotation, element));
             let next = product.compose(&rotation);
             self.prefixes.push(next);
-            if !self.chain_can_close() {
-                self.stats.backtracks += 1;
-            } else if forced.is_some() {
+            if forced.is_some() {
                 self.descend(next);
             } else if let Some(phi) = self.partial_isomorphism() {
                 self.partial.push(phi);
@@ -749,19 +819,11 @@ impl Search<'_> {
             }
             self.prefixes.pop();
             self.chosen.pop();
+            self.chain.retract();
             if self.stopped() {
                 return;
             }
         }
-    }
-
-    /// The chain B′_k … B′₂ B₁ B₂ … B_k chosen so far can still be part of a convex polygon.
-    fn chain_can_close(&self) -> bool {
-        let k = self.chosen.len();
-        let b = |i: usize| self.candidates[self.chosen[i - 1].0].point;
-        let primed = |i: usize| self.prefixes[i - 2].apply(b(i));
-        let chain: Vec<Complex> = (2..=k).rev().map(primed).chain((1..=k).map(b)).collect();
-        is_convex_chain(&chain)
     }
 
     /// h_1 … h_k ↦ π(y_1) … π(y_k) extends to an isomorphism of the generated subgroups.
@@ -893,6 +955,44 @@ mod tests {
     use super::*;
     use crate::catalog::{Catalogue, MapRef};
     use crate::regular::RegularMap;
+
+    proptest::proptest! {
+        /// Growing the chain a level at a time decides as checking the whole chain would:
+        /// points roughly counter-clockwise about the centre, so that some chains stay convex
+        /// for several levels and others fail at any of them.
+        #[test]
+        fn the_chain_grown_level_by_level_is_convex_exactly_when_the_whole_chain_is(
+            levels in proptest::collection::vec(
+                ((0.05f64..0.7, 0.2f64..0.95), (0.05f64..0.7, 0.2f64..0.95)),
+                1..9,
+            ),
+        ) {
+            let at = |angle: f64, radius: f64| Complex::new(radius * angle.cos(), radius * angle.sin());
+            let mut chain = ConvexChain::default();
+            let mut whole = vec![at(0.0, 0.5)];
+            proptest::prop_assert!(chain.extend(whole[0], whole[0]));
+            let (mut ahead, mut behind) = (0.0, 0.0);
+            for ((step_b, radius_b), (step_f, radius_f)) in levels {
+                ahead += step_b;
+                behind -= step_f;
+                let (f, b) = (at(behind, radius_f), at(ahead, radius_b));
+                let mut grown = vec![f];
+                grown.extend(&whole);
+                grown.push(b);
+                let convex = is_convex_chain(&grown);
+                proptest::prop_assert_eq!(chain.extend(f, b), convex);
+                if !convex {
+                    break;
+                }
+                whole = grown;
+            }
+            // Retracting every level empties the chain.
+            for _ in 0..whole.len().div_ceil(2) {
+                chain.retract();
+            }
+            proptest::prop_assert!(chain.front.is_empty() && chain.back.is_empty());
+        }
+    }
 
     #[test]
     fn the_image_index_lists_every_usable_corner_once_under_its_rotations_image() {

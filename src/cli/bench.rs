@@ -141,7 +141,13 @@ fn run_build(args: BuildBenchArgs) -> Result<(), CliError> {
     let mut stages: Vec<[f64; 5]> = Vec::new();
     let mut last = None;
     for _ in 0..args.runs {
-        let built = super::build::build_print(&args.name, profile.clone(), None, &scratch);
+        let built = super::build::build_print(
+            &args.name,
+            profile.clone(),
+            None,
+            &scratch,
+            &Default::default(),
+        );
         let _ = std::fs::remove_dir_all(&scratch);
         let (report, _) = built?;
         let t = &report.timings;

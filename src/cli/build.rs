@@ -39,6 +39,30 @@ pub struct BuildArgs {
     /// Output folder; the files go to OUT/NAME/.
     #[arg(long, default_value = "output")]
     out: PathBuf,
+    #[command(flatten)]
+    models: ModelChoice,
+}
+
+/// Which space models a print is made from (genus ≥ 2).
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct ModelChoice {
+    /// Only this target (see `regmap targets --genus G`); by default the layouts of every target
+    /// of the map's genus are ranked.
+    #[arg(long)]
+    target: Option<String>,
+    /// Farthest search radius tried when a target's cone points do not close or map (each retry
+    /// 1 farther than the usual 3.5).
+    #[arg(long, default_value_t = ModelOptions::default().max_radius)]
+    max_radius: f64,
+}
+
+impl ModelChoice {
+    fn options(&self) -> ModelOptions {
+        ModelOptions {
+            max_radius: self.max_radius,
+            ..Default::default()
+        }
+    }
 }
 
 fn ms(since: Instant) -> f64 {
@@ -55,7 +79,7 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
             ))
         })?),
     };
-    let (report, dir) = build_print(&args.name, profile, style, &args.out)?;
+    let (report, dir) = build_print(&args.name, profile, style, &args.out, &args.models)?;
     let passed = report.checks.passed;
     // One line per body: the watertightness table CI prints.
     for b in report.checks.bodies.iter().chain([&report.checks.union]) {
@@ -116,6 +140,7 @@ pub(super) fn build_print(
     profile: Profile,
     mut style: Option<Style>,
     out: &Path,
+    choice: &ModelChoice,
 ) -> Result<(BuildReport, PathBuf), CliError> {
     let mut timings = Timings::default();
     let started = Instant::now();
@@ -128,11 +153,34 @@ pub(super) fn build_print(
     // Genus ≥ 2: the space models of the mapping stage, best layout first, and should a print
     // fail a check, others (the layout score sees clearance and angles, not where tubes pass
     // through the tiles of a narrow tunnel or bend tighter than their radius).
-    let targets = (map.genus() >= 2).then(|| targets_of_genus(map.genus() as i64));
+    let targets = match map.genus() {
+        genus @ (0 | 1) => {
+            if choice.target.is_some() {
+                return Err(CliError::input(format!(
+                    "--target: {name} has genus {genus}, printed from its own tiling; targets \
+                     are for maps of genus 2 and more"
+                )));
+            }
+            None
+        }
+        genus => {
+            let mut targets = targets_of_genus(genus as i64);
+            if let Some(id) = &choice.target {
+                targets.retain(|(_, t)| &t.id == id);
+                if targets.is_empty() {
+                    return Err(CliError::input(format!(
+                        "--target {id}: no target of genus {genus} has this id; \
+                         `regmap targets --genus {genus}` lists them"
+                    )));
+                }
+            }
+            Some(targets)
+        }
+    };
     let layouts: Vec<BuiltModel> = match &targets {
         Some(targets) => {
             super::showing_targets(name, |progress| {
-                build_ranked(map, ModelOptions::default(), targets, progress)
+                build_ranked(map, choice.options(), targets, progress)
             })
             .map_err(|(err, _)| CliError::input(format!("{name} has no space model: {err}")))?
             .0
@@ -232,7 +280,7 @@ pub(super) fn build_print(
             let first_found = ModelOptions {
                 alignments: 1,
                 targets: 1,
-                ..Default::default()
+                ..choice.options()
             };
             let same = |a: &BuiltModel, b: &BuiltModel| {
                 a.target.id == b.target.id && a.alignment.polygon == b.alignment.polygon

@@ -235,7 +235,13 @@ fn gather(
         dir = args.models.join(slug(&facts.name));
     }
     if !dir.is_dir() && args.build {
-        if let Err(e) = build_print(&facts.name, profile.clone(), None, &args.models) {
+        if let Err(e) = build_print(
+            &facts.name,
+            profile.clone(),
+            None,
+            &args.models,
+            &Default::default(),
+        ) {
             notes.push(format!("regmap build failed: {}", e.message));
         }
         dir = args.models.join(&facts.name);

@@ -58,8 +58,9 @@ pub struct SearchArgs {
     #[arg(long, value_name = "UNITS", conflicts_with = "budget")]
     work: Option<u64>,
     /// Farthest search radius tried when a target's cone points do not close or map within the
-    /// usual 3.5 (each retry 1 farther): 5.5 realizes R29.10 and its dual among some 30 more
-    /// maps than 3.5, which tries no farther, in about the same time.
+    /// usual 3.5 (each retry 1 farther): up to 5.5 next to each target, beyond it only once
+    /// every target failed. 5.5 realizes R29.10 and its dual among some 30 more maps than 3.5,
+    /// and 6.5 R14.1, the genus-14 Hurwitz surface, and its dual.
     #[arg(long, default_value_t = ModelOptions::default().max_radius)]
     max_radius: f64,
     /// Continue an interrupted run from OUT/search/results.progress.jsonl.

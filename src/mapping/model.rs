@@ -86,7 +86,8 @@ pub struct ModelOptions {
     /// Targets that give a model compared, the best layout kept (without a target named).
     pub targets: usize,
     /// Farthest search radius tried when the cone points do not close or map within
-    /// `search.radius` (see [`build_with`]).
+    /// `search.radius` (see [`build_with`]); among many targets, beyond [`NEAR_RADIUS`] only
+    /// once every target failed nearer (see [`build_ranked`]).
     pub max_radius: f64,
 }
 
@@ -99,7 +100,7 @@ impl Default for ModelOptions {
             candidates: 1,
             alignments: 8,
             targets: 8,
-            max_radius: 5.5,
+            max_radius: 6.5,
         }
     }
 }
@@ -125,6 +126,7 @@ pub fn build_with(
     // Where no rotation product closes about a corner within the radius, or every alignment
     // found maps badly, the cone points may lie farther out: R29.10's on the doubled
     // dodecahedron close only beyond 4.5 and map whole at 5.5.
+    let prepared = Prepared::new(map, surface, target, options.search)?;
     let mut radius = options.search.radius;
     loop {
         let at = ModelOptions {
@@ -134,7 +136,7 @@ pub fn build_with(
             },
             ..options
         };
-        let outcome = build_at_radius(map, surface, target, at);
+        let outcome = build_at_radius(&prepared, at);
         let farther = outcome.as_ref().err().is_some_and(farther_may_help);
         if !farther
             || radius + WIDER_RADIUS > options.max_radius + 1e-9
@@ -162,55 +164,112 @@ const MAPPING_WORK_PER_TRIANGLE: u64 = 150;
 /// How much farther each retry of [`build_with`] searches.
 const WIDER_RADIUS: f64 = 1.0;
 
-fn build_at_radius(
-    map: MapRef,
-    surface: &TargetSurface,
-    target: &Target,
-    options: ModelOptions,
-) -> Result<BuiltModel, ModelError> {
+/// Farthest radius [`build_ranked`] retries a target at before it has tried every target:
+/// the tiling grows about e-fold with each retry, and going to 6.5 next to each target spent
+/// the budget of five maps (R5.15, R17.2, R37.3, R49.3, R49.3′) before their target came.
+pub const NEAR_RADIUS: f64 = 5.5;
+
+/// The first radius of `options`' sequence (its search radius, then each retry) beyond
+/// `near`, or None when `options.max_radius` stops before it.
+fn first_radius_beyond(options: &ModelOptions, near: f64) -> Option<f64> {
+    let start = options.search.radius;
+    let steps = ((near - start) / WIDER_RADIUS + 1e-9).floor().max(0.0) + 1.0;
+    let radius = start + steps * WIDER_RADIUS;
+    (radius <= options.max_radius + 1e-9).then_some(radius)
+}
+
+/// Whether [`build_with`] gave up at its farthest radius where a farther one might help.
+fn stopped_at_max_radius(e: &ModelError, options: &ModelOptions) -> bool {
+    farther_may_help(e) && !past(options.search.deadline)
+}
+
+/// What a target's searches at every radius share, found once: the map's groups and the
+/// target's chain regions (an enumeration of up to 2 000 000 steps, which each wider retry
+/// used to repeat).
+struct Prepared<'a> {
+    map: MapRef<'a>,
+    surface: &'a TargetSurface,
+    target: &'a Target,
+    regular: RegularMap<'a>,
+    expected: ExpectedMap,
+    regions: Vec<Vec<u32>>,
+    times: StageTimes,
+}
+
+impl<'a> Prepared<'a> {
+    fn new(
+        map: MapRef<'a>,
+        surface: &'a TargetSurface,
+        target: &'a Target,
+        limits: SearchLimits,
+    ) -> Result<Prepared<'a>, ModelError> {
+        let mut times = StageTimes::default();
+        let clock = Instant::now();
+        let regular = RegularMap::build(map)?;
+        let expected = ExpectedMap::of(&regular);
+        times.groups = clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
+        let region_limits = DriverLimits {
+            regions: CHAIN_REGIONS + 1,
+            region_steps: 2_000_000,
+            search: SearchLimits {
+                deadline: limits.deadline,
+                ..DriverLimits::default().search
+            },
+            ..Default::default()
+        };
+        // The stored region first, then other convex chain regions on the outer wall, then
+        // chain regions cut along paths through the quotient (convex or not, on either wall):
+        // their cone vectors reach other parts of the braid orbit. A cone vector seen once is
+        // tried once.
+        let mut regions: Vec<Vec<u32>> = chain_vectors(
+            &surface.surface,
+            &target.subgroup,
+            Some(&target.region_tiles),
+            Some(&outer),
+            &region_limits,
+        )
+        .into_iter()
+        .map(|v| v.region)
+        .collect();
+        let cut_limits = CutLimits {
+            deadline: limits.deadline,
+            ..Default::default()
+        };
+        for (region, _) in cut_chains(&surface.surface, &target.subgroup, cut_limits) {
+            if !regions.contains(&region) {
+                regions.push(region);
+            }
+        }
+        times.regions = clock.elapsed().as_secs_f64();
+        Ok(Prepared {
+            map,
+            surface,
+            target,
+            regular,
+            expected,
+            regions,
+            times,
+        })
+    }
+}
+
+fn build_at_radius(prepared: &Prepared, options: ModelOptions) -> Result<BuiltModel, ModelError> {
+    let Prepared {
+        map,
+        surface,
+        target,
+        ref regular,
+        ref expected,
+        ref regions,
+        ..
+    } = *prepared;
     let limits = options.search;
     let target_id = target.id.as_str();
-    let mut times = StageTimes::default();
-    let clock = Instant::now();
-    let regular = RegularMap::build(map)?;
-    times.groups = clock.elapsed().as_secs_f64();
-    let clock = Instant::now();
-    let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
-    let region_limits = DriverLimits {
-        regions: CHAIN_REGIONS + 1,
-        region_steps: 2_000_000,
-        search: SearchLimits {
-            deadline: limits.deadline,
-            ..DriverLimits::default().search
-        },
-        ..Default::default()
-    };
-    // The stored region first, then other convex chain regions on the outer wall, then chain
-    // regions cut along paths through the quotient (convex or not, on either wall): their cone
-    // vectors reach other parts of the braid orbit. A cone vector seen once is tried once.
-    let mut regions: Vec<Vec<u32>> = chain_vectors(
-        &surface.surface,
-        &target.subgroup,
-        Some(&target.region_tiles),
-        Some(&outer),
-        &region_limits,
-    )
-    .into_iter()
-    .map(|v| v.region)
-    .collect();
-    let cut_limits = CutLimits {
-        deadline: limits.deadline,
-        ..Default::default()
-    };
-    for (region, _) in cut_chains(&surface.surface, &target.subgroup, cut_limits) {
-        if !regions.contains(&region) {
-            regions.push(region);
-        }
-    }
-    times.regions = clock.elapsed().as_secs_f64();
+    let mut times = prepared.times.clone();
     let clock = Instant::now();
     let (p, q) = map.pq();
-    let expected = ExpectedMap::of(&regular);
     // One tiling for every region's search: building it is most of a failed search's time.
     let tiling = Tiling::new(&regular.group, p, q, limits.radius);
     let mut last_reason = None;
@@ -224,7 +283,7 @@ fn build_at_radius(
             last_reason = Some(FailureReason::OutOfTime);
             break;
         }
-        let Ok(ch) = chain(&surface.surface, &target.subgroup, &region) else {
+        let Ok(ch) = chain(&surface.surface, &target.subgroup, region) else {
             continue;
         };
         match align_many(
@@ -312,7 +371,7 @@ fn build_at_radius(
                 // Only a model the file-level proof accepts counts: a cut that went wrong
                 // somewhere is a failure like a broken edge, and a finer grid is tried.
                 let proved = map_onto_target(&input).and_then(|model| {
-                    let v = verify(&model.cells, &expected);
+                    let v = verify(&model.cells, expected);
                     if v.is_proof() {
                         Ok(model)
                     } else {
@@ -623,12 +682,25 @@ pub fn build_ranked(
             max_nodes: options.search.max_nodes.min(FIRST_SWEEP_NODES),
             ..options.search
         },
+        max_radius: options
+            .max_radius
+            .min(NEAR_RADIUS.max(options.search.radius)),
         ..options
     };
+    // Where the first sweep stopped short of the radius asked for, a farther sweep retries the
+    // targets that might close or map farther out.
+    let farther = first_radius_beyond(&options, shorter.max_radius).map(|radius| ModelOptions {
+        search: SearchLimits {
+            radius,
+            ..shorter.search
+        },
+        max_radius: options.max_radius,
+        ..shorter
+    });
+    // Targets that might align farther out, and those that ran out of nodes.
+    let mut beyond: Vec<Retry> = Vec::new();
     let more_nodes = shorter.search.max_nodes < options.search.max_nodes;
-    // Targets that ran out of nodes, with the place of their failure in `failures` and their
-    // own place among the fitting targets.
-    let mut out_of_nodes: Vec<(&TargetSurface, &Target, usize, usize)> = Vec::new();
+    let mut out_of_nodes: Vec<Retry> = Vec::new();
     let of = fitting.len();
     for (i, (ts, t)) in fitting.into_iter().enumerate() {
         if past(options.search.deadline) {
@@ -674,30 +746,19 @@ pub fn build_ranked(
                 if more_nodes && ran_out_of_nodes(&e) {
                     out_of_nodes.push((ts, t, failures.len(), i));
                 }
+                if farther.is_some() && stopped_at_max_radius(&e, &shorter) {
+                    beyond.push((ts, t, failures.len(), i));
+                }
                 failures.push((t.id.clone(), e.to_string()));
             }
         }
     }
+    let sweep = Sweep { map, of, progress };
+    if let (true, Some(farther)) = (built.is_empty(), farther) {
+        sweep.retry(beyond, farther, &mut failures, &mut built);
+    }
     if built.is_empty() {
-        for (ts, t, at, i) in out_of_nodes {
-            if past(options.search.deadline) {
-                break;
-            }
-            progress(TargetProgress {
-                target: &t.id,
-                place: i + 1,
-                of,
-            });
-            match build_with(map, ts, t, options) {
-                Ok(model) => {
-                    // The failures met before it are those before its own first one.
-                    failures.remove(at);
-                    built.push((model, at));
-                    break;
-                }
-                Err(e) => failures[at].1 = e.to_string(),
-            }
-        }
+        sweep.retry(out_of_nodes, options, &mut failures, &mut built);
     }
     let models: Vec<((BuiltModel, usize), SpaceModel)> = built
         .into_iter()
@@ -720,6 +781,50 @@ pub fn build_ranked(
     // The failures met before the kept model's target, as when it was the first.
     failures.truncate(tried);
     Ok((ranked.into_iter().map(|(b, _)| b).collect(), failures))
+}
+
+/// A target [`build_ranked`] tries again after its first sweep: the place of its failure in the
+/// failures, and its own place among the fitting targets.
+type Retry<'t> = (&'t TargetSurface, &'t Target, usize, usize);
+
+/// A later sweep of [`build_ranked`] over targets that failed the first.
+struct Sweep<'a, 'p> {
+    map: MapRef<'a>,
+    /// The number of fitting targets, for the progress.
+    of: usize,
+    progress: &'p dyn Fn(TargetProgress),
+}
+
+impl Sweep<'_, '_> {
+    /// Tries each target again with `options`, in order, until one gives a model; the model
+    /// keeps the failures met before the target's own first one, and a target failing again
+    /// has its failure replaced.
+    fn retry(
+        &self,
+        retries: Vec<Retry>,
+        options: ModelOptions,
+        failures: &mut Vec<TargetFailure>,
+        built: &mut Vec<(BuiltModel, usize)>,
+    ) {
+        for (ts, t, at, i) in retries {
+            if past(options.search.deadline) {
+                break;
+            }
+            (self.progress)(TargetProgress {
+                target: &t.id,
+                place: i + 1,
+                of: self.of,
+            });
+            match build_with(self.map, ts, t, options) {
+                Ok(model) => {
+                    failures.remove(at);
+                    built.push((model, at));
+                    return;
+                }
+                Err(e) => failures[at].1 = e.to_string(),
+            }
+        }
+    }
 }
 
 /// Search nodes for each target in the first sweep of [`build_ranked`].
@@ -902,6 +1007,100 @@ mod tests {
             (v.vertices, v.edges, v.faces, v.flags),
             (156, 546, 364, 2184)
         );
+    }
+
+    #[test]
+    fn the_farther_sweep_starts_where_the_near_sweeps_radii_stop() {
+        let at = |radius, max_radius| ModelOptions {
+            search: SearchLimits {
+                radius,
+                ..Default::default()
+            },
+            max_radius,
+            ..Default::default()
+        };
+        assert_eq!(first_radius_beyond(&at(3.5, 6.5), 5.5), Some(6.5));
+        assert_eq!(first_radius_beyond(&at(4.0, 9.0), 5.5), Some(6.0));
+        assert_eq!(first_radius_beyond(&at(6.5, 8.0), 6.5), Some(7.5));
+        assert_eq!(first_radius_beyond(&at(3.5, 5.5), 5.5), None);
+        assert_eq!(first_radius_beyond(&at(3.5, 6.4), 5.5), None);
+    }
+
+    /// The catalogue's settings: one alignment on the first target that gives a model, and the
+    /// search's node limit; with a work allowance (the same on every machine) or without one.
+    fn as_in_the_catalogue(map: MapRef, max_radius: f64, work: Option<u64>) -> Option<BuiltModel> {
+        let options = ModelOptions {
+            search: SearchLimits {
+                max_nodes: 100_000,
+                ..Default::default()
+            },
+            alignments: 1,
+            targets: 1,
+            max_radius,
+            ..Default::default()
+        };
+        let targets = targets_of_genus(map.genus() as i64);
+        let first = || build_on_some_target(map, options, &targets).ok();
+        match work {
+            Some(units) => crate::allowance::with_work(units, first),
+            None => first(),
+        }
+        .map(|(built, _)| built)
+    }
+
+    /// The farther sweep only adds: every map and dual of genus 2–4 with a model when no target
+    /// goes beyond the near radius keeps its target and polygon when the farther sweep is
+    /// allowed (the near sweep comes first and is the same), and whatever it adds is proved.
+    #[test]
+    fn the_farther_sweep_keeps_every_model_found_nearer() {
+        let mut kept = 0;
+        for map in Catalogue::shipped().maps_with_duals(2, 4) {
+            let near = as_in_the_catalogue(map, NEAR_RADIUS, Some(2_700_000));
+            let far = as_in_the_catalogue(map, ModelOptions::default().max_radius, Some(2_700_000));
+            match (near, far) {
+                (Some(near), Some(far)) => {
+                    assert_eq!(near.target.id, far.target.id, "{}", map.name());
+                    assert_eq!(
+                        near.alignment.polygon,
+                        far.alignment.polygon,
+                        "{}",
+                        map.name()
+                    );
+                    kept += 1;
+                }
+                (Some(_), None) => panic!("{}: lost by the farther sweep", map.name()),
+                (None, Some(far)) => {
+                    let expected = ExpectedMap::of(&RegularMap::build(map).unwrap());
+                    assert!(
+                        verify(&far.model.cells, &expected).is_proof(),
+                        "{}",
+                        map.name()
+                    );
+                }
+                (None, None) => {}
+            }
+        }
+        assert!(kept >= 30, "only {kept} maps of genus 2–4 have a model");
+    }
+
+    /// R14.1 and its dual in the catalogue run (without an allowance: R14.1 needs more than 5.4
+    /// million work units, where its 2 s budget suffices): every genus-14 target fails within
+    /// the near radius (the paper's 13-hosohedron among them), and the farther sweep realizes both (on
+    /// the two-ring wheel of 7 spokes).
+    #[test]
+    fn the_farther_sweep_realizes_the_hurwitz_surface_r14_1_and_its_dual() {
+        for name in ["R14.1", "R14.1'"] {
+            let map = Catalogue::shipped().find(name).unwrap();
+            assert!(
+                as_in_the_catalogue(map, NEAR_RADIUS, None).is_none(),
+                "{name}"
+            );
+            let built = as_in_the_catalogue(map, ModelOptions::default().max_radius, None)
+                .unwrap_or_else(|| panic!("{name}: no model"));
+            let expected = ExpectedMap::of(&RegularMap::build(map).unwrap());
+            let v = verify(&built.model.cells, &expected);
+            assert!(v.is_proof() && v.flags == 2184, "{name}: {:?}", v.problems);
+        }
     }
 
     /// Recentring moves an alignment by a rotation of the map's tiling: each moved cone's
