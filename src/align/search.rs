@@ -220,8 +220,7 @@ fn strictly_inside(polygon: &[(f64, f64)], z: (f64, f64)) -> bool {
     let n = polygon.len();
     (0..n).all(|i| {
         let (p, q) = (polygon[i], polygon[(i + 1) % n]);
-        let length = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
-        cross(p, q, z) > 1e-9 * length.max(1e-12)
+        cross(p, q, z) > 1e-9 * length(p, q).max(1e-12)
     })
 }
 
@@ -459,13 +458,18 @@ fn cross(p: (f64, f64), q: (f64, f64), r: (f64, f64)) -> f64 {
     (q.0 - p.0) * (r.1 - p.1) - (q.1 - p.1) * (r.0 - p.0)
 }
 
+/// The Euclidean length of the Klein segment from p to q.
+fn length(p: (f64, f64), q: (f64, f64)) -> f64 {
+    ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt()
+}
+
 /// Whether an open chain can still be part of a convex counter-clockwise polygon: every point
 /// lies on the left of (or on) the line of every edge of the chain.
 #[cfg(test)]
 fn is_convex_chain(chain: &[Complex]) -> bool {
     let k: Vec<(f64, f64)> = chain.iter().map(|&z| klein(z)).collect();
     k.windows(2).all(|e| {
-        let length = ((e[1].0 - e[0].0).powi(2) + (e[1].1 - e[0].1).powi(2)).sqrt();
+        let length = length(e[0], e[1]);
         length > 1e-12 && k.iter().all(|&r| cross(e[0], e[1], r) >= -1e-9 * length)
     })
 }
@@ -489,7 +493,7 @@ impl ConvexChain {
 
     /// Whether every point lies on the left of (or on) the line from `p` to `q`.
     fn left_of(&self, p: (f64, f64), q: (f64, f64), new: [(f64, f64); 2]) -> bool {
-        let length = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
+        let length = length(p, q);
         length > 1e-12
             && self
                 .points()
@@ -508,7 +512,7 @@ impl ConvexChain {
             return true;
         };
         let old_edges_hold = self.points().zip(self.points().skip(1)).all(|(p, q)| {
-            let length = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
+            let length = length(p, q);
             cross(p, q, f) >= -1e-9 * length && cross(p, q, b) >= -1e-9 * length
         });
         if !(old_edges_hold && self.left_of(f, first, [f, b]) && self.left_of(last, b, [f, b])) {

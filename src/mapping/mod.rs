@@ -226,7 +226,7 @@ pub(crate) fn recentred(
     tiling: &Tiling,
 ) -> (Alignment, Element) {
     let g = Geometry::Hyperbolic;
-    let origin = Complex::new(0.0, 0.0);
+    let origin = Complex::ZERO;
     let points = alignment.polygon_points();
     // The midpoint of the polygon's diameter.
     let mut widest = (0.0, origin);

@@ -178,11 +178,6 @@ fn first_radius_beyond(options: &ModelOptions, near: f64) -> Option<f64> {
     (radius <= options.max_radius + 1e-9).then_some(radius)
 }
 
-/// Whether [`build_with`] gave up at its farthest radius where a farther one might help.
-fn stopped_at_max_radius(e: &ModelError, options: &ModelOptions) -> bool {
-    farther_may_help(e) && !past(options.search.deadline)
-}
-
 /// What a target's searches at every radius share, found once: the map's groups and the
 /// target's chain regions (an enumeration of up to 2 000 000 steps, which each wider retry
 /// used to repeat).
@@ -746,7 +741,9 @@ pub fn build_ranked(
                 if more_nodes && ran_out_of_nodes(&e) {
                     out_of_nodes.push((ts, t, failures.len(), i));
                 }
-                if farther.is_some() && stopped_at_max_radius(&e, &shorter) {
+                // build_with stopped at the sweep's farthest radius, or at the deadline, which
+                // ends the farther sweep too.
+                if farther_may_help(&e) {
                     beyond.push((ts, t, failures.len(), i));
                 }
                 failures.push((t.id.clone(), e.to_string()));
