@@ -1,4 +1,4 @@
-//! Face colourings (DESIGN.md §9): faces coloured by the left cosets gK of a subgroup K that
+//! Face colourings (docs/design.md §9): faces coloured by the left cosets gK of a subgroup K that
 //! contains the face stabiliser <a, b>. Faces across an edge (flags g and g·c) get the colours gK
 //! and gcK, which differ exactly when c ∉ K, i.e. when K is proper (G = <a, b, c>): so every proper
 //! K ⊇ <a, b> colours properly, and the fewest colours come from the largest such K. The search

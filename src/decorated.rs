@@ -1,6 +1,6 @@
 //! The input of fabrication: a closed triangle mesh decorated with a map — each triangle's map
 //! face and colour, the map's edges as polylines of mesh vertices and its vertices as mesh
-//! vertices (DESIGN.md §10). Built here for the genus-0 and genus-1 maps whose space models are
+//! vertices (docs/design.md §10). Built here for the genus-0 and genus-1 maps whose space models are
 //! the sphere and the torus themselves; the space-model stage produces the same structure.
 
 use crate::fabricate::mesh::{MeshCheck, TriMesh};

@@ -1,6 +1,6 @@
 //! Genus-0 and genus-1 maps embedded in 3D: every flag's triangle on the unit sphere, or on a torus
 //! of revolution through an affine map of the flat torus onto its isothermal coordinates
-//! (DESIGN.md §6). These are the bases of the target surfaces and the space models of the small
+//! (docs/design.md §6). These are the bases of the target surfaces and the space models of the small
 //! maps themselves.
 //!
 //! Points live in the base surface's own coordinates: unit vectors for the sphere, the Euclidean

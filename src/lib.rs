@@ -1,6 +1,6 @@
 //! regmap: regular maps from Conder's catalogue, turned into space models and printable solids.
 //!
-//! The pipeline (DESIGN.md §1), one module per stage, each a pure function of the previous one:
+//! The pipeline (docs/design.md §1), one module per stage, each a pure function of the previous one:
 //! - [`catalog`]: every map by name, with its presentation over the reflections a, b, c;
 //! - [`group`]: coset enumeration into the permutation group on flags, subgroups, cosets,
 //!   fingerprints;
@@ -21,6 +21,39 @@
 //! - [`decorated`]: a closed mesh carrying a map (faces, colours, edge polylines, vertices);
 //! - [`fabricate`]: print profiles, solids through Manifold, checks and exports;
 //! - [`gallery`]: the static web site of every model (index, pages, WebGL viewer).
+//!
+//! # Example
+//!
+//! A map from the catalogue, its space model, and a proof from the written file alone:
+//!
+//! ```rust
+//! use regmap::catalog::Catalogue;
+//! use regmap::mapping::model::{ModelOptions, build_on_target};
+//! use regmap::regular::RegularMap;
+//! use regmap::verify::{ExpectedMap, obj, verify};
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     // Klein's quartic from Conder's list, its flag group enumerated.
+//!     let map = Catalogue::shipped().find("R3.1")?;
+//!     let klein = RegularMap::build(map)?;
+//!     let facts = klein.facts();
+//!     assert_eq!((facts.genus, facts.flags), (3, 336));
+//!     assert_eq!((facts.vertices, facts.edges, facts.faces), (24, 84, 56));
+//!
+//!     // Its space model on the tetrus: aligned, mapped, and verified before it is returned.
+//!     let built = build_on_target(map, "tetrahedron+d/M/24a", ModelOptions::default())?;
+//!
+//!     // Proved again from the OBJ text alone, as `regmap verify` does.
+//!     let cells = &built.model.cells;
+//!     let text = obj::write(&built.model.positions, cells, &|f| format!("face{f}"), None);
+//!     let surface = obj::parse(&text, "R3.1.obj")?;
+//!     let proof = verify(&surface.cells, &ExpectedMap::of(&klein));
+//!     assert!(proof.is_proof(), "{:?}", proof.problems);
+//!     assert_eq!((proof.vertices, proof.edges, proof.faces), (24, 84, 56));
+//!     println!("{} on {}: {} triangles", facts.name, built.target.id, cells.triangles.len());
+//!     Ok(())
+//! }
+//! ```
 
 pub mod align;
 pub mod allowance;

@@ -1,4 +1,4 @@
-//! 3D meshes of target surfaces (DESIGN.md §6): a genus-0 or genus-1 base map doubled into an outer
+//! 3D meshes of target surfaces (docs/design.md §6): a genus-0 or genus-1 base map doubled into an outer
 //! and an inner wall, with disks cut around the chopped corners so the walls meet on their rims
 //! (the tunnels).
 //!

@@ -16,7 +16,8 @@ const ELEMENT: &str = "element-6066-11e4-a52e-4f735466cecf";
 mod common;
 use common::regmap;
 
-/// The browser and its driver; missing ones fail the test, since CI (.ci/run) installs them.
+/// The browser and its driver; the test is ignored by default, and once asked for, missing ones
+/// fail it, since CI (.ci/run) installs them.
 fn browser() -> PathBuf {
     assert!(
         Path::new(CHROMIUM).is_file(),
@@ -255,6 +256,7 @@ impl Session<'_> {
 }
 
 #[test]
+#[ignore = "needs Debian's chromium and chromium-driver (apt-get install chromium chromium-driver); .ci/run installs them and runs it"]
 fn the_gallery_opens_from_files_in_chromium_with_images_a_3d_view_and_a_working_filter() {
     let driver_binary = browser();
     let dir = std::env::temp_dir().join(format!("regmap-gallery-{}", std::process::id()));

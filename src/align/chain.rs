@@ -4,7 +4,7 @@
 //!
 //! A chain polygon has its cone vertices in the order B₁ B₂ … B_n B′_{n−1} … B′₂, where B₁ and B_n
 //! appear once and B′_k = (h₁⋯h_{k−1})·B_k. (The region {I, b} of the tetrus is the hexagon
-//! V3 V4 V1 V2 bV1 bV4 of DESIGN.md §8.)
+//! V3 V4 V1 V2 bV1 bV4 of docs/design.md §8.)
 
 use super::search::ConeVector;
 use crate::group::{Element, Partition, Subgroup, Word};

@@ -1,5 +1,5 @@
 //! Extending generator images to an isomorphism of subgroups, checked on every edge of the
-//! source's Cayley graph — the proof that an alignment is right (DESIGN.md §8).
+//! source's Cayley graph — the proof that an alignment is right (docs/design.md §8).
 
 use crate::group::{Element, Group, IDENTITY};
 use serde::Serialize;

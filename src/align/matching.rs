@@ -1,4 +1,4 @@
-//! Matching (DESIGN.md §7): which targets a map could be drawn on. Targets are indexed by
+//! Matching (docs/design.md §7): which targets a map could be drawn on. Targets are indexed by
 //! (genus, |H|, signature, fingerprint); a map's subgroups H_S of G_S⁺ (up to conjugacy in G_S⁺)
 //! are looked up in that index. A match is only a promise: the alignment proves it.
 

@@ -1,4 +1,4 @@
-//! Alignment (DESIGN.md §8): placing a target's fundamental region in the hyperbolic plane of a
+//! Alignment (docs/design.md §8): placing a target's fundamental region in the hyperbolic plane of a
 //! map, proven by an explicit isomorphism of the subgroups.
 
 pub mod chain;

@@ -1,4 +1,4 @@
-//! The alignment search (DESIGN.md §8): choose cone points B₁ … B_n of a map's tiling with
+//! The alignment search (docs/design.md §8): choose cone points B₁ … B_n of a map's tiling with
 //! rotations y_k (by 2π/m_k, counter-clockwise) such that y₁⋯y_n = 1 as isometries and
 //! h_k ↦ π(y_k) is an isomorphism from the target's H_T onto a subgroup of the map's G⁺.
 //!

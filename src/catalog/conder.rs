@@ -1,7 +1,7 @@
 //! Conder's list of (2,p,q) triangle-group quotients, as shipped in `data/`, and its relator syntax.
 //!
 //! Relators are words in x, y, z (`x^2, (y * z^-1)^2, …`) with x² = y^p = z^q = xyz = 1; they are
-//! rewritten over the reflections with x → ca, y → ab, z → bc (DESIGN.md §2).
+//! rewritten over the reflections with x → ca, y → ab, z → bc (docs/design.md §2).
 
 use super::{CatalogueError, MapEntry, Source};
 use crate::group::{Gen, Word};

@@ -4,11 +4,12 @@
 
 use super::{CliError, print_json};
 use regmap::catalog::{Catalogue, MapEntry, Source};
+use regmap::fabricate::manifold::{Backend, BackendUnavailable, set_backend};
 use regmap::group::{EnumerationLimits, enumerate};
 use serde::Serialize;
 use std::time::Instant;
 
-/// Benchmarks (timings for the README; never run by the tests).
+/// Benchmarks (the timings of docs/benchmarks.md; never run by the tests).
 #[derive(clap::Args)]
 pub struct BenchArgs {
     #[command(subcommand)]
@@ -22,15 +23,21 @@ enum BenchKind {
     /// Build one space model several times and report the median seconds of each stage
     /// (groups, regions, alignment, target mesh, mapping) and the peak memory.
     Model(ModelBenchArgs),
-    /// Build one print several times into a temporary folder and report the median
-    /// milliseconds of each stage (group, surface, bodies, checks, export) and the peak memory.
+    /// Build prints several times into a temporary folder and report the median milliseconds
+    /// of each stage (group, surface, bodies, checks, export) and the peak memory; with several
+    /// maps or backends, each pair in its own process (so each has its own peak memory), and a
+    /// table with the ratio of each backend's total to the C API's.
     Build(BuildBenchArgs),
 }
 
 #[derive(clap::Args)]
 struct BuildBenchArgs {
-    /// Map name, e.g. T44-8-0 or R7.1.
-    name: String,
+    /// Map names, e.g. T44-8-0 or R7.1.
+    #[arg(default_values = ["R3.1", "R5.6", "R7.1"])]
+    names: Vec<String>,
+    /// Backends to measure (default: every one this binary was built with).
+    #[arg(long = "backends", value_enum, value_delimiter = ',')]
+    backends: Vec<Backend>,
     /// Print profile (shipped name or TOML path).
     #[arg(long, default_value = regmap::fabricate::profile::DEFAULT_PROFILE)]
     profile: String,
@@ -42,16 +49,17 @@ struct BuildBenchArgs {
     json: bool,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, serde::Deserialize)]
 struct BuildBenchReport {
     map: String,
+    backend: String,
     profile: String,
     runs: u32,
     passed: bool,
     triangles: usize,
     /// Median milliseconds per stage over the runs.
     median_ms: [f64; 5],
-    stages: [&'static str; 5],
+    stages: [String; 5],
     peak_memory_mib: f64,
 }
 
@@ -135,19 +143,49 @@ fn median(values: impl Iterator<Item = f64>) -> f64 {
 }
 
 fn run_build(args: BuildBenchArgs) -> Result<(), CliError> {
+    let backends = if args.backends.is_empty() {
+        Backend::available()
+    } else {
+        args.backends.clone()
+    };
+    if let Some(&missing) = backends.iter().find(|b| !b.is_available()) {
+        return Err(CliError::input(BackendUnavailable(missing).to_string()));
+    }
+    if let ([name], [backend]) = (args.names.as_slice(), backends.as_slice()) {
+        let out = bench_one_build(name, *backend, &args)?;
+        return if args.json {
+            print_json(&out)
+        } else {
+            print_build_bench(&out)
+        };
+    }
+    let mut reports = Vec::new();
+    for name in &args.names {
+        for &backend in &backends {
+            reports.push(bench_build_in_child(name, backend, &args)?);
+        }
+    }
+    if args.json {
+        return print_json(&reports);
+    }
+    print_backend_table(&reports)
+}
+
+/// One map on one backend, in this process: `runs` builds, the median of each stage.
+fn bench_one_build(
+    name: &str,
+    backend: Backend,
+    args: &BuildBenchArgs,
+) -> Result<BuildBenchReport, CliError> {
+    set_backend(backend).map_err(|e| CliError::input(e.to_string()))?;
     let profile = regmap::fabricate::profile::Profile::load(&args.profile)
         .map_err(|e| CliError::input(e.to_string()))?;
     let scratch = std::env::temp_dir().join(format!("regmap-bench-build-{}", std::process::id()));
     let mut stages: Vec<[f64; 5]> = Vec::new();
     let mut last = None;
     for _ in 0..args.runs {
-        let built = super::build::build_print(
-            &args.name,
-            profile.clone(),
-            None,
-            &scratch,
-            &Default::default(),
-        );
+        let built =
+            super::build::build_print(name, profile.clone(), None, &scratch, &Default::default());
         let _ = std::fs::remove_dir_all(&scratch);
         let (report, _) = built?;
         let t = &report.timings;
@@ -161,25 +199,60 @@ fn run_build(args: BuildBenchArgs) -> Result<(), CliError> {
         last = Some(report);
     }
     let report = last.expect("at least one run");
-    let median_ms = std::array::from_fn(|k| median(stages.iter().map(|s| s[k])));
-    let out = BuildBenchReport {
+    Ok(BuildBenchReport {
         map: report.map.name.clone(),
+        backend: backend.to_string(),
         profile: report.profile.name.clone(),
         runs: args.runs,
         passed: report.checks.passed,
         triangles: report.checks.union.triangles,
-        median_ms,
-        stages: ["group", "surface", "bodies", "checks", "export"],
+        median_ms: std::array::from_fn(|k| median(stages.iter().map(|s| s[k]))),
+        stages: ["group", "surface", "bodies", "checks", "export"].map(String::from),
         peak_memory_mib: regmap::fabricate::package::peak_memory_mib(),
-    };
-    if args.json {
-        return print_json(&out);
+    })
+}
+
+/// One map on one backend in a child process of this binary, so that its peak memory is its
+/// own; with a progress line on standard error, since each takes seconds to minutes.
+fn bench_build_in_child(
+    name: &str,
+    backend: Backend,
+    args: &BuildBenchArgs,
+) -> Result<BuildBenchReport, CliError> {
+    eprintln!(
+        "bench build: {name} on the {backend} backend ({} runs)",
+        args.runs
+    );
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::failure(format!("cannot find this binary: {e}")))?;
+    let runs = args.runs.to_string();
+    let output = std::process::Command::new(exe)
+        .args(["bench", "build", name, "--json", "--runs", &runs])
+        .args([
+            "--profile",
+            &args.profile,
+            "--backends",
+            &backend.to_string(),
+        ])
+        .output()
+        .map_err(|e| CliError::failure(format!("cannot run the benchmark of {name}: {e}")))?;
+    if !output.status.success() {
+        return Err(CliError::failure(format!(
+            "the benchmark of {name} on the {backend} backend failed: {}",
+            String::from_utf8_lossy(&output.stderr).trim()
+        )));
     }
+    serde_json::from_slice(&output.stdout)
+        .map_err(|e| CliError::failure(format!("unreadable benchmark output for {name}: {e}")))
+}
+
+fn print_build_bench(out: &BuildBenchReport) -> Result<(), CliError> {
     let m = &out.median_ms;
     super::print_text(&format!(
-        "{} with {} ({} runs, union {} triangles, checks {}), median ms:\n  group {:.0}  surface {:.0}  bodies {:.0}  checks {:.0}  export {:.0}  (total {:.0})\n  peak memory {:.0} MiB\n",
+        "{} with {} on {} ({} runs, union {} triangles, checks {}), median ms:\n  group {:.0}  surface {:.0}  bodies {:.0}  checks {:.0}  export {:.0}  (total {:.0})\n  peak memory {:.0} MiB\n",
         out.map,
         out.profile,
+        out.backend,
         out.runs,
         out.triangles,
         if out.passed { "passed" } else { "FAILED" },
@@ -191,6 +264,40 @@ fn run_build(args: BuildBenchArgs) -> Result<(), CliError> {
         m.iter().sum::<f64>(),
         out.peak_memory_mib
     ))
+}
+
+/// The index of the bodies stage (the booleans) in [`BuildBenchReport::median_ms`].
+const BODIES: usize = 2;
+
+/// A Markdown table, one row per map and backend, with each total as a ratio to the C API's
+/// total for the same map (where the C API was measured).
+fn print_backend_table(reports: &[BuildBenchReport]) -> Result<(), CliError> {
+    let total = |r: &BuildBenchReport| r.median_ms.iter().sum::<f64>();
+    let mut text = String::from(
+        "| map | backend | checks | bodies ms | × C API | total ms | × C API | peak MiB |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    let bodies = |r: &BuildBenchReport| r.median_ms[BODIES];
+    for r in reports {
+        let c = reports
+            .iter()
+            .find(|c| c.map == r.map && c.backend == Backend::C.to_string());
+        let ratio = |of: &dyn Fn(&BuildBenchReport) -> f64| {
+            c.map_or("–".to_string(), |c| format!("{:.2}", of(r) / of(c)))
+        };
+        text += &format!(
+            "| {} | {} | {} | {:.0} | {} | {:.0} | {} | {:.0} |\n",
+            r.map,
+            r.backend,
+            if r.passed { "pass" } else { "FAIL" },
+            bodies(r),
+            ratio(&bodies),
+            total(r),
+            ratio(&total),
+            r.peak_memory_mib
+        );
+    }
+    super::print_text(&text)
 }
 
 fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {

@@ -25,6 +25,7 @@ mod targets;
 mod verify;
 
 use clap::{Parser, Subcommand};
+use regmap::fabricate::manifold::{Backend, set_backend};
 use std::fs;
 use std::io::Write;
 use std::path::Path;
@@ -44,6 +45,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Which Manifold builds the solids: `rust` (the pure-Rust port, always built) or `c`
+    /// (Manifold's C API, in binaries built with `--features manifold-c`).
+    #[arg(long, global = true, value_enum, default_value_t = Backend::default())]
+    backend: Backend,
 }
 
 #[derive(Subcommand)]
@@ -102,6 +107,10 @@ impl From<regmap::group::EnumerationError> for CliError {
 
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = set_backend(cli.backend) {
+        eprintln!("regmap: {e}");
+        return ExitCode::from(2);
+    }
     let result = match cli.command {
         Command::List(args) => list::run(args),
         Command::Info(args) => info::run(args),

@@ -2,7 +2,8 @@
 //! in millimetres and the files a slicer reads.
 //!
 //! - [`profile`]: `profiles/*.toml`, range-checked;
-//! - [`manifold`]: the safe wrapper over Manifold's C API (the crate's only `unsafe` code);
+//! - [`manifold`]: Manifold's booleans, on its pure-Rust port or (feature `manifold-c`) its C
+//!   API, the crate's only `unsafe` code;
 //! - [`bodies`]: frame (tubes and balls), face tiles minus the frame, core, and their union
 //!   with each triangle's body through Manifold's original IDs;
 //! - [`clearance`]: how close non-incident edges and a face's boundary come at print scale;

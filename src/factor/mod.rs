@@ -1,5 +1,5 @@
 //! Factorisation of a Coxeter-polygon surface by a subgroup H of its rotation group G⁺
-//! (DESIGN.md §4): the Fuchsian signature of H read off double cosets, fundamental regions (one
+//! (docs/design.md §4): the Fuchsian signature of H read off double cosets, fundamental regions (one
 //! tile per right coset Hg, connected, hyperbolically convex), and the subgroups of G⁺ up to
 //! conjugacy that the targets and matching need.
 

@@ -1,4 +1,4 @@
-//! The worked cases of DESIGN.md §4 and §6, checked against independently built groups.
+//! The worked cases of docs/design.md §4 and §6, checked against independently built groups.
 
 use super::*;
 use crate::catalog::Catalogue;
@@ -96,7 +96,7 @@ fn every_signature_satisfies_riemann_hurwitz() {
     }
 }
 
-/// DESIGN.md §8 (checked in GAP): the subgroups of PSL(2,8) with a genus-0 quotient of R7.1.
+/// docs/design.md §8 (checked in GAP): the subgroups of PSL(2,8) with a genus-0 quotient of R7.1.
 #[test]
 fn r7_1_has_the_genus_0_subgroups_listed_for_its_targets() {
     let map = Catalogue::shipped().find("R7.1").unwrap();

@@ -1,4 +1,4 @@
-//! Point location (DESIGN.md §5): reflect a point into the fundamental triangle across whichever
+//! Point location (docs/design.md §5): reflect a point into the fundamental triangle across whichever
 //! mirror it lies beyond, recording the mirrors; the word's image in the group is the flag whose
 //! triangle holds the point.
 

@@ -1,7 +1,7 @@
 //! The three geometries of a regular map's universal cover, in one model plane each: the Poincaré
 //! disk (hyperbolic, 1/p + 1/q < 1/2), the stereographic chart of the unit sphere (spherical,
 //! genus 0) and the Euclidean plane (genus 1). Points are complex numbers; every formula is written
-//! once with the curvature sign κ = −1, +1, 0 (DESIGN.md §5).
+//! once with the curvature sign κ = −1, +1, 0 (docs/design.md §5).
 
 pub mod complex;
 pub mod isometry;

@@ -1,4 +1,4 @@
-//! The fundamental triangle MNO of type (p, q, 2) (DESIGN.md §2, §5): M a face centre at the
+//! The fundamental triangle MNO of type (p, q, 2) (docs/design.md §2, §5): M a face centre at the
 //! origin (angle π/p), N a map vertex on the positive real axis (angle π/q), O an edge midpoint
 //! at angle π/p from M (angle π/2), with its three mirrors a (side OM), b (side MN), c (side NO).
 
@@ -53,7 +53,7 @@ impl Triangle {
     pub fn new(p: u32, q: u32) -> Triangle {
         let geometry = Geometry::of(p, q);
         let (ap, aq) = (PI / p as f64, PI / q as f64);
-        // cosh (or cos) of |MN| and |MO| from the right-angled triangle (DESIGN.md §5).
+        // cosh (or cos) of |MN| and |MO| from the right-angled triangle (docs/design.md §5).
         let cos_mn = 1.0 / (ap.tan() * aq.tan());
         let cos_mo = aq.cos() / ap.sin();
         let radius = |c: f64| match geometry {

@@ -1,5 +1,5 @@
 //! Cheap isomorphism invariants of a subgroup: the fingerprint that matching compares before an
-//! alignment proves an isomorphism (DESIGN.md §4).
+//! alignment proves an isomorphism (docs/design.md §4).
 
 use super::{Element, Group, IDENTITY, Partition, Subgroup};
 use serde::Serialize;

@@ -1,4 +1,4 @@
-//! Mapping (DESIGN.md §9): a regular map drawn on a target surface. The aligned target region's
+//! Mapping (docs/design.md §9): a regular map drawn on a target surface. The aligned target region's
 //! mesh is laid out in the map's hyperbolic plane, cut along the map's edges, labelled with the
 //! map's faces, and copied to every face h·A_T of the target with the labels moved by the
 //! isomorphism. The result is a decorated surface that `verify` can prove from its file alone.

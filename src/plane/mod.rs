@@ -1,4 +1,4 @@
-//! Plane models (DESIGN.md §5): one triangle of the tiling of the disk, sphere or plane for every
+//! Plane models (docs/design.md §5): one triangle of the tiling of the disk, sphere or plane for every
 //! flag of a map, chosen by a walk from the identity that always takes the candidate triangle
 //! nearest the origin, so the region is compact, connected and close to a Dirichlet domain; and the
 //! side pairings that glue its boundary into the surface.

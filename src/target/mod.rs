@@ -1,4 +1,4 @@
-//! Target surfaces (DESIGN.md §6): a genus-0 or genus-1 map doubled into two walls by a central
+//! Target surfaces (docs/design.md §6): a genus-0 or genus-1 map doubled into two walls by a central
 //! reflection d (G_T = G₀ × C2), some corner types chopped into tunnels, and the subgroups H_T of
 //! G_T⁺ whose faces — images of one convex region A_T on one wall — make a face-transitive map.
 //!

@@ -1,4 +1,4 @@
-//! The worked targets of DESIGN.md §6 and §8, and properties of every target up to genus 20.
+//! The worked targets of docs/design.md §6 and §8, and properties of every target up to genus 20.
 
 use super::*;
 use crate::factor::check_region;

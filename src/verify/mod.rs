@@ -1,4 +1,4 @@
-//! Proof from a file alone that a decorated surface carries a given map (DESIGN.md §9).
+//! Proof from a file alone that a decorated surface carries a given map (docs/design.md §9).
 //!
 //! Input: a closed triangle mesh and the map's edges as polylines of mesh vertices. Faces are
 //! rebuilt by cutting the surface along the polylines, vertices are the polylines' ends, and a flag
