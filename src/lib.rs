@@ -55,6 +55,8 @@
 //! }
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod align;
 pub mod allowance;
 pub mod catalog;

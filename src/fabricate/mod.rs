@@ -1,4 +1,4 @@
-//! Fabrication (DESIGN.md §10): from a decorated surface and a print profile to checked solids
+//! Fabrication (docs/design.md §10): from a decorated surface and a print profile to checked solids
 //! in millimetres and the files a slicer reads.
 //!
 //! - [`profile`]: `profiles/*.toml`, range-checked;
