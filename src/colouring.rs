@@ -11,12 +11,15 @@ use std::collections::HashSet;
 /// A colour for every face and flag.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FaceColouring {
+    /// The number of colours: the index |G : K|.
     pub colours: usize,
     /// By face number: the class of `group.generator_cosets(&[a, b])`.
     pub colour_of_face: Vec<u32>,
+    /// By flag: the number of its coset gK, the colour of the face it lies in.
     pub colour_of_flag: Vec<u32>,
     /// Generators of K (a, b and the elements added to them).
     pub subgroup_generators: Vec<Element>,
+    /// |K|, the order of the colouring subgroup.
     pub subgroup_order: usize,
 }
 

@@ -13,15 +13,19 @@ use thiserror::Error;
 /// A named sRGB colour.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Colour {
+    /// The colour's name, such as `red` or `white`.
     pub name: String,
+    /// The sRGB channels, 0–255.
     pub rgb: [u8; 3],
 }
 
 impl Colour {
+    /// The colour as `#RRGGBB` hex.
     pub fn hex(&self) -> String {
         format!("#{:02X}{:02X}{:02X}", self.rgb[0], self.rgb[1], self.rgb[2])
     }
 
+    /// The sRGB channels scaled to 0–1 (not gamma-linearised).
     pub fn linear(&self) -> [f64; 3] {
         self.rgb.map(|c| c as f64 / 255.0)
     }
@@ -59,12 +63,15 @@ pub struct DecoratedSurface {
     pub genus: u32,
     /// Map type {p, q}: face degree p, vertex degree q.
     pub p: u32,
+    /// Vertex degree: faces (and edges) at each map vertex.
     pub q: u32,
+    /// The closed triangle mesh of the surface.
     pub mesh: TriMesh,
     /// Map face of each triangle.
     pub face_of_triangle: Vec<u32>,
     /// Colour (index into `palette`) of each triangle.
     pub colour_of_triangle: Vec<u32>,
+    /// The colours the faces are painted with, indexed by `colour_of_triangle`.
     pub palette: Vec<Colour>,
     /// Map edges: polylines of mesh vertex indices from one map vertex to another (equal for a
     /// loop), each consecutive pair a mesh edge.
@@ -73,19 +80,30 @@ pub struct DecoratedSurface {
     pub vertices: Vec<u32>,
 }
 
+/// Why a decorated surface could not be built or is malformed.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum DecoratedError {
+    /// This module builds no surface for the name `.0`: it covers `cube` and `T44-<b>-0` only.
     #[error("no space model yet for {0}: fabrication covers T44-b-0 and cube so far")]
     NoSpaceModel(String),
+    /// The surface breaks a structural rule (see [`DecoratedSurface::validate`]).
     #[error("decorated surface {name}: {message}")]
-    Invalid { name: String, message: String },
+    Invalid {
+        /// The surface's map name.
+        name: String,
+        /// Which rule it breaks.
+        message: String,
+    },
 }
 
 /// Combinatorial summary read back from a decorated surface.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct MapCounts {
+    /// V, the map vertices found.
     pub vertices: usize,
+    /// E, the map edges (polylines).
     pub edges: usize,
+    /// F, the map faces labelled on the triangles.
     pub faces: usize,
     /// Edges around each face (sorted, distinct values).
     pub face_degrees: Vec<usize>,
@@ -313,6 +331,7 @@ impl DecoratedSurface {
         s
     }
 
+    /// The number of map faces: one more than the largest face label.
     pub fn face_count(&self) -> usize {
         self.face_of_triangle
             .iter()

@@ -11,12 +11,21 @@ use glam::{DMat2, DMat3, DVec2, DVec3};
 use std::f64::consts::PI;
 use thiserror::Error;
 
+/// Why a map could not be put on a sphere or torus.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum EmbedError {
+    /// The map {p, q} is hyperbolic, so it lies on neither a sphere nor a torus.
     #[error("{{{p},{q}}} is hyperbolic: only genus-0 and genus-1 maps embed as a sphere or torus")]
-    Hyperbolic { p: u32, q: u32 },
+    Hyperbolic {
+        /// Sides of each face.
+        p: u32,
+        /// Faces at each vertex.
+        q: u32,
+    },
+    /// The Coxeter relators alone give an infinite torus group: no lattice to quotient by.
     #[error("the torus map has no translation relator beyond the Coxeter relators")]
     NoLattice,
+    /// Relator `.0` acts on the Euclidean plane as something other than a translation.
     #[error("relator {0} of the torus map is not a translation of the plane")]
     NotATranslation(String),
 }
@@ -24,14 +33,18 @@ pub enum EmbedError {
 /// The surface a base map lies on.
 #[derive(Clone, Debug)]
 pub enum BaseSurface {
+    /// The unit sphere, for the genus-0 maps.
     Sphere,
     /// The flat torus R²/L, with `to_lattice` = the inverse of L's basis, drawn on a torus of
     /// revolution with radii `major` and `minor` = `major`/√2, whose isothermal coordinates have
     /// equal periods: conformal for {4,4}, and {3,6}/{6,3} cells stretched by √3, the least a torus
     /// of revolution allows (angle coordinates stretched them 3–4× into slivers that folded).
     Torus {
+        /// Plane coordinates to lattice coordinates: the inverse of the matrix of L's basis.
         to_lattice: DMat2,
+        /// The torus of revolution's major radius (1 for every base).
         major: f64,
+        /// Its minor radius, `major`/√2.
         minor: f64,
     },
 }
@@ -39,6 +52,7 @@ pub enum BaseSurface {
 /// A map on its base surface: the corners M, N, O of every flag's triangle.
 #[derive(Clone, Debug)]
 pub struct Embedding {
+    /// The base surface the corners lie on.
     pub surface: BaseSurface,
     /// corners[g] = [M, N, O] of flag g, in base coordinates.
     pub corners: Vec<[DVec3; 3]>,

@@ -5,27 +5,39 @@ use crate::catalog::{DUALITY, MapRef};
 use crate::group::{EnumerationError, EnumerationLimits, Fingerprint, Group, Subgroup, Word};
 use serde::Serialize;
 
+/// The reflection a, in side OM of the fundamental triangle.
 pub const A: u8 = 0;
+/// The reflection b, in side MN.
 pub const B: u8 = 1;
+/// The reflection c, in side NO, which lies along a map edge.
 pub const C: u8 = 2;
 
 /// A map together with the permutation group on its flags.
 pub struct RegularMap<'a> {
+    /// The catalogue entry (or its dual) the map was built from.
     pub map: MapRef<'a>,
+    /// The flag group G = <a, b, c>, acting regularly on the flags.
     pub group: Group,
 }
 
 /// What the group says about a map.
 #[derive(Clone, Debug, Serialize, PartialEq, Eq)]
 pub struct MapFacts {
+    /// The map's name as the catalogue spells it (`'` for a dual).
     pub name: String,
+    /// The genus, from V − E + F = 2 − 2g.
     pub genus: i64,
+    /// Sides of each face.
     pub p: u32,
+    /// Faces at each vertex.
     pub q: u32,
     /// Order of the full group <a, b, c> as enumerated.
     pub flags: usize,
+    /// V = |G|/2q, the cosets of <b, c>.
     pub vertices: usize,
+    /// E = |G|/4, the cosets of <c, a>.
     pub edges: usize,
+    /// F = |G|/2p, the cosets of <a, b>.
     pub faces: usize,
     /// Order of abc.
     pub petrie: u32,
@@ -48,6 +60,7 @@ impl<'a> RegularMap<'a> {
             .subgroup_of_words(&[Word(vec![A, B]), Word(vec![B, C])])
     }
 
+    /// Whether the map is reflexible: the group has twice the catalogue's rotation order.
     pub fn is_reflexible(&self) -> bool {
         self.group.order() as u64 == 2 * self.map.entry.rotation_order
     }
@@ -64,11 +77,13 @@ impl<'a> RegularMap<'a> {
                 .all(|r| self.group.eval(&r.substitute(&DUALITY)) == 0)
     }
 
+    /// The Petrie length: the order of abc.
     pub fn petrie_length(&self) -> u32 {
         self.group
             .element_order(self.group.eval(&Word(vec![A, B, C])))
     }
 
+    /// Counts, genus, Petrie length, reflexibility and self-duality, from the group.
     pub fn facts(&self) -> MapFacts {
         let (p, q) = self.map.pq();
         let vertices = self.group.generator_cosets(&[B, C]).classes;
@@ -90,6 +105,7 @@ impl<'a> RegularMap<'a> {
         }
     }
 
+    /// The fingerprint of the rotation group G⁺.
     pub fn fingerprint(&self) -> Fingerprint {
         Fingerprint::of(&self.group, &self.rotation_group())
     }

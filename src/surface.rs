@@ -11,7 +11,9 @@ use crate::regular::{A, B, C};
 /// One corner of the polygon: between side `u` (before it, cyclically) and side `v` (after it).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Corner {
+    /// The side before the corner: the generator labelling it.
     pub u: Gen,
+    /// The side after the corner: the generator labelling it.
     pub v: Gen,
     /// Order of uv in the group: 2k tiles meet at each point of this type, each with angle π/k.
     pub order: u32,
@@ -23,14 +25,18 @@ pub struct Corner {
 /// side i + 1.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Polygon {
+    /// The generator labelling each side, in cyclic order.
     pub sides: Vec<Gen>,
+    /// Corner i, between side i and side i + 1.
     pub corners: Vec<Corner>,
 }
 
 /// A surface tiled by copies of a polygon, one tile per group element.
 #[derive(Clone, Debug)]
 pub struct Surface {
+    /// The group G: one tile per element, tile g glued to tile g·s across side s.
     pub group: Group,
+    /// The tile: the polygon whose sides carry G's generators.
     pub polygon: Polygon,
 }
 
@@ -65,6 +71,7 @@ impl Polygon {
 }
 
 impl Surface {
+    /// The surface of `group`'s elements as copies of `polygon`.
     pub fn new(group: Group, polygon: Polygon) -> Surface {
         Surface { group, polygon }
     }

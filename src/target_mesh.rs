@@ -74,7 +74,9 @@ pub fn least_resolution(e: &Embedding) -> usize {
 /// The assembled surface.
 #[derive(Clone, Debug)]
 pub struct TargetMesh {
+    /// Vertex positions, in base units (the unit sphere, or a torus of major radius 1).
     pub positions: Vec<DVec3>,
+    /// Triangles as vertex indices, counter-clockwise seen from outside.
     pub triangles: Vec<[u32; 3]>,
     /// Grid cells along each half side of a tile, as built.
     pub resolution: usize,
@@ -611,9 +613,11 @@ impl TargetMesh {
 
 /// The 3D mesh of a target with the face of the target map (an image h·A_T) of every triangle.
 pub struct TargetModel {
+    /// The target surface's mesh.
     pub mesh: TargetMesh,
     /// Index of the element h of H_T whose face h·A_T holds the triangle.
     pub face_of_triangle: Vec<u32>,
+    /// The number of faces of the target map: |H_T|.
     pub faces: usize,
 }
 
@@ -631,6 +635,7 @@ enum Prepared {
 }
 
 impl<'a> TargetMesher<'a> {
+    /// Prepares the meshing of `surface`: for a doubled map, its base's group, embedding and chops.
     pub fn new(surface: &'a TargetSurface) -> Result<TargetMesher<'a>, TargetError> {
         let shape = match surface.shape {
             Shape::Doubled(chops) => {

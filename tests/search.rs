@@ -160,3 +160,63 @@ fn an_interrupted_run_resumes_from_its_progress_log_and_is_not_clobbered() {
     assert!(!progress.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The print census: a sharded genus-2 run with `--build` prints exactly its realized maps, each
+/// outcome consistent (passed exactly when no check failed, the style and size of a written
+/// report), and the summary counts them by genus band.
+#[test]
+fn the_census_prints_every_realized_model_of_its_shard_and_counts_the_passes() {
+    let dir = std::env::temp_dir().join(format!("regmap-census-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let file = dir.join("census.json");
+    let out_dir = dir.to_str().unwrap();
+    let out = search(
+        &[
+            "--shard",
+            "2/4",
+            "--build",
+            "--profile",
+            "preview",
+            "--out",
+            out_dir,
+        ],
+        &file,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let all = results(&file);
+    let realized: Vec<&serde_json::Value> = all.iter().filter(|r| r["realized"] == true).collect();
+    assert!(!realized.is_empty(), "the shard realizes some genus-2 map");
+    for r in &all {
+        let print = &r["print"];
+        if r["realized"] == false {
+            assert!(print.is_null(), "{r}");
+            continue;
+        }
+        let failed = print["failed"].as_array().unwrap();
+        assert_eq!(print["passed"] == true, failed.is_empty(), "{r}");
+        assert_eq!(print["size_mm"], 50.0, "the preview profile's size: {r}");
+        assert!(print["style"].is_string() && print["peak_mib"].as_f64().unwrap() > 0.0);
+        let name = r["name"].as_str().unwrap();
+        assert!(dir.join("census").join(name).join("report.json").is_file());
+    }
+    let passed = realized
+        .iter()
+        .filter(|r| r["print"]["passed"] == true)
+        .count();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(&format!(
+            "prints: {passed} of {} realized models pass every check",
+            realized.len()
+        )),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("2–10  {passed:>6}/{:<7}", realized.len())),
+        "{text}"
+    );
+}

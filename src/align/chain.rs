@@ -12,10 +12,13 @@ use crate::surface::Surface;
 use std::cell::Cell;
 use thiserror::Error;
 
+/// Why a region could not be read as a chain polygon (docs/design.md §8).
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum ChainError {
+    /// The region's boundary is not a single cycle of tile sides, so the region is not a disk.
     #[error("the region's boundary is not one cycle of tile sides")]
     NotADisk,
+    /// The region is a disk, but its cone points do not run B₁ … B_n B′_(n−1) … B′₂ around it.
     #[error("the region's cone points do not form a chain polygon B₁ … B_n B′_(n−1) … B′₂")]
     NotAChain,
 }
@@ -23,7 +26,9 @@ pub enum ChainError {
 /// A corner of the region's boundary: the point at corner `corner` of `tile`.
 #[derive(Clone, Debug)]
 pub struct BoundaryVertex {
+    /// The boundary tile on whose corner the point lies.
     pub tile: Element,
+    /// The corner of `tile` (an index into the polygon's corners) at which the point lies.
     pub corner: usize,
     /// Order of the point's stabiliser in H (1: no cone point).
     pub cone_order: u32,
@@ -37,7 +42,9 @@ pub struct BoundaryVertex {
 /// vertex i − 1 to vertex i.
 #[derive(Clone, Debug)]
 pub struct Boundary {
+    /// The boundary sides in counter-clockwise order, each as (tile, side index).
     pub sides: Vec<(Element, usize)>,
+    /// The boundary's corners; vertex i is the end of side i.
     pub vertices: Vec<BoundaryVertex>,
 }
 
@@ -45,13 +52,18 @@ pub struct Boundary {
 /// (B₁ … B_n B′_(n−1) … B′₂), and the rotations h_k with their orders.
 #[derive(Clone, Debug)]
 pub struct Chain {
+    /// The region's boundary, counter-clockwise.
     pub boundary: Boundary,
+    /// Indices into `boundary.vertices` of the cone points, in chain order B₁ … B_n B′_(n−1) … B′₂.
     pub cone_vertices: Vec<usize>,
+    /// The rotations h_k ∈ H about B₁ … B_n, as group elements (their product is the identity).
     pub rotations: Vec<Element>,
+    /// The order m_k of each rotation h_k: the cone order of B_k.
     pub orders: Vec<u32>,
 }
 
 impl Chain {
+    /// The chain's cone vector h₁ … h_n on `surface`'s group, as the alignment search takes it.
     pub fn cone_vector<'a>(&self, surface: &'a Surface) -> ConeVector<'a> {
         ConeVector {
             group: &surface.group,
@@ -84,6 +96,7 @@ pub struct Regions<'a> {
 }
 
 impl<'a> Regions<'a> {
+    /// Finds the corner points of `surface` and their H-orbits, once for all regions to be read.
     pub fn new(surface: &'a Surface, h: &'a Subgroup) -> Regions<'a> {
         let group = &surface.group;
         let points = surface

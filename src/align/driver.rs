@@ -68,12 +68,16 @@ impl Default for DriverLimits {
 /// An alignment on a target, with the cone vector that was used.
 #[derive(Clone, Debug, Serialize)]
 pub struct TargetAlignment {
+    /// The target's id.
     pub target: String,
+    /// |H_T|, the order of the target's face group.
     pub h_order: usize,
+    /// The target's signature (0; m₁ … m_n), as text.
     pub signature: String,
     /// The target's cone vector handed to the search, words in a, b, c, d (the chain region's
     /// vector moved by `braid`).
     pub vector: Vec<String>,
+    /// The cone orders of `vector`, in the same order.
     pub orders: Vec<u32>,
     /// The braid applied to the region's chain vector: i for σ_i, −i for σ_i⁻¹ (1-based), left
     /// to right. Empty: the stored region's own vector.
@@ -82,7 +86,9 @@ pub struct TargetAlignment {
     pub region: Vec<String>,
     /// "braid" (matched to the map's own vector) or "direct".
     pub method: &'static str,
+    /// The alignment found: the placed cone points, the polygon and the isomorphism.
     pub alignment: Alignment,
+    /// The rotations of `vector` as elements of the target's group G_T.
     #[serde(skip)]
     pub rotations: Vec<Element>,
 }
@@ -90,28 +96,42 @@ pub struct TargetAlignment {
 /// Why a target did not align, with what was tried.
 #[derive(Clone, Debug, Serialize)]
 pub struct TargetFailure {
+    /// The target's id.
     pub target: String,
+    /// The last search's reason for failing (or why no search ran).
     pub reason: FailureReason,
+    /// A sentence on what was tried, for reports.
     pub detail: String,
     /// Searches run and their summed statistics.
     pub searches: usize,
+    /// Search nodes summed over all searches.
     pub nodes: u64,
+    /// The most tiling corners any one search had to choose from.
     pub candidates: usize,
+    /// Backtracks summed over all searches.
     pub backtracks: u64,
+    /// Closed choices of cone points, summed over all searches.
     pub closed: u64,
+    /// Closed polygons rejected as non-convex, summed over all searches.
     pub not_convex: u64,
+    /// Closed convex polygons that gave no isomorphism, summed over all searches.
     pub isomorphism_failures: u64,
+    /// Braid vectors visited by the walks over braid orbits.
     pub braid_states: usize,
     /// The braid orbits showed that the actions differ: no alignment exists at all.
     pub proven_inequivalent: bool,
+    /// Wall-clock time spent on the target, in seconds.
     pub seconds: f64,
 }
 
 /// A cone vector read off a chain region.
 #[derive(Clone, Debug)]
 pub struct ChainVector {
+    /// The rotations h₁ … h_n about the region's cone points, in the target's group.
     pub rotations: Vec<Element>,
+    /// The cone orders m₁ … m_n of the rotations.
     pub orders: Vec<u32>,
+    /// The region's tiles, whose boundary gave the vector.
     pub region: Vec<Element>,
     /// Read as a chain polygon (which the surface realises convexly around its own region),
     /// else as a star from inside any region.
@@ -403,8 +423,12 @@ impl Conjugation for UpToConjugacy<'_> {
 
 /// The result of a walk over a braid orbit.
 pub struct BraidSearch {
+    /// The braided vector that extends to an isomorphism, with its orders and the braid that made
+    /// it (i for σ_i, −i for σ_i⁻¹), or `None`.
     pub found: Option<(Vec<Element>, Vec<u32>, Vec<i32>)>,
+    /// How many vectors of the orbit were visited.
     pub states: usize,
+    /// The orbit was walked to the end without a match: the two actions differ.
     pub exhausted: bool,
 }
 
@@ -479,11 +503,14 @@ pub fn braid_to(
 /// 4096 states; the walk then stops neither found nor exhausted).
 #[derive(Clone, Copy, Debug)]
 pub struct WalkLimits {
+    /// The most vectors to visit.
     pub states: usize,
+    /// The time at which to stop, if any.
     pub deadline: Option<Instant>,
 }
 
 impl WalkLimits {
+    /// Limits of `states` vectors and no deadline.
     pub fn states(states: usize) -> WalkLimits {
         WalkLimits {
             states,
@@ -627,8 +654,11 @@ impl Hasher for VectorHasher {
 
 /// The map side of an alignment: its surface and the genus-0 subgroups that match the target.
 pub struct MapSide<'a> {
+    /// The map's surface: its flag group on the fundamental triangle.
     pub surface: &'a Surface,
+    /// The map's p: the number of sides of a face.
     pub p: u32,
+    /// The map's q: the number of faces at a vertex.
     pub q: u32,
 }
 
@@ -840,6 +870,7 @@ pub struct MapProofs<'a> {
 }
 
 impl<'a> MapProofs<'a> {
+    /// An empty cache of the map's vectors for `surface`.
     pub fn new(surface: &'a Surface) -> Self {
         MapProofs {
             surface,
@@ -909,7 +940,9 @@ pub fn actions_differ(
 /// Every matched target tried in turn (fewest cone points first, then largest H): the first
 /// alignment, and why the targets before it failed.
 pub struct MapAttempts {
+    /// The first alignment found, if any target aligned.
     pub found: Option<TargetAlignment>,
+    /// Why each target tried before it (or every target, if none aligned) failed.
     pub failures: Vec<TargetFailure>,
 }
 

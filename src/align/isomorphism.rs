@@ -6,32 +6,52 @@ use serde::Serialize;
 use std::collections::HashMap;
 use thiserror::Error;
 
+/// Why h_k ↦ g_k does not extend to an isomorphism between the two subgroups.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum IsomorphismError {
+    /// The generator and image lists have different lengths.
     #[error("{generators} generators but {images} images")]
-    Count { generators: usize, images: usize },
+    Count {
+        /// How many source generators h_k were given.
+        generators: usize,
+        /// How many images g_k were given.
+        images: usize,
+    },
+    /// Two words for one source element lead to different images: no homomorphism.
     #[error("the map is not well defined: two words for one element go to different images")]
     NotWellDefined,
+    /// Two source elements go to one image: the homomorphism has a kernel.
     #[error("the map is not injective: two elements go to one image")]
     NotInjective,
+    /// The images generate a group of a different order than the source.
     #[error("the images generate {images} elements, the source has {elements}")]
-    NotOnto { elements: usize, images: usize },
+    NotOnto {
+        /// The order of the source subgroup <h_k>.
+        elements: usize,
+        /// The order of the subgroup the images g_k generate.
+        images: usize,
+    },
 }
 
 /// h_k ↦ g_k extended to the whole subgroup: `image[x]` for every element x of <h_k>.
 #[derive(Clone, Debug, Serialize)]
 pub struct Isomorphism {
+    /// The source generators h_k (the target surface's cone rotations).
     pub source_generators: Vec<Element>,
+    /// Their images g_k, in the same order (the map's rotations π(y_k)).
     pub target_generators: Vec<Element>,
+    /// The image of every element of the source subgroup, keyed by source element.
     #[serde(skip)]
     pub image: HashMap<Element, Element>,
 }
 
 impl Isomorphism {
+    /// The order of the source (and so of the target) subgroup.
     pub fn order(&self) -> usize {
         self.image.len()
     }
 
+    /// The image of `x`, or `None` when `x` is not in the source subgroup.
     pub fn apply(&self, x: Element) -> Option<Element> {
         self.image.get(&x).copied()
     }

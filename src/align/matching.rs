@@ -12,11 +12,13 @@ use std::collections::HashMap;
 
 /// The targets of one genus, by (|H|, sorted cone orders, fingerprint of H).
 pub struct TargetIndex {
+    /// The targets of the genus, in the order the index's positions refer to.
     pub targets: Vec<Target>,
     by_key: HashMap<(usize, Vec<u32>, Fingerprint), Vec<usize>>,
 }
 
 impl TargetIndex {
+    /// Indexes `targets` by (|H_T|, sorted cone orders, fingerprint of H_T).
     pub fn new(targets: Vec<Target>) -> TargetIndex {
         let mut by_key: HashMap<_, Vec<usize>> = HashMap::new();
         for (i, t) in targets.iter().enumerate() {
@@ -57,17 +59,24 @@ impl TargetIndex {
 /// One target a map could be drawn on, with the subgroup H_S that corresponds.
 #[derive(Clone, Debug, Serialize)]
 pub struct Match {
+    /// The target's id, such as `tetrahedron+d/M/24a`.
     pub target: String,
+    /// |H|, the order of H_T and of H_S.
     pub h_order: usize,
+    /// The common signature (0; m₁ … m_n), as text.
     pub signature: String,
     /// The structure of H where the fingerprint recognises it (C6, D14, C2 × D8, S4, …).
     pub structure: Option<String>,
+    /// The invariants of H_S that matched those of H_T (docs/design.md §4).
     pub fingerprint: Fingerprint,
     /// Generators of H_S as words in a, b, c, and the size of its conjugacy class in G_S⁺.
     pub map_subgroup: Vec<String>,
+    /// The size of H_S's conjugacy class in G_S⁺.
     pub conjugates: usize,
+    /// The target's position in `TargetIndex::targets`.
     #[serde(skip)]
     pub target_index: usize,
+    /// The map's subgroup H_S itself.
     #[serde(skip)]
     pub subgroup: Subgroup,
 }

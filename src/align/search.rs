@@ -21,8 +21,11 @@ use std::time::Instant;
 /// its region's chain, with h₁⋯h_n = 1; they generate H_T.
 #[derive(Clone, Debug)]
 pub struct ConeVector<'a> {
+    /// The target surface's group G_T, in which the rotations are elements.
     pub group: &'a Group,
+    /// The rotations h₁ … h_n about the cone points, in chain order.
     pub rotations: Vec<Element>,
+    /// The cone orders m₁ … m_n, the orders of the rotations.
     pub orders: Vec<u32>,
 }
 
@@ -50,6 +53,7 @@ impl Default for SearchLimits {
 /// A corner of the tiling where a cone point may sit.
 #[derive(Clone, Debug)]
 pub struct CornerPoint {
+    /// The corner's position in the model plane (the Poincaré disk).
     pub point: Complex,
     /// 0 = face centre M, 1 = vertex N, 2 = edge midpoint O.
     pub kind: usize,
@@ -57,22 +61,29 @@ pub struct CornerPoint {
     pub order: u32,
     /// A flag whose triangle has this corner, and that triangle's transform.
     pub flag: Element,
+    /// The isometry carrying the base triangle onto `flag`'s triangle.
     pub transform: Isometry,
+    /// Hyperbolic distance from the origin; candidates are tried nearest first.
     pub distance: f64,
 }
 
 /// One placed cone point.
 #[derive(Clone, Debug, Serialize)]
 pub struct PlacedCone {
+    /// The cone point's position in the Poincaré disk, as (x, y).
     pub position: [f64; 2],
+    /// Hyperbolic distance from the origin.
     pub distance: f64,
+    /// The cone order m_k: y_k is a rotation by 2π/m_k.
     pub order: u32,
     /// The corner kind it sits on: M, N or O.
     pub corner: char,
     /// π(y_k) in the map's group, as a word over a, b, c.
     pub image: String,
+    /// π(y_k) as an element of the map's group.
     #[serde(skip)]
     pub element: Element,
+    /// The rotation y_k by 2π/m_k about the point, as an isometry of the disk.
     #[serde(skip)]
     pub rotation: Isometry,
 }
@@ -80,12 +91,19 @@ pub struct PlacedCone {
 /// Search statistics, reported with success and failure alike.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct SearchStats {
+    /// Tiling corners within the search radius: the places a cone point could be put.
     pub candidates: usize,
+    /// Partial choices of cone points visited (the depth-first search's nodes).
     pub nodes: u64,
+    /// Choices abandoned: chains made non-convex, or no partial isomorphism.
     pub backtracks: u64,
+    /// Full choices whose product forced a last rotation about a corner of fitting order.
     pub closed: u64,
+    /// Closed polygons rejected as not convex in the Klein model.
     pub not_convex: u64,
+    /// Closed convex polygons whose rotations did not extend to an isomorphism H_T → H_S.
     pub isomorphism_failures: u64,
+    /// Wall-clock time of the search, in seconds.
     pub seconds: f64,
     /// The search stopped at its node limit: more nodes might have found more.
     pub node_limited: bool,
@@ -94,10 +112,13 @@ pub struct SearchStats {
 /// A found alignment: the cone points, the region polygon and the proof.
 #[derive(Clone, Debug, Serialize)]
 pub struct Alignment {
+    /// The placed cone points B₁ … B_n, with their rotations y_k.
     pub cones: Vec<PlacedCone>,
     /// The chain polygon B₁ … B_n B′_{n−1} … B′₂ (Poincaré disk).
     pub polygon: Vec<[f64; 2]>,
+    /// The proof: h_k ↦ π(y_k) extended to an isomorphism H_T → H_S.
     pub isomorphism: Isomorphism,
+    /// How far the search had got when this alignment was found.
     pub stats: SearchStats,
 }
 
@@ -227,19 +248,29 @@ fn strictly_inside(polygon: &[(f64, f64)], z: (f64, f64)) -> bool {
 /// Why no alignment was found, with how far the search got.
 #[derive(Clone, Debug, Serialize)]
 pub struct AlignFailure {
+    /// The furthest stage that no choice of cone points got past.
     pub reason: FailureReason,
+    /// How far the search got before it gave up.
     pub stats: SearchStats,
 }
 
+/// Why an alignment search failed: a limit, or the stage that no choice of cone points got past.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FailureReason {
+    /// The map's triangle is spherical or Euclidean; only hyperbolic maps are searched.
     NotHyperbolic,
+    /// No tiling corner within the radius has an order the first cone order divides.
     NoCandidatePoint,
+    /// No choice of cone points closed: no product was a rotation about a corner.
     RelationsNeverClosed,
+    /// Every closed polygon was non-convex.
     NotConvex,
+    /// Closed convex polygons were found, but none gave an isomorphism H_T → H_S.
     NoIsomorphism,
+    /// The search stopped at its node limit.
     NodeLimit,
+    /// The search's deadline or work allowance ran out.
     OutOfTime,
 }
 
@@ -588,11 +619,15 @@ struct Search<'a> {
 /// A map's tiling around the origin: its fundamental triangle and the corners within a radius,
 /// built once and shared by every search of the same map.
 pub struct Tiling {
+    /// The map's fundamental triangle MNO in its model plane.
     pub triangle: Triangle,
+    /// The tiling corners within the radius, nearest first.
     pub corners: Vec<CornerPoint>,
 }
 
 impl Tiling {
+    /// The tiling of the (p, q) map `group` out to distance `radius` (no corners unless the map
+    /// is hyperbolic).
     pub fn new(group: &Group, p: u32, q: u32, radius: f64) -> Tiling {
         let triangle = Triangle::new(p, q);
         let corners = if triangle.geometry == Geometry::Hyperbolic {

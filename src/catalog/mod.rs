@@ -13,17 +13,25 @@ use serde::Serialize;
 use std::sync::OnceLock;
 use thiserror::Error;
 
+/// Why the catalogue could not be read, or a name found in it.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum CatalogueError {
+    /// A line of a catalogue file could not be parsed.
     #[error("{file}:{line}: {message}")]
     Line {
+        /// The file's name.
         file: String,
+        /// The line number, from 1.
         line: usize,
+        /// What is wrong with the line.
         message: String,
     },
+    /// No entry has the name asked for.
     #[error("no map is named {name:?}{}", suggestion_text(.suggestions))]
     UnknownName {
+        /// The name asked for.
         name: String,
+        /// Names close to it, offered in the message.
         suggestions: Vec<String>,
     },
 }
@@ -42,34 +50,46 @@ fn suggestion_text(suggestions: &[String]) -> String {
 pub enum Source {
     /// A line of Conder's list: its triangle-group-quotient index and relators as written there.
     Conder {
+        /// The entry's index in the triangle-group-quotient list, as g.i (the `tgq` column).
         tgq: String,
+        /// The relators in x, y, z as the list writes them.
         relators: String,
     },
+    /// One of the genus-0 maps: the finite triangle group alone, no extra relator.
     Spherical,
+    /// One of the torus maps {4,4}, {3,6}, {6,3} with (b, c), given by their translation relator.
     Toroidal,
 }
 
 /// One entry of the catalogue, as listed (the group is computed from it, not stored).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct MapEntry {
+    /// The name: `Rg.i`, `Cg.i` for a chiral entry, or a small map's name such as `cube`.
     pub name: String,
+    /// The genus of the surface.
     pub genus: u32,
+    /// Sides of each face.
     pub p: u32,
+    /// Faces at each vertex.
     pub q: u32,
     /// Listed order of the rotation group G⁺ (darts); a reflexible map has twice as many flags.
     pub rotation_order: u64,
+    /// Whether the list calls the entry reflexible (chiral entries are not).
     pub listed_reflexible: bool,
     /// Conder's `n` flag (or p = q for the small maps): the list's claim, checked by the group.
     pub listed_self_dual: bool,
     /// Relators over the reflections a, b, c, the Coxeter relators (ab)^p, (bc)^q, (ca)² first.
     pub relators: Vec<Word>,
+    /// Where the entry comes from: Conder's list or the small maps.
     pub source: Source,
 }
 
 /// A map as the user names it: an entry, or its dual.
 #[derive(Clone, Copy, Debug)]
 pub struct MapRef<'a> {
+    /// The catalogue entry.
     pub entry: &'a MapEntry,
+    /// Whether the dual (a ↔ c, p ↔ q) is meant; its name has a trailing `'`.
     pub dual: bool,
 }
 
@@ -77,6 +97,7 @@ pub struct MapRef<'a> {
 pub const DUALITY: [Gen; 3] = [2, 1, 0];
 
 impl MapRef<'_> {
+    /// The name, with a trailing `'` for a dual.
     pub fn name(&self) -> String {
         if self.dual {
             format!("{}'", self.entry.name)
@@ -94,6 +115,7 @@ impl MapRef<'_> {
         }
     }
 
+    /// The genus of the surface (a dual's is the same).
     pub fn genus(&self) -> u32 {
         self.entry.genus
     }
@@ -114,6 +136,7 @@ impl MapRef<'_> {
 
 /// All entries: the small maps first, then Conder's list in its order.
 pub struct Catalogue {
+    /// Every entry: the small maps first, then Conder's list.
     pub entries: Vec<MapEntry>,
 }
 

@@ -12,6 +12,7 @@ mod align;
 mod bench;
 mod bench_peers;
 mod build;
+mod census;
 mod check;
 mod gallery;
 mod info;

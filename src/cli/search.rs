@@ -72,6 +72,14 @@ pub struct SearchArgs {
     /// Results file (default OUT/search/results.json).
     #[arg(long)]
     results: Option<PathBuf>,
+    /// Print every model the run realizes (the print census): each by `regmap build` in a
+    /// process of its own, into OUT/census/, its outcome (passed, style, size, failed checks,
+    /// seconds, peak MiB) in the map's result. Sharded with the search.
+    #[arg(long, conflicts_with = "merge")]
+    build: bool,
+    /// The census's print profile (with --build).
+    #[arg(long, default_value = regmap::fabricate::profile::DEFAULT_PROFILE, requires = "build")]
+    profile: String,
     /// Print the results as JSON.
     #[arg(long)]
     json: bool,
@@ -101,7 +109,21 @@ pub struct SearchResult {
     pub target: Option<String>,
     pub reason: Option<String>,
     pub seconds: f64,
+    /// The print of the model, when the run was a census (`--build`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub print: Option<super::census::PrintResult>,
 }
+
+/// The genus bands the summaries count by.
+pub const GENUS_BANDS: [(u32, u32); 7] = [
+    (0, 1),
+    (2, 10),
+    (11, 20),
+    (21, 30),
+    (31, 40),
+    (41, 50),
+    (51, 101),
+];
 
 /// The maps of a run, in catalogue order: each reflexible map, then its dual unless self-dual.
 fn maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
@@ -164,6 +186,7 @@ fn try_map(
         target,
         reason,
         seconds: clock.elapsed().as_secs_f64(),
+        print: None,
     }
 }
 
@@ -172,11 +195,19 @@ pub fn run(args: SearchArgs) -> Result<(), CliError> {
         .results
         .clone()
         .unwrap_or_else(|| args.out.join("search").join("results.json"));
-    let results = if args.merge.is_empty() {
+    let mut results = if args.merge.is_empty() {
         search(&args, &results_path.with_extension("progress.jsonl"))?
     } else {
         merge(&args.merge)?
     };
+    if args.build && args.merge.is_empty() {
+        let plan = super::census::CensusPlan {
+            profile: &args.profile,
+            out: &args.out.join("census"),
+            jobs: args.jobs,
+        };
+        super::census::print_realized(&mut results, &plan)?;
+    }
     let json = serde_json::to_string_pretty(&results)
         .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;
     write_atomically(&results_path, json.as_bytes())?;
@@ -349,6 +380,7 @@ fn summary(results: &[SearchResult], results_path: &Path) -> Result<(), CliError
     for (g, (ok, all)) in by_genus {
         let _ = writeln!(text, "{g:>5}  {ok}/{all}");
     }
+    text += &super::census::summary(results);
     let _ = writeln!(text, "results → {}", results_path.display());
     print_text(&text)
 }

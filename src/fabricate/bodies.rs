@@ -14,10 +14,18 @@ use std::collections::{BTreeSet, HashMap};
 use std::f64::consts::TAU;
 use thiserror::Error;
 
+/// Why a decorated surface could not be made into printable bodies.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum FabricateError {
+    /// A Manifold operation failed.
     #[error("Manifold refused {what}: {error}")]
-    Manifold { what: String, error: ManifoldError },
+    Manifold {
+        /// What was being built, such as a body's name.
+        what: String,
+        /// Manifold's error.
+        error: ManifoldError,
+    },
+    /// The decorated surface failed validation; `.0` says how.
     #[error("{0}")]
     Input(String),
 }
@@ -44,9 +52,13 @@ pub enum Role {
 /// One printable body in millimetres.
 #[derive(Clone, Debug)]
 pub struct Body {
+    /// The body's name: `tiles_<colour>`, `frame`, `vertices` (painted), `core` or `union`.
     pub name: String,
+    /// What the body is: tiles, frame, core or union.
     pub role: Role,
+    /// The colour it prints in (white for the frame and core).
     pub colour: Colour,
+    /// The closed mesh of the solid, mm.
     pub mesh: TriMesh,
     /// Genus of each connected component of its surface, as the construction predicts (sorted).
     pub expected_genus: Vec<i64>,
@@ -60,6 +72,7 @@ pub struct Body {
 /// leaves closed slivers far below the printable size (a slicer would drop them too).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Debris {
+    /// How many splinters were removed.
     pub pieces: usize,
     /// mm³ in all.
     pub volume: f64,
@@ -89,8 +102,11 @@ fn without_debris(solid: Manifold, min_volume: f64) -> Result<(Manifold, Debris)
 /// The bodies of one print, and their union with each triangle's body (through original IDs).
 #[derive(Clone, Debug)]
 pub struct Fabrication {
+    /// The style the bodies were built in.
     pub style: Style,
+    /// The colour bodies, the frame (or vertex balls) and the core, as the style has them.
     pub bodies: Vec<Body>,
+    /// The union of all bodies, with one original ID per body.
     pub union: Body,
     /// For each triangle of the union, the index of the body it came from.
     pub union_body_of_triangle: Vec<usize>,
@@ -656,7 +672,9 @@ pub fn tube(points: &[DVec3], ups: &[DVec3], r: f64, segments: u32) -> TriMesh {
 /// Where the tiles' two faces lie: every surface vertex moved out to the top and in to the
 /// bottom.
 pub struct Layers {
+    /// The top layer: each surface vertex moved outward along its normal.
     pub top: Vec<DVec3>,
+    /// The bottom layer: each surface vertex moved inward along its normal.
     pub bottom: Vec<DVec3>,
 }
 

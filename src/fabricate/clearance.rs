@@ -15,6 +15,7 @@ use std::collections::HashMap;
 pub struct EdgeGap {
     /// mm between the centre lines.
     pub distance: f64,
+    /// The two edges, by index into the surface's edge polylines (smaller first).
     pub edges: [usize; 2],
     /// Midpoint of the closest pair of points.
     pub at: [f64; 3],
@@ -28,6 +29,7 @@ pub struct EdgeGap {
 pub struct FaceOpening {
     /// mm from the face's most inward point to its boundary edges.
     pub distance: f64,
+    /// The face, by its face label.
     pub face: u32,
     /// That point.
     pub at: [f64; 3],
@@ -38,10 +40,12 @@ pub struct FaceOpening {
 pub struct Clearance {
     /// None when every two edges share an end (a single face, say).
     pub edge_gap: Option<EdgeGap>,
+    /// The narrowest face opening, or `None` when no face has a boundary edge.
     pub face_opening: Option<FaceOpening>,
 }
 
 impl Clearance {
+    /// Measures both clearances on the surface, in its own units.
     pub fn of(surface: &DecoratedSurface) -> Clearance {
         Clearance {
             edge_gap: edge_gap(surface),
@@ -219,6 +223,7 @@ pub fn edge_gap(surface: &DecoratedSurface) -> Option<EdgeGap> {
 pub struct Refusion {
     /// Closest distance between the centre lines in the touch (at print scale).
     pub distance: f64,
+    /// The two edges with the common end, by index into the edge polylines (smaller first).
     pub edges: [usize; 2],
     /// The point of the first edge there.
     pub at: [f64; 3],
@@ -391,7 +396,9 @@ impl ScaledFrame<'_> {
 /// closes a loop the map does not have, so the frame would have a handle too many.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct FrameTouches {
+    /// Touches of two edges with a common end that meet again beyond its ball.
     pub refusions: Vec<Refusion>,
+    /// Edges passing too close to a vertex they do not end at.
     pub balls: Vec<BallTouch>,
 }
 
@@ -442,9 +449,11 @@ impl FrameTouches {
 pub struct BallTouch {
     /// Distance from the vertex to the edge's centre line (at print scale).
     pub distance: f64,
+    /// The edge, by index into the edge polylines.
     pub edge: usize,
     /// The vertex as a mesh vertex index.
     pub vertex: u32,
+    /// The vertex's position (at print scale).
     pub at: [f64; 3],
 }
 

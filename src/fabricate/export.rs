@@ -13,8 +13,11 @@ pub const MAX_PAINT_COLOURS: usize = 16;
 
 /// A mesh with a colour per triangle (indices into `colours`).
 pub struct ColouredMesh<'a> {
+    /// The mesh, mm.
     pub mesh: &'a TriMesh,
+    /// The colour of each triangle, as an index into `colours`.
     pub colour_of_triangle: &'a [usize],
+    /// The colours the triangles use.
     pub colours: &'a [Colour],
 }
 
@@ -177,8 +180,11 @@ pub fn threemf_model(m: &ColouredMesh, title: &str) -> String {
 
 /// One body of a multi-part print: its mesh and its colour index.
 pub struct Part<'a> {
+    /// The body's name, shown in the slicer.
     pub name: &'a str,
+    /// The body's mesh, mm.
     pub mesh: &'a TriMesh,
+    /// Its colour's index in the colour group, also its Cura extruder number.
     pub colour: usize,
 }
 

@@ -10,17 +10,22 @@ use std::io::Read;
 use std::path::Path;
 use thiserror::Error;
 
+/// Why a mesh file could not be read.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 #[error("{file}: {message}")]
 pub struct ImportError {
+    /// The file's path, as given.
     pub file: String,
+    /// What went wrong with it.
     pub message: String,
 }
 
 /// One object of a file.
 #[derive(Clone, Debug)]
 pub struct Object {
+    /// The object's name in the file (`stl` or `obj` for those formats, `mesh <i>` if unnamed).
     pub name: String,
+    /// Its mesh, coincident vertices welded (unless an index is out of range).
     pub mesh: TriMesh,
 }
 

@@ -95,6 +95,7 @@ pub struct WallThickness {
     pub thin_area_fraction: f64,
     /// Triangles whose inward ray is shorter than the limit.
     pub thin_triangles: usize,
+    /// The minimum wall the rays were measured against, mm.
     pub limit: f64,
 }
 

@@ -8,18 +8,23 @@ use std::collections::HashMap;
 /// A triangle mesh: positions and counter-clockwise (outward) triangles of vertex indices.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriMesh {
+    /// Vertex positions (mm for a print, base units for a model surface).
     pub positions: Vec<DVec3>,
+    /// Triangles as indices into `positions`, counter-clockwise seen from outside.
     pub triangles: Vec<[u32; 3]>,
 }
 
 /// Axis-aligned bounding box.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct BoundingBox {
+    /// The smallest x, y and z of the points.
     pub min: [f64; 3],
+    /// The largest x, y and z of the points.
     pub max: [f64; 3],
 }
 
 impl BoundingBox {
+    /// The box around `points`, or `None` when there are none.
     pub fn of(points: &[DVec3]) -> Option<BoundingBox> {
         let first = *points.first()?;
         let (min, max) = points
@@ -31,10 +36,12 @@ impl BoundingBox {
         })
     }
 
+    /// The extent along x, y and z.
     pub fn size(&self) -> [f64; 3] {
         [0, 1, 2].map(|i| self.max[i] - self.min[i])
     }
 
+    /// The largest extent along any axis.
     pub fn longest_side(&self) -> f64 {
         self.size().into_iter().fold(0.0, f64::max)
     }
@@ -68,6 +75,7 @@ impl TriMesh {
         )
     }
 
+    /// A mesh of these positions and triangles.
     pub fn new(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> TriMesh {
         TriMesh {
             positions,
@@ -85,6 +93,7 @@ impl TriMesh {
         first
     }
 
+    /// The three corner positions of triangle t.
     pub fn corners(&self, t: usize) -> [DVec3; 3] {
         self.triangles[t].map(|v| self.positions[v as usize])
     }
@@ -102,6 +111,7 @@ impl TriMesh {
         a.dot(b.cross(c)) / 6.0
     }
 
+    /// The total surface area of the triangles.
     pub fn area(&self) -> f64 {
         (0..self.triangles.len())
             .map(|t| {
@@ -111,6 +121,7 @@ impl TriMesh {
             .sum()
     }
 
+    /// The box around all positions, or `None` for an empty mesh.
     pub fn bounding_box(&self) -> Option<BoundingBox> {
         BoundingBox::of(&self.positions)
     }
@@ -234,20 +245,28 @@ impl TriMesh {
 /// One connected component (triangles joined through shared edges).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Component {
+    /// Triangles in the component.
     pub triangles: usize,
+    /// Vertices the component's triangles use.
     pub vertices: usize,
+    /// Distinct edges of the component's triangles.
     pub edges: usize,
+    /// χ = V − E + F of the component.
     pub euler_characteristic: i64,
     /// (2 − χ)/2 for a closed orientable component; `None` when the component is not closed.
     pub genus: Option<i64>,
+    /// The component's signed volume by the divergence theorem.
     pub volume: f64,
 }
 
 /// What [`TriMesh::check`] finds: each property a number or a flag, never an assertion.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MeshCheck {
+    /// Vertices used by some triangle.
     pub vertices: usize,
+    /// Triangles in the mesh.
     pub triangles: usize,
+    /// Distinct (undirected) edges.
     pub edges: usize,
     /// Edges with one incident triangle.
     pub boundary_edges: usize,
@@ -265,13 +284,18 @@ pub struct MeshCheck {
     pub two_manifold: bool,
     /// Every edge run once in each direction.
     pub oriented: bool,
+    /// The connected components, with their genus and volume.
     pub components: Vec<Component>,
+    /// Signed volume by the divergence theorem (positive for an outward mesh).
     pub volume: f64,
+    /// Total surface area.
     pub area: f64,
+    /// The box around the vertices, or `None` for an empty mesh.
     pub bounding_box: Option<BoundingBox>,
 }
 
 impl MeshCheck {
+    /// The genus of each component (`None` where it is not closed).
     pub fn genera(&self) -> Vec<Option<i64>> {
         self.components.iter().map(|c| c.genus).collect()
     }
@@ -281,6 +305,7 @@ impl MeshCheck {
         self.watertight && self.two_manifold && self.oriented && self.degenerate_triangles == 0
     }
 
+    /// Checks `mesh`: edge and vertex manifoldness, orientation, components and their genus.
     pub fn of(mesh: &TriMesh) -> MeshCheck {
         let n = mesh.positions.len();
         // Directed edge (a, b) → how many triangles run it.
@@ -428,12 +453,14 @@ pub struct UnionFind {
 }
 
 impl UnionFind {
+    /// n singleton sets, 0 … n − 1.
     pub fn new(n: usize) -> UnionFind {
         UnionFind {
             parent: (0..n).collect(),
         }
     }
 
+    /// The representative of x's set (the smallest element of the set).
     pub fn find(&mut self, mut x: usize) -> usize {
         while self.parent[x] != x {
             self.parent[x] = self.parent[self.parent[x]];
@@ -442,6 +469,7 @@ impl UnionFind {
         x
     }
 
+    /// Merges the sets of a and b.
     pub fn union(&mut self, a: usize, b: usize) {
         let (ra, rb) = (self.find(a), self.find(b));
         if ra != rb {

@@ -19,21 +19,32 @@ use std::path::{Path, PathBuf};
 /// Milliseconds spent per stage.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Timings {
+    /// Enumerating the map's group and its facts, ms.
     pub group_ms: f64,
+    /// Building the decorated surface (the space model, for genus ≥ 2), ms.
     pub surface_ms: f64,
+    /// Building the bodies with Manifold, over every layout tried, ms.
     pub bodies_ms: f64,
+    /// Checking the bodies, over every layout tried, ms.
     pub checks_ms: f64,
+    /// Writing the export files, ms.
     pub export_ms: f64,
     /// Peak resident memory of the process after each stage, MiB (Linux; 0 elsewhere).
     pub peak_memory_mib: PeakMemory,
 }
 
+/// Peak resident memory of the process after each stage, MiB (0 where not measured).
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct PeakMemory {
+    /// After enumerating the group.
     pub group: f64,
+    /// After building the decorated surface.
     pub surface: f64,
+    /// After building the bodies.
     pub bodies: f64,
+    /// After the checks.
     pub checks: f64,
+    /// After writing the exports.
     pub export: f64,
 }
 
@@ -49,20 +60,28 @@ pub fn peak_memory_mib() -> f64 {
         .unwrap_or(0.0)
 }
 
+/// One file written for the print, as `report.json` lists it.
 #[derive(Clone, Debug, Serialize)]
 pub struct FileEntry {
+    /// The file's name inside the print's folder.
     pub name: String,
+    /// The file's size in bytes.
     pub bytes: u64,
 }
 
 /// Everything `report.json` holds.
 #[derive(Clone, Debug, Serialize)]
 pub struct BuildReport {
+    /// The map's name, type and counts.
     pub map: MapFacts,
+    /// The printer profile the print was built with.
     pub profile: Profile,
+    /// The checks of every body and the union, flattened into the report's top level.
     #[serde(flatten)]
     pub checks: FabricationReport,
+    /// Time and peak memory per stage.
     pub timings: Timings,
+    /// The files written, with their sizes.
     pub files: Vec<FileEntry>,
 }
 

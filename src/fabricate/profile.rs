@@ -14,8 +14,10 @@ pub const SHIPPED: [(&str, &str); 4] = [
     ("preview", include_str!("../../profiles/preview.toml")),
 ];
 
+/// The profile `regmap build` uses when none is given.
 pub const DEFAULT_PROFILE: &str = "fdm-0.4mm";
 
+/// How a print is made of bodies (docs/design.md §10).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Style {
@@ -31,6 +33,7 @@ pub enum Style {
 }
 
 impl Style {
+    /// The style named `shell`, `solid`, `wire` or `painted`, if `text` is one.
     pub fn parse(text: &str) -> Option<Style> {
         match text {
             "shell" => Some(Style::Shell),
@@ -54,19 +57,43 @@ impl fmt::Display for Style {
     }
 }
 
+/// Why a profile could not be loaded.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ProfileError {
+    /// The name is neither a shipped profile nor a path to a `.toml` file.
     #[error("no profile named {name:?}; shipped: {}; or give a path to a .toml file", .shipped.join(", "))]
-    Unknown { name: String, shipped: Vec<String> },
+    Unknown {
+        /// The name asked for.
+        name: String,
+        /// The names of the shipped profiles.
+        shipped: Vec<String>,
+    },
+    /// The profile file could not be read.
     #[error("{file}: cannot read: {message}")]
-    Io { file: String, message: String },
+    Io {
+        /// The path given.
+        file: String,
+        /// The system's error.
+        message: String,
+    },
+    /// The file is not valid TOML, or has unknown or missing keys.
     #[error("{file}: {message}")]
-    Parse { file: String, message: String },
+    Parse {
+        /// The profile's file, as named in errors.
+        file: String,
+        /// The TOML parser's message.
+        message: String,
+    },
+    /// A value is outside its allowed range.
     #[error("{file}: {key} = {value} is out of range; allowed: {allowed}")]
     Range {
+        /// The profile's file, as named in errors.
         file: String,
+        /// The key, such as `wire.tube_radius`.
         key: String,
+        /// The value found, as text.
         value: String,
+        /// The range allowed, in words.
         allowed: String,
     },
 }
@@ -75,24 +102,35 @@ pub enum ProfileError {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Profile {
+    /// The profile's name, such as `fdm-0.4mm`.
     pub name: String,
+    /// A line describing the process and what it prints.
     pub description: String,
+    /// The print's size and style.
     pub print: Print,
+    /// The thickness of the face tiles.
     pub shell: Shell,
+    /// The edge tubes and vertex balls.
     pub wire: Wire,
+    /// How finely tubes, balls and the surface are meshed.
     pub tessellation: Tessellation,
+    /// How many colours faces may be painted with.
     pub colours: Colours,
+    /// What the process can print: the thinnest wall and the smallest feature.
     pub limits: Limits,
 }
 
+/// The `[print]` table: the print's size and style.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Print {
     /// Longest side of the model's bounding box, mm.
     pub size: f64,
+    /// The body style, unless `--style` overrides it.
     pub style: Style,
 }
 
+/// The `[shell]` table: the face tiles.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Shell {
@@ -100,30 +138,41 @@ pub struct Shell {
     pub thickness: f64,
 }
 
+/// The `[wire]` table: the edge frame.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wire {
+    /// Radius of the edge tubes, mm.
     pub tube_radius: f64,
+    /// Radius of the balls at map vertices, mm (at least the tube radius).
     pub ball_radius: f64,
 }
 
+/// The `[tessellation]` table: how finely round and curved parts are meshed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tessellation {
+    /// Segments around each tube and ball (6–256).
     pub circle_segments: u32,
+    /// Cells along each map edge when the surface is built here, for genus 0 and 1 (1–64).
     pub face_subdivision: u32,
 }
 
+/// The `[colours]` table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Colours {
+    /// Most colours (filaments) to paint faces with (1–16, the slicers' paint limit).
     pub limit: u32,
 }
 
+/// The `[limits]` table: what the process prints reliably.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
+    /// Thinnest wall the process prints reliably, mm.
     pub min_wall: f64,
+    /// Smallest free-standing feature (the wire's diameter), mm.
     pub min_feature: f64,
 }
 
@@ -148,6 +197,7 @@ impl Profile {
         })
     }
 
+    /// The default profile, `fdm-0.4mm`.
     pub fn default_profile() -> Profile {
         Profile::load(DEFAULT_PROFILE).expect("the default profile is valid")
     }

@@ -8,8 +8,11 @@ use std::io::{self, Write};
 
 /// An RGB image, row-major, top row first.
 pub struct Image {
+    /// Width in pixels.
     pub width: usize,
+    /// Height in pixels.
     pub height: usize,
+    /// The pixels' sRGB colours, `width` per row, top row first.
     pub pixels: Vec<[u8; 3]>,
 }
 

@@ -10,27 +10,44 @@ use crate::fabricate::profile::{Profile, Style};
 use rayon::prelude::*;
 use serde::Serialize;
 
+/// The checks of one printable body (docs/design.md §10), as `report.json` gives them.
 #[derive(Clone, Debug, Serialize)]
 pub struct BodyReport {
+    /// The body's name, such as `frame` or a colour's tiles.
     pub name: String,
+    /// What the body is: tiles, frame, core or union.
     pub role: Role,
+    /// The body's colour as hex, or "per triangle" for the union.
     pub colour: String,
+    /// Triangles in the body's mesh.
     pub triangles: usize,
+    /// Vertices used by its triangles.
     pub vertices: usize,
     /// "ok", or Manifold's error when the exported mesh is read back into Manifold.
     pub manifold_status: String,
+    /// Every edge in exactly two triangles.
     pub watertight: bool,
+    /// Watertight, and every vertex link one cycle.
     pub two_manifold: bool,
+    /// Every edge run once in each direction.
     pub oriented: bool,
+    /// Edges with one incident triangle.
     pub boundary_edges: usize,
+    /// Edges with more than two incident triangles.
     pub nonmanifold_edges: usize,
+    /// Interior edges whose two triangles run them in the same direction.
     pub misoriented_edges: usize,
+    /// Vertices whose triangles form more than one fan, or none closing up.
     pub nonmanifold_vertices: usize,
+    /// Triangles with a repeated vertex or zero area.
     pub degenerate_triangles: usize,
+    /// Connected components of the mesh.
     pub components: usize,
     /// Genus of each component, sorted (−1 for a component that is not closed).
     pub genus_measured: Vec<i64>,
+    /// The genus each component should have, sorted.
     pub genus_expected: Vec<i64>,
+    /// Whether the measured genera are the expected ones.
     pub genus_ok: bool,
     /// Splinters below the smallest feature that the boolean left and the build removed.
     pub debris: crate::fabricate::bodies::Debris,
@@ -40,9 +57,11 @@ pub struct BodyReport {
     pub wall: WallThickness,
     /// mm³, from the mesh (divergence theorem) and from Manifold.
     pub volume: f64,
+    /// The volume Manifold computes for the body, mm³.
     pub manifold_volume: f64,
     /// mm².
     pub area: f64,
+    /// The body's axis-aligned bounding box, mm (`None` for an empty mesh).
     pub bounding_box: Option<BoundingBox>,
 }
 
@@ -139,10 +158,14 @@ fn runs(genera: &[i64]) -> String {
     out.join(", ")
 }
 
+/// The checks of a whole fabrication: every body, the union, overlap, clearance and touches.
 #[derive(Clone, Debug, Serialize)]
 pub struct FabricationReport {
+    /// The style the bodies were built in.
     pub style: Style,
+    /// The checks of each colour body and the frame (or vertex balls) and core.
     pub bodies: Vec<BodyReport>,
+    /// The checks of the union of all bodies, the single-material print.
     pub union: BodyReport,
     /// Σ body volumes − union volume, mm³ (zero when colour bodies do not overlap).
     pub overlap_volume: f64,
@@ -150,6 +173,7 @@ pub struct FabricationReport {
     pub clearance: Clearance,
     /// Where the frame's tubes and balls touch as the map's edges and vertices do not.
     pub touches: FrameTouches,
+    /// Every body passed, judged walls are thick enough and the bodies do not overlap.
     pub passed: bool,
 }
 
@@ -191,6 +215,7 @@ impl FabricationReport {
         out.join("; ")
     }
 
+    /// Checks every body of `f` and the union, with walls measured against `profile`'s limits.
     pub fn of(f: &Fabrication, profile: &Profile) -> FabricationReport {
         // Walls against the minimum wall; the frame, standing alone in the wire style, also
         // against the minimum feature (its wires' diameter).
@@ -232,31 +257,52 @@ impl FabricationReport {
 /// body, without an expected genus.
 #[derive(Clone, Debug, Serialize)]
 pub struct ObjectReport {
+    /// The file the object was read from.
     pub file: String,
+    /// The object's name within the file.
     pub object: String,
+    /// Triangles in the mesh.
     pub triangles: usize,
+    /// Vertices used by its triangles.
     pub vertices: usize,
+    /// "ok", or Manifold's error when the mesh is read into Manifold.
     pub manifold_status: String,
+    /// Every edge in exactly two triangles.
     pub watertight: bool,
+    /// Watertight, and every vertex link one cycle.
     pub two_manifold: bool,
+    /// Every edge run once in each direction.
     pub oriented: bool,
+    /// Edges with one incident triangle.
     pub boundary_edges: usize,
+    /// Edges with more than two incident triangles.
     pub nonmanifold_edges: usize,
+    /// Interior edges whose two triangles run them in the same direction.
     pub misoriented_edges: usize,
+    /// Vertices whose triangles form more than one fan, or none closing up.
     pub nonmanifold_vertices: usize,
+    /// Triangles with a repeated vertex or zero area.
     pub degenerate_triangles: usize,
+    /// Connected components of the mesh.
     pub components: usize,
+    /// The genus of each component, sorted (−1 for a component that is not closed).
     pub genus: Vec<i64>,
+    /// Triangle pairs that cross or touch (pairs sharing a vertex skipped).
     pub self_intersections: usize,
+    /// Wall thickness by inward rays, against `min_wall`.
     pub wall: WallThickness,
+    /// Volume by the divergence theorem, in the file's units cubed.
     pub volume: f64,
+    /// Surface area, in the file's units squared.
     pub area: f64,
+    /// The axis-aligned bounding box, in the file's units (`None` for an empty mesh).
     pub bounding_box: Option<BoundingBox>,
     /// Closed, 2-manifold, oriented, accepted by Manifold, no crossings, walls thick enough.
     pub passed: bool,
 }
 
 impl ObjectReport {
+    /// Checks one object `mesh` from `file`, measuring walls against `min_wall`.
     pub fn of(
         file: &str,
         object: &str,

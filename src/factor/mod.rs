@@ -21,6 +21,7 @@ use std::fmt;
 pub struct ConePoint {
     /// Index of the polygon corner whose points this orbit holds.
     pub corner: usize,
+    /// The corner's label, such as M, N, O or `Ma` for a chopped corner.
     pub label: String,
     /// m = |H ∩ g K⁺ g⁻¹|, a divisor of the corner's order.
     pub order: u32,
@@ -31,6 +32,7 @@ pub struct ConePoint {
 /// The Fuchsian signature (g_F; m₁ … m_n) of H acting on a surface.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Signature {
+    /// g_F, the genus of the quotient surface (0 for every target).
     pub genus: i64,
     /// Cone orders, ascending.
     pub orders: Vec<u32>,

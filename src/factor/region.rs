@@ -21,6 +21,7 @@ use thiserror::Error;
 /// A fundamental region: its tiles in the order they were grown (identity first).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Region {
+    /// The region's tiles, one from each right coset Hg, identity first.
     pub tiles: Vec<Element>,
 }
 
@@ -48,24 +49,44 @@ impl Default for RegionLimits {
 /// The regions found, and whether the search ran to its end (no region missed).
 #[derive(Clone, Debug)]
 pub struct RegionSearch {
+    /// The convex fundamental regions found, in the order found.
     pub regions: Vec<Region>,
+    /// The search ran to its end, so no region was missed.
     pub exhausted: bool,
+    /// Search steps spent (tiles taken or left out).
     pub steps: u64,
 }
 
 /// Why a set of tiles is not a convex fundamental region.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum RegionDefect {
+    /// The set does not hold one tile per right coset of H.
     #[error("holds {found} tiles, |G:H| = {needed}")]
-    WrongSize { found: usize, needed: usize },
+    WrongSize {
+        /// Tiles in the set.
+        found: usize,
+        /// Tiles a region needs: the index |G:H|.
+        needed: usize,
+    },
+    /// Two tiles (`.0`, `.1`) of the set lie in one right coset of H.
     #[error("tiles {0} and {1} lie in the same right coset of H")]
     SameCoset(Element, Element),
+    /// Tile `.0` is outside the allowed tiles (a target's region must lie on one wall).
     #[error("tile {0} is not allowed")]
     NotAllowed(Element),
+    /// The tiles are not connected through shared sides.
     #[error("not connected through shared sides")]
     Disconnected,
+    /// At some corner point the region's tiles form neither one arc of angle ≤ π nor a full
+    /// disk about it.
     #[error("at corner {corner} of tile {tile} the region is not one arc of angle ≤ π")]
-    NotConvex { corner: usize, tile: Element },
+    NotConvex {
+        /// The corner (polygon corner index) of `tile` at the offending point.
+        corner: usize,
+        /// A region tile at the point.
+        tile: Element,
+    },
+    /// The region's Euler characteristic (`.0`) is not 1.
     #[error("not a disk: χ = {0}")]
     NotDisk(i64),
 }

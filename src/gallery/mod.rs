@@ -20,23 +20,33 @@ pub const ASSETS: [(&str, &str); 4] = [
 /// One realized map: the numbers of its group and space model, and its print when built.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct ModelRecord {
+    /// The map's name, such as `R3.1` (a trailing `'` for a dual).
     pub name: String,
+    /// The genus of the map's surface.
     pub genus: i64,
+    /// Sides of each face.
     pub p: u32,
+    /// Faces at each vertex.
     pub q: u32,
+    /// V, the number of map vertices.
     pub vertices: usize,
+    /// E, the number of map edges.
     pub edges: usize,
+    /// F, the number of map faces.
     pub faces: usize,
     /// |G|: flags.
     pub flags: usize,
+    /// The Petrie length: the order of abc.
     pub petrie: u32,
     /// The surface the space model lies on: a target id, or the sphere / torus of the map itself.
     pub target: String,
     /// |H| and the signature of H on the target, when known.
     pub h_order: Option<usize>,
+    /// The signature (0; m₁ … m_n) of H on the target, when known.
     pub signature: Option<String>,
     /// File name (inside the model's folder) of the GLB shown in the 3D view.
     pub glb: Option<String>,
+    /// The print `regmap build` reported, when one was built.
     pub print: Option<PrintRecord>,
     /// Why a piece is missing (no print built yet, no plane model), shown on the page.
     pub notes: Vec<String>,
@@ -45,8 +55,11 @@ pub struct ModelRecord {
 /// A print as `regmap build` reported it.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct PrintRecord {
+    /// The name of the printer profile the print was built with.
     pub profile: String,
+    /// The print style: shell, solid, wire or painted.
     pub style: String,
+    /// Whether every check of the report passed.
     pub passed: bool,
     /// Colours of the face tiles.
     pub colours: usize,
@@ -62,34 +75,52 @@ pub struct PrintRecord {
 /// shares; the thinnest wall is filled in by the reader from `wall.min`).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct BodyRow {
+    /// The body's name, such as `frame` or `union`.
     pub name: String,
+    /// The body's colour as hex, or "per triangle" for the union.
     pub colour: String,
+    /// Triangles in the body's mesh.
     pub triangles: u64,
+    /// Every edge in exactly two triangles.
     pub watertight: bool,
+    /// Watertight, and every vertex link one cycle.
     pub two_manifold: bool,
+    /// Every edge run once in each direction.
     pub oriented: bool,
+    /// The genus of each component, sorted (−1 for a component that is not closed).
     pub genus_measured: Vec<i64>,
+    /// The genus each component should have, sorted.
     pub genus_expected: Vec<i64>,
+    /// Triangle pairs that cross or touch (pairs sharing a vertex skipped).
     pub self_intersections: u64,
+    /// The thinnest wall by inward rays, mm (absent where none was measured).
     #[serde(default)]
     pub min_wall: Option<f64>,
+    /// The body's volume from its mesh, mm³.
     pub volume: f64,
 }
 
 /// A file of the model, linked from its page.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct FileLink {
+    /// The file name, inside the model's folder.
     pub name: String,
+    /// The file's size in bytes.
     pub bytes: u64,
 }
 
 /// A map that was tried and not realized, with the reason the search (or build) gave.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Unrealized {
+    /// The map's name.
     pub name: String,
+    /// The genus of the map's surface.
     pub genus: i64,
+    /// Sides of each face.
     pub p: u32,
+    /// Faces at each vertex.
     pub q: u32,
+    /// Why no model (or no print) was made, as the search or build reported it.
     pub reason: String,
 }
 

@@ -5,16 +5,22 @@
 
 use super::{Complex, FAR, Geometry};
 
+/// An isometry of the model plane as a matrix [[α, β], [−κβ̄, ᾱ]] with |α|² + κ|β|² = 1,
+/// acting as a Möbius map, or as an anti-Möbius map when it reverses orientation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Isometry {
+    /// The model plane it acts on, which fixes the curvature sign κ.
     pub geometry: Geometry,
+    /// α, the matrix's top-left entry.
     pub alpha: Complex,
+    /// β, the matrix's top-right entry.
     pub beta: Complex,
     /// Orientation-reversing: the map conjugates its argument first.
     pub reflection: bool,
 }
 
 impl Isometry {
+    /// The identity map of the model plane of `geometry`.
     pub fn identity(geometry: Geometry) -> Isometry {
         Isometry {
             geometry,
@@ -53,6 +59,7 @@ impl Isometry {
         Isometry::anti_mobius(geometry, Complex::cis(theta), Complex::ZERO)
     }
 
+    /// Whether the isometry reverses orientation (a reflection or glide reflection).
     pub fn is_reflection(&self) -> bool {
         self.reflection
     }
@@ -113,6 +120,7 @@ impl Isometry {
         .renormalised()
     }
 
+    /// The inverse isometry.
     pub fn inverse(&self) -> Isometry {
         let (alpha, beta) = if self.reflection {
             (self.alpha, -self.beta.conj())

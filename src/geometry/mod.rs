@@ -18,11 +18,15 @@ use std::f64::consts::PI;
 /// Points farther out than this stand for the sphere's north pole (∞ of the chart).
 pub const FAR: f64 = 1e100;
 
+/// Which geometry a (p, q) map lives in, by the curvature sign κ: −1, +1 or 0.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Geometry {
+    /// 1/p + 1/q < 1/2: the hyperbolic plane (κ = −1), drawn in the Poincaré disk.
     Hyperbolic,
+    /// 1/p + 1/q > 1/2: the sphere (κ = +1), drawn in its stereographic chart; genus 0.
     Spherical,
+    /// 1/p + 1/q = 1/2: the Euclidean plane (κ = 0); genus 1.
     Euclidean,
 }
 

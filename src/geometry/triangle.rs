@@ -10,7 +10,9 @@ use std::f64::consts::PI;
 /// (the one holding the triangle) into the upper half.
 #[derive(Clone, Copy, Debug)]
 pub struct Mirror {
+    /// The isometry taking the mirror onto the real axis, inner side up.
     pub to_axis: Isometry,
+    /// The reflection in the mirror.
     pub reflection: Isometry,
 }
 
@@ -33,14 +35,21 @@ impl Mirror {
     }
 }
 
+/// The fundamental triangle MNO of a (p, q) map in its model plane: M at 0, N on the positive
+/// real axis, O at angle π/p from M (docs/design.md §5).
 #[derive(Clone, Debug)]
 pub struct Triangle {
+    /// The geometry the triangle's angles put it in.
     pub geometry: Geometry,
+    /// The order of the rotation about M: the angle at M is π/p.
     pub p: u32,
+    /// The order of the rotation about N: the angle at N is π/q.
     pub q: u32,
     /// Corners M, N, O.
     pub m: Complex,
+    /// Corner N, a map vertex, on the positive real axis.
     pub n: Complex,
+    /// Corner O, an edge midpoint (a right angle).
     pub o: Complex,
     /// Mirrors indexed by generator: a (OM), b (MN), c (NO).
     pub mirrors: [Mirror; 3],

@@ -14,13 +14,26 @@ const UNDEF: u32 = u32::MAX;
 /// Why an enumeration stopped without a complete table.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum EnumerationError {
+    /// The table outgrew its limit of live cosets before it closed.
     #[error(
         "coset enumeration hit its limit of {limit} live cosets (after {defined} definitions); \
          the group may be infinite or larger than expected — raise the limit to go on"
     )]
-    CosetLimit { limit: usize, defined: usize },
+    CosetLimit {
+        /// The limit of live cosets.
+        limit: usize,
+        /// Cosets defined in all before it was hit.
+        defined: usize,
+    },
+    /// The finished table failed its check: a relator moves some coset.
     #[error("relator {relator} does not act trivially on coset {coset}: the enumeration is wrong")]
-    RelatorFails { relator: String, coset: usize },
+    RelatorFails {
+        /// The relator, as a word.
+        relator: String,
+        /// A coset it does not fix.
+        coset: usize,
+    },
+    /// Generator `.0` is not one of the presentation's generators.
     #[error("generator index {0} is out of range for this presentation")]
     BadGenerator(Gen),
 }
@@ -41,6 +54,7 @@ pub enum Strategy {
 pub struct EnumerationLimits {
     /// Most live cosets the table may hold at once.
     pub max_cosets: usize,
+    /// How cosets are defined: HLT (the default) or Felsch.
     pub strategy: Strategy,
 }
 
@@ -60,21 +74,26 @@ const SHORT_RELATOR_COST: usize = 256;
 /// numbered in breadth-first order from it.
 #[derive(Clone, Debug)]
 pub struct CosetTable {
+    /// Generators of the presentation: the table's columns.
     pub gens: usize,
+    /// The table, row by row: entry α·gens + s is the coset α·s.
     pub table: Vec<u32>,
     /// Total cosets ever defined (a measure of the enumeration's work).
     pub defined: usize,
 }
 
 impl CosetTable {
+    /// The number of cosets (the group's order, for the trivial subgroup's table).
     pub fn len(&self) -> usize {
         self.table.len() / self.gens
     }
 
+    /// Whether the table has no cosets.
     pub fn is_empty(&self) -> bool {
         self.table.is_empty()
     }
 
+    /// The coset `coset`·s.
     pub fn act(&self, coset: u32, s: Gen) -> u32 {
         self.table[coset as usize * self.gens + s as usize]
     }

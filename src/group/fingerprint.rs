@@ -8,13 +8,17 @@ use serde::Serialize;
 /// order and number of conjugacy classes.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize)]
 pub struct Fingerprint {
+    /// |H|, the subgroup's order.
     pub order: usize,
     /// (element order, how many elements have it), by increasing order.
     pub element_orders: Vec<(u32, usize)>,
     /// Prime-power orders of the cyclic factors of H/H', ascending (GAP's `AbelianInvariants`).
     pub abelian_invariants: Vec<u64>,
+    /// The order of the centre Z(H).
     pub centre: usize,
+    /// The order of the derived subgroup H′.
     pub derived: usize,
+    /// The number of conjugacy classes of H.
     pub classes: usize,
 }
 

@@ -282,16 +282,20 @@ impl Group {
 /// A subgroup: its generators, its elements in breadth-first order, and a membership mask.
 #[derive(Clone, Debug)]
 pub struct Subgroup {
+    /// The elements it was generated from.
     pub generators: Vec<Element>,
+    /// Every element, in breadth-first order from the identity over the generators.
     pub elements: Vec<Element>,
     member: Vec<bool>,
 }
 
 impl Subgroup {
+    /// |H|, the number of elements.
     pub fn order(&self) -> usize {
         self.elements.len()
     }
 
+    /// Whether `x` is an element of the subgroup.
     pub fn contains(&self, x: Element) -> bool {
         self.member[x as usize]
     }
@@ -302,6 +306,7 @@ impl Subgroup {
 pub struct Partition {
     /// Class number of each element, numbered by first appearance.
     pub class_of: Vec<u32>,
+    /// The number of classes.
     pub classes: usize,
 }
 

@@ -30,10 +30,12 @@ impl Word {
             .map(Word)
     }
 
+    /// The number of letters.
     pub fn len(&self) -> usize {
         self.0.len()
     }
 
+    /// Whether the word is empty (the identity).
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }

@@ -122,7 +122,9 @@ const OVER_RELAXATION: f64 = 1.45;
 /// `pairing(position of rep)`, so the two move as one vertex of the closed surface.
 #[derive(Clone, Copy, Debug)]
 pub struct Partner {
+    /// The vertex whose position this one copies.
     pub rep: u32,
+    /// The side pairing that carries `rep`'s position onto this vertex.
     pub pairing: Isometry,
 }
 

@@ -22,16 +22,26 @@ use std::collections::HashMap;
 use std::f64::consts::TAU;
 use thiserror::Error;
 
+/// Why a region could not be mapped to a closed, verified space model.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum MappingError {
+    /// The alignment's polygon and the region's chain have different numbers of corners.
     #[error(
         "the alignment's polygon has {polygon} corners but the region has {cones} cone vertices"
     )]
-    PolygonMismatch { polygon: usize, cones: usize },
+    PolygonMismatch {
+        /// Corners of the alignment's polygon.
+        polygon: usize,
+        /// Cone vertices of the region's chain.
+        cones: usize,
+    },
+    /// A mesh vertex laid out in the plane could not be located in the map's tiling.
     #[error("a mesh vertex fell outside the map's tiling")]
     Lost,
+    /// The pieces of map edge `.0` did not join into one polyline from vertex to vertex.
     #[error("map edge {0} did not come out as one curve from vertex to vertex")]
     BrokenEdge(usize),
+    /// The assembled model failed verification: it is not the map.
     #[error("the model is not the map: {0}")]
     NotProved(String),
 }
@@ -45,7 +55,9 @@ const SAME_CROSSING: f64 = 1e-3;
 /// The decorated surface of a space model.
 #[derive(Clone, Debug, Default)]
 pub struct SpaceModel {
+    /// The 3D position of every mesh vertex.
     pub positions: Vec<[f64; 3]>,
+    /// The mesh triangles with their face labels, and the map's edges as polylines.
     pub cells: SurfaceCells,
     /// Mesh triangles of the laid-out region, before copying.
     pub region_triangles: usize,
@@ -103,15 +115,25 @@ fn side_lengths(input: &MappingInput, tile_index: &dyn Fn(Element) -> usize) -> 
 
 /// Everything the mapping needs, gathered by the caller.
 pub struct MappingInput<'a> {
+    /// The map's flag group G_S.
     pub map_group: &'a Group,
+    /// Sides of each map face.
     pub p: u32,
+    /// Faces at each map vertex.
     pub q: u32,
+    /// The target surface the map is drawn on.
     pub target: &'a TargetSurface,
+    /// The target surface's 3D mesh.
     pub mesh: &'a TargetMesh,
+    /// The target mesh's grid resolution: cells along each half side of a tile.
     pub resolution: usize,
+    /// The target's fundamental region A_T, as tiles.
     pub region: &'a [Element],
+    /// The elements of H_T, one per face h·A_T the region is copied to.
     pub h: &'a [Element],
+    /// The region read as a chain polygon, whose cone vertices the alignment places.
     pub chain: &'a Chain,
+    /// The alignment: cone points in the map's plane and the isomorphism φ: H_T → H_S.
     pub alignment: &'a Alignment,
     /// Sweeps of periodic Laplacian smoothing in the hyperbolic plane (0: the Tutte layout).
     pub smoothing_steps: usize,

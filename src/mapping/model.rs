@@ -22,24 +22,35 @@ use serde::Serialize;
 use std::time::Instant;
 use thiserror::Error;
 
+/// Why a space model of a map could not be built.
 #[derive(Debug, Error)]
 pub enum ModelError {
+    /// The target could not be rebuilt from its id.
     #[error(transparent)]
     Target(#[from] crate::target::TargetError),
+    /// A group (the map's or a target's) could not be enumerated.
     #[error(transparent)]
     Enumeration(#[from] crate::group::EnumerationError),
+    /// The map's name is not in the catalogue.
     #[error(transparent)]
     Catalogue(#[from] crate::catalog::CatalogueError),
+    /// No region of the target (`.0`) reads as a chain polygon, so no cone vector was searched.
     #[error("target {0} has no region that reads as a chain polygon")]
     NoChain(String),
+    /// Every alignment search of the map on the target failed.
     #[error("{map} does not align on {target}: {reason}")]
     NotAligned {
+        /// The map's name.
         map: String,
+        /// The target's id.
         target: String,
+        /// Why the last alignment search failed.
         reason: FailureReason,
     },
+    /// An alignment was found but could not be mapped to a verified model.
     #[error(transparent)]
     Mapping(#[from] MappingError),
+    /// No target of the map's genus (`.0` names the map) both aligned and mapped.
     #[error("no target of {0}'s genus aligned and mapped")]
     NoTarget(String),
 }
@@ -47,20 +58,31 @@ pub enum ModelError {
 /// Seconds spent in each stage.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct StageTimes {
+    /// Enumerating the map's group and its expected counts.
     pub groups: f64,
+    /// Finding the target's chain regions, convex and cut.
     pub regions: f64,
+    /// The alignment searches.
     pub align: f64,
+    /// Building the target surface's 3D mesh.
     pub target_mesh: f64,
+    /// Laying out, cutting, copying and verifying the model.
     pub mapping: f64,
 }
 
 /// A built model with what it was built from.
 pub struct BuiltModel {
+    /// The verified space model: 3D positions, face-labelled triangles and edge polylines.
     pub model: SpaceModel,
+    /// The target the model lies on.
     pub target: Target,
+    /// The alignment the layout was built from.
     pub alignment: Alignment,
+    /// The target region read as a chain, whose cone points the alignment placed.
     pub chain: Chain,
+    /// Seconds spent in each stage.
     pub times: StageTimes,
+    /// The target mesh's grid resolution the model was built at.
     pub resolution: usize,
     /// The layout's score, when it was ranked against others (see [`build_ranked`]).
     pub score: Option<LayoutScore>,
@@ -74,6 +96,7 @@ const CHAIN_REGIONS: usize = 24;
 /// How a model is built: the alignment search, the mesh resolution and the smoothing.
 #[derive(Clone, Copy, Debug)]
 pub struct ModelOptions {
+    /// Limits of each alignment search (radius, nodes, deadline).
     pub search: SearchLimits,
     /// Mesh cells along a tile side; None: enough for about 60 cells per map face.
     pub resolution: Option<usize>,
@@ -634,8 +657,11 @@ pub type RankedModels = (Vec<BuiltModel>, Vec<TargetFailure>);
 /// targets that fit the map, and their number.
 #[derive(Clone, Copy, Debug)]
 pub struct TargetProgress<'a> {
+    /// The id of the target about to be tried.
     pub target: &'a str,
+    /// Its place among the targets that fit the map, from 1.
     pub place: usize,
+    /// How many targets fit the map.
     pub of: usize,
 }
 

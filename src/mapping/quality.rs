@@ -20,10 +20,12 @@ pub struct VertexAngles {
 }
 
 impl VertexAngles {
+    /// The smallest angle between consecutive edges, directions from first segments (radians).
     pub fn min_first_segment(&self) -> f64 {
         self.first_segment.iter().copied().fold(f64::MAX, f64::min)
     }
 
+    /// The smallest angle between consecutive edges, directions taken along them (radians).
     pub fn min_along(&self) -> f64 {
         self.along.iter().copied().fold(f64::MAX, f64::min)
     }

@@ -16,7 +16,9 @@ const EPS: f64 = 1e-9;
 /// edge midpoints O and vertices N; `sides[i]` is the flag whose c-side runs from corner i to i+1.
 #[derive(Clone, Debug)]
 pub struct FacePolygon {
+    /// The polygon's corners in the Poincaré disk, counter-clockwise.
     pub corners: Vec<Complex>,
+    /// For each corner i, the flag whose c-side (map edge) runs from corner i to corner i + 1.
     pub sides: Vec<Element>,
     /// Which corners are map vertices (N) rather than edge midpoints (O).
     pub is_vertex: Vec<bool>,
@@ -30,7 +32,9 @@ pub struct FacePolygon {
 /// A Euclidean disk in the Poincaré disk, to tell cheaply that two shapes cannot meet.
 #[derive(Clone, Copy, Debug)]
 pub struct Bound {
+    /// The disk's Euclidean centre in the Poincaré disk.
     pub centre: Complex,
+    /// The disk's Euclidean radius.
     pub radius: f64,
 }
 
@@ -81,9 +85,11 @@ pub enum PiecePoint {
 /// A convex piece of one mesh triangle inside one map face.
 #[derive(Clone, Debug)]
 pub struct Piece {
+    /// The mesh triangle the piece was cut from.
     pub triangle: usize,
     /// The map flag whose triangle holds the piece's centre.
     pub flag: Element,
+    /// The piece's corners, counter-clockwise, each named by how it was made.
     pub points: Vec<PiecePoint>,
     /// Barycentric coordinates of each point in the mesh triangle.
     pub weights: Vec<[f64; 3]>,
@@ -117,6 +123,7 @@ fn cross(o: Complex, a: Complex, b: Complex) -> f64 {
 }
 
 impl<'a> Tiling<'a> {
+    /// An empty tiling of the (p, q) map `group`, whose faces are found and cached as needed.
     pub fn new(group: &'a Group, p: u32, q: u32) -> Self {
         Tiling {
             group,

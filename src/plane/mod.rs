@@ -14,16 +14,22 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use thiserror::Error;
 
+/// Why a group has no plane model.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum PlaneError {
+    /// The corner stabilisers are not the dihedral groups of orders 2p, 2q and 4 (or a
+    /// generator is trivial): the group is no faithful (p, q, 2) triangle group quotient.
     #[error(
         "the group is not a (p, q, 2) triangle group quotient with faithful corners \
          (face stabiliser {face}, vertex stabiliser {vertex}, edge stabiliser {edge}): \
          a chiral entry's collapsed group has no plane model"
     )]
     Degenerate {
+        /// The order of the face stabiliser <a, b> (2p when the corners are faithful).
         face: usize,
+        /// The order of the vertex stabiliser <b, c> (2q when faithful).
         vertex: usize,
+        /// The order of the edge stabiliser <c, a> (4 when faithful).
         edge: usize,
     },
 }
@@ -31,6 +37,7 @@ pub enum PlaneError {
 /// One triangle of the model: the flag it stands for and where it lies.
 #[derive(Clone, Debug)]
 pub struct Tile {
+    /// The flag the triangle stands for.
     pub flag: Element,
     /// The isometry taking the fundamental triangle onto this one: T_{g·s} = T_g ∘ σ_s.
     pub transform: Isometry,
@@ -45,8 +52,11 @@ pub struct Tile {
 /// A boundary side of the model: side s of flag g meets flag g·s, whose tile lies elsewhere.
 #[derive(Clone, Debug)]
 pub struct Pairing {
+    /// The flag whose tile has the boundary side.
     pub flag: Element,
+    /// The side's type: the generator a, b or c it is the mirror of.
     pub side: Gen,
+    /// The flag g·s across the side, whose tile lies elsewhere in the model.
     pub partner: Element,
     /// Orientation-preserving, takes side s of g's tile onto side s of the partner's tile (corner
     /// to corner of the same type) and g's outer neighbour onto the partner's tile. Its entries
@@ -67,9 +77,13 @@ impl Pairing {
     }
 }
 
+/// A plane model of a map: one triangle of the tiling for every flag, and the side pairings
+/// that glue its boundary into the surface (docs/design.md §5).
 #[derive(Clone, Debug)]
 pub struct PlaneModel {
+    /// The model plane: Poincaré disk, sphere chart or Euclidean plane.
     pub geometry: Geometry,
+    /// The map's fundamental triangle MNO.
     pub triangle: Triangle,
     /// In the order of the walk; `tiles[0]` is the identity's, the fundamental triangle.
     pub tiles: Vec<Tile>,
@@ -161,10 +175,12 @@ impl PlaneModel {
         }
     }
 
+    /// Sides of each face.
     pub fn p(&self) -> u32 {
         self.triangle.p
     }
 
+    /// Faces at each vertex.
     pub fn q(&self) -> u32 {
         self.triangle.q
     }

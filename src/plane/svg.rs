@@ -10,6 +10,7 @@ use crate::geometry::{Complex, Geometry, Isometry};
 use crate::group::{Gen, Group};
 use std::fmt::Write;
 
+/// How an SVG picture of a plane model is drawn.
 #[derive(Clone, Debug)]
 pub struct SvgOptions {
     /// Width and height in pixels.
@@ -221,9 +222,13 @@ fn escape(text: &str) -> String {
 /// A geodesic polygon drawn over the model (an aligned region and its copies).
 #[derive(Clone, Debug)]
 pub struct OverlayPolygon {
+    /// The polygon's corners in the model plane, joined by geodesics.
     pub corners: Vec<Complex>,
+    /// The fill colour, as an SVG colour (`#rrggbb` or a name).
     pub fill: String,
+    /// The fill's opacity, 0–1.
     pub fill_opacity: f64,
+    /// The outline's colour, as an SVG colour.
     pub stroke: String,
     /// Stroke width as a fraction of the picture's size.
     pub stroke_width: f64,
@@ -232,7 +237,9 @@ pub struct OverlayPolygon {
 /// What is drawn over a plane model: polygons (in order, later ones on top) and labelled points.
 #[derive(Clone, Debug, Default)]
 pub struct Overlay {
+    /// The polygons, drawn in order (later ones on top).
     pub polygons: Vec<OverlayPolygon>,
+    /// Points in the model plane, each with its label.
     pub points: Vec<(Complex, String)>,
 }
 

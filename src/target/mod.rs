@@ -43,8 +43,11 @@ pub const D: Gen = 3;
 pub struct Chops(u8);
 
 impl Chops {
+    /// Chop the face centres M.
     pub const M: Chops = Chops(1);
+    /// Chop the map vertices N.
     pub const N: Chops = Chops(2);
+    /// Chop the edge midpoints O.
     pub const O: Chops = Chops(4);
 
     /// The seven non-empty sets of corner types.
@@ -52,6 +55,7 @@ impl Chops {
         (1..8).map(Chops)
     }
 
+    /// Whether every corner type of `other` is chopped in `self`.
     pub fn contains(self, other: Chops) -> bool {
         self.0 & other.0 == other.0
     }
@@ -100,7 +104,12 @@ pub enum Shape {
     /// A base map doubled with d, these corner types chopped into tunnels.
     Doubled(Chops),
     /// The thickened wheel of this many spokes and rings.
-    Wheel { spokes: u32, rings: u32 },
+    Wheel {
+        /// Spokes from the hub to the first ring (and from each ring to the next).
+        spokes: u32,
+        /// Rings around the hub, each joined to the next.
+        rings: u32,
+    },
 }
 
 /// A doubled and chopped base map, or a wheel, before any subgroup is chosen.
@@ -108,11 +117,13 @@ pub enum Shape {
 pub struct TargetSurface {
     /// The base map's name, or `wheel-<n>` (one ring), `wheel-<n>x<r>` (r rings).
     pub base: String,
+    /// Whether the base is doubled and chopped, or a wheel.
     pub shape: Shape,
     /// Genus of the base map (0 or 1).
     pub base_genus: u32,
     /// Points chopped in total (faces for M, vertices for N, edges for O).
     pub chopped_points: usize,
+    /// The target surface itself: G_T and its tile polygon.
     pub surface: Surface,
     /// 0 on the outer wall (even number of d's), 1 on the inner.
     pub wall: Vec<u8>,
@@ -290,39 +301,52 @@ pub struct Target {
     /// `<base>+d/<chops>/<|H_T|><letter>`, e.g. `tetrahedron+d/M/24a`, or
     /// `wheel-<n>/<|H_T|><letter>`, e.g. `wheel-7/14a`.
     pub id: String,
+    /// The base map's name, or `wheel-<n>` / `wheel-<n>x<r>`.
     pub base: String,
+    /// The chopped corner types, such as `MN` (empty for a wheel).
     pub chops: String,
+    /// The genus of the target surface.
     pub genus: i64,
+    /// Points chopped in total (faces for M, vertices for N, edges for O).
     pub chopped_points: usize,
     /// |G_T|: tiles of the target surface.
     pub group_order: usize,
     /// The tile: its sides in cyclic order (e.g. `adbc` for the tetrus) and the corners between
     /// them as `label:order`, corner i after side i.
     pub sides: String,
+    /// The tile's corners as `label:order`, corner i after side i.
     pub corners: Vec<String>,
+    /// |H_T|, the order of the face group: the number of faces.
     pub h_order: usize,
     /// Generators of H_T as words in a, b, c, d.
     pub h_generators: Vec<String>,
+    /// The invariants of H_T that matching compares with a map's H_S.
     pub fingerprint: Fingerprint,
     /// `(0; m₁, …, m_n)`.
     pub signature: String,
+    /// The cone orders m₁ … m_n of the signature.
     pub cone_orders: Vec<u32>,
     /// Cone points as `label:order`, in corner order.
     pub cone_points: Vec<String>,
     /// Faces of the target map: |H_T| images of A_T.
     pub faces: usize,
+    /// |A_T|: tiles of the target surface in each face.
     pub tiles_per_face: usize,
     /// A_T: the first region found breadth first (preferring one with `mirror_face`), as words
     /// of its tiles.
     pub region: Vec<String>,
     /// d·A_T is itself a face h·A_T: the wall swap maps the target map to itself.
     pub mirror_face: bool,
+    /// A_T as tiles (elements of G_T).
     #[serde(skip)]
     pub region_tiles: Vec<Element>,
+    /// The shortlex key of H_T's class, which orders classes of one order and signature for ids.
     #[serde(skip)]
     pub key: Vec<u32>,
+    /// The signature with its cone points, as computed.
     #[serde(skip)]
     pub signature_full: Signature,
+    /// The face group H_T.
     #[serde(skip)]
     pub subgroup: Subgroup,
 }
@@ -330,12 +354,15 @@ pub struct Target {
 /// Bounds on the search for targets.
 #[derive(Clone, Copy, Debug)]
 pub struct TargetLimits {
+    /// The least genus of targets kept.
     pub min_genus: i64,
+    /// The greatest genus of targets kept.
     pub max_genus: i64,
     /// Largest flag count |G₀| of a base map.
     pub max_base_flags: usize,
     /// Largest |A_T| searched.
     pub max_tiles_per_face: usize,
+    /// The limits of each search for a convex region A_T.
     pub region: RegionLimits,
     /// Steps spent looking for a region whose mirror is a face before taking any region.
     pub mirror_steps: u64,
@@ -362,7 +389,9 @@ impl Default for TargetLimits {
 /// The targets on one target surface, and the candidate subgroups whose region search ran out of
 /// steps before deciding.
 pub struct SurfaceTargets {
+    /// The targets found, with ids assigned.
     pub targets: Vec<Target>,
+    /// The candidate subgroups whose region search ran out of steps.
     pub undecided: Vec<Undecided>,
     /// Classes that swap the walls and have a genus-0 quotient, before the region search.
     pub candidates: usize,
@@ -371,10 +400,15 @@ pub struct SurfaceTargets {
 /// A subgroup that meets every restriction but the region, whose search ran out of steps.
 #[derive(Clone, Debug, Serialize)]
 pub struct Undecided {
+    /// The base map's name.
     pub base: String,
+    /// The chopped corner types, such as `MN`.
     pub chops: String,
+    /// |H|, the subgroup's order.
     pub h_order: usize,
+    /// The subgroup's signature (0; m₁ … m_n), as text.
     pub signature: String,
+    /// Steps the region search spent before it stopped.
     pub steps: u64,
 }
 
@@ -602,20 +636,30 @@ pub fn targets(catalogue: &Catalogue, limits: &TargetLimits) -> (Vec<Target>, Ve
 /// Why an id names no target.
 #[derive(Debug, thiserror::Error)]
 pub enum TargetError {
+    /// The id does not read as a doubled-map or wheel target id.
     #[error(
         "a target id reads <base>+d/<chops>/<order><letter>, e.g. tetrahedron+d/M/24a, or \
          wheel-<n>/<order><letter> or wheel-<n>x2/<order><letter> (2 ≤ n ≤ 12, two rings up to 10), e.g. \
          wheel-7/14a; found {0:?}"
     )]
     BadId(String),
+    /// The base map's name is not in the catalogue.
     #[error(transparent)]
     Catalogue(#[from] crate::catalog::CatalogueError),
+    /// The base is in the catalogue but its genus is not 0 or 1.
     #[error("{0} is not a genus-0 or genus-1 map")]
     NotABase(String),
+    /// The base map's group could not be enumerated.
     #[error(transparent)]
     Enumeration(#[from] EnumerationError),
+    /// The surface was built but none of its targets has this id.
     #[error("no target {id}; that surface has {}", if .known.is_empty() { "none".to_string() } else { .known.join(", ") })]
-    Unknown { id: String, known: Vec<String> },
+    Unknown {
+        /// The id asked for.
+        id: String,
+        /// The ids of the targets the surface does have.
+        known: Vec<String>,
+    },
 }
 
 /// Rebuilds one target from its id: its surface and the target on it.

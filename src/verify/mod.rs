@@ -17,7 +17,9 @@ use topology::{FanError, Fans};
 /// The combinatorial content of a decorated surface file.
 #[derive(Clone, Debug, Default)]
 pub struct SurfaceCells {
+    /// The number of mesh vertices.
     pub vertex_count: usize,
+    /// The mesh triangles as vertex indices.
     pub triangles: Vec<[u32; 3]>,
     /// The file's face label of each triangle, if it has them.
     pub triangle_face: Vec<Option<u32>>,
@@ -28,10 +30,15 @@ pub struct SurfaceCells {
 /// What the map should be: its relators over a, b, c and its counts.
 #[derive(Clone, Debug)]
 pub struct ExpectedMap {
+    /// The map's relators over a, b, c, each to act trivially on the rebuilt flags.
     pub relators: Vec<Word>,
+    /// |G|, the number of flags.
     pub flags: usize,
+    /// V, the number of map vertices.
     pub vertices: usize,
+    /// E, the number of map edges.
     pub edges: usize,
+    /// F, the number of map faces.
     pub faces: usize,
 }
 
@@ -52,18 +59,28 @@ impl ExpectedMap {
 /// The outcome: the counts rebuilt from the file and every check, each with its own verdict.
 #[derive(Clone, Debug, Serialize)]
 pub struct Verification {
+    /// Map vertices found: the distinct ends of the edge polylines.
     pub vertices: usize,
+    /// Map edges: the polylines in the file.
     pub edges: usize,
+    /// Map faces cut out of the mesh by the edges.
     pub faces: usize,
+    /// Flags rebuilt: four per edge (two ends, two sides).
     pub flags: usize,
+    /// Whether every face cut out is a disk (χ = 1).
     pub faces_are_disks: bool,
+    /// Whether every relator acts trivially on every flag.
     pub relators_hold: bool,
+    /// Whether the three involutions act transitively on the flags.
     pub one_orbit: bool,
+    /// Whether the file's face labels agree with the faces cut out (`None`: the file has none).
     pub labels_agree: Option<bool>,
+    /// Every check that failed, in words; empty for a proof.
     pub problems: Vec<String>,
 }
 
 impl Verification {
+    /// Whether the file proves itself the map: no check failed.
     pub fn is_proof(&self) -> bool {
         self.problems.is_empty()
     }

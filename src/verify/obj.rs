@@ -6,18 +6,24 @@ use super::SurfaceCells;
 use std::fmt::Write as _;
 use thiserror::Error;
 
+/// A line of an OBJ file that could not be read.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 #[error("{file}:{line}: {message}")]
 pub struct ObjError {
+    /// The file's name, as given.
     pub file: String,
+    /// The line number, from 1.
     pub line: usize,
+    /// What is wrong with the line.
     pub message: String,
 }
 
 /// A parsed file: vertex positions and the cells.
 #[derive(Clone, Debug, Default)]
 pub struct ObjSurface {
+    /// The vertex positions of the `v` lines.
     pub positions: Vec<[f64; 3]>,
+    /// The triangles, their face labels and the edge polylines.
     pub cells: SurfaceCells,
 }
 

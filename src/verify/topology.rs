@@ -4,24 +4,34 @@
 use std::collections::HashMap;
 use thiserror::Error;
 
+/// Why a mesh and its edge polylines do not form a closed surface cut along map edges.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum FanError {
+    /// Triangle `.0` uses a vertex index beyond the `.1` vertices of the file.
     #[error("triangle {0} uses a vertex index outside the file's {1} vertices")]
     VertexOutOfRange(usize, usize),
+    /// Triangle `.0` repeats a vertex.
     #[error("triangle {0} is degenerate (a repeated vertex)")]
     Degenerate(usize),
+    /// Mesh edge `.0`–`.1` runs the same way in two triangles: not 2-manifold, or not
+    /// consistently oriented.
     #[error(
         "mesh edge {0}–{1} runs the same way in two triangles: not 2-manifold or not consistently oriented"
     )]
     Orientation(u32, u32),
+    /// Mesh edge `.0`–`.1` has a triangle on one side only: the surface is not closed.
     #[error("mesh edge {0}–{1} has a triangle on one side only: the surface is not closed")]
     Open(u32, u32),
+    /// The triangles at vertex `.0` form more than one fan: the vertex is not a disk.
     #[error("vertex {0} is not a disk: its triangles form more than one fan")]
     NonManifoldVertex(u32),
+    /// Edge polyline `.0` runs along `.1`–`.2`, which is not a mesh edge.
     #[error("edge polyline {0} runs along {1}–{2}, which is not an edge of the mesh")]
     NotOnMesh(usize, u32, u32),
+    /// Mesh edge `.0`–`.1` lies on two map edges, or twice on one.
     #[error("mesh edge {0}–{1} lies on two map edges (or twice on one)")]
     SharedSegment(u32, u32),
+    /// Map edge `.0` passes through vertex `.1`, where another map edge ends.
     #[error("map edge {0} passes through vertex {1}, where another map edge ends")]
     ThroughVertex(usize, u32),
 }
@@ -45,8 +55,11 @@ fn undirected(v: u32, w: u32) -> (u32, u32) {
 
 /// The faces left by cutting along the map edges.
 pub struct CutFaces {
+    /// The number of faces.
     pub count: usize,
+    /// The face of each mesh triangle, numbered from 0.
     pub face_of_triangle: Vec<u32>,
+    /// The Euler characteristic of each face (1 for a disk).
     pub euler_characteristics: Vec<i64>,
 }
 
@@ -71,6 +84,7 @@ impl CutFaces {
 }
 
 impl<'a> Fans<'a> {
+    /// Indexes the half-edges of a closed, oriented mesh and its map edges as cuts, checking both.
     pub fn new(
         vertex_count: usize,
         triangles: &'a [[u32; 3]],

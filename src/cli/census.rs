@@ -1,0 +1,387 @@
+//! `regmap search --build`: the print census. Every model the run realized is printed with a
+//! profile, each by `regmap build` in a child process of its own (so a print's peak memory is
+//! its own, and one that dies takes nothing else with it), and the outcome joins the map's
+//! result: passed, style, print size, the checks that failed, seconds and peak MiB.
+
+use super::CliError;
+use super::search::SearchResult;
+use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use regmap::fabricate::manifold::backend;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Instant, SystemTime};
+
+/// A check of `regmap build` that a print failed, by the name its report gives it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FailedCheck {
+    /// Manifold refused a body.
+    Manifold,
+    /// A body is not a closed, consistently oriented 2-manifold.
+    NotClosed,
+    /// A body's components have other genera than its construction predicts.
+    Genus,
+    /// A body's triangles cross each other.
+    SelfIntersections,
+    /// The union or the frame has walls under the profile's minimum.
+    ThinWalls,
+    /// The colour bodies overlap.
+    Overlap,
+    /// `regmap build` wrote no report: no space model, or the build failed before checking.
+    NoReport,
+}
+
+impl fmt::Display for FailedCheck {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let text = serde_json::to_value(self).expect("a unit variant serializes");
+        f.write_str(text.as_str().expect("as a string"))
+    }
+}
+
+/// The outcome of one map's print.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PrintResult {
+    /// Every check passed.
+    pub passed: bool,
+    /// The body style printed (the profile's, or painted where tubes found no room).
+    pub style: Option<String>,
+    /// The longest side of the print, mm.
+    pub size_mm: Option<f64>,
+    /// The checks that failed, each once.
+    pub failed: Vec<FailedCheck>,
+    /// Wall-clock seconds of the whole `regmap build`, space model included.
+    pub seconds: f64,
+    /// The build's peak resident memory, MiB.
+    pub peak_mib: Option<f64>,
+    /// What `regmap build` said on standard error when it failed (its last line).
+    pub message: Option<String>,
+}
+
+/// The parts of `report.json` the census reads.
+#[derive(Deserialize)]
+struct Report {
+    style: String,
+    profile: ReportProfile,
+    bodies: Vec<ReportBody>,
+    union: ReportBody,
+    overlap_volume: f64,
+    passed: bool,
+    timings: ReportTimings,
+}
+
+#[derive(Deserialize)]
+struct ReportProfile {
+    print: ReportPrint,
+}
+
+#[derive(Deserialize)]
+struct ReportPrint {
+    size: f64,
+}
+
+#[derive(Deserialize)]
+struct ReportTimings {
+    peak_memory_mib: std::collections::BTreeMap<String, f64>,
+}
+
+#[derive(Deserialize)]
+struct ReportBody {
+    role: String,
+    manifold_status: String,
+    watertight: bool,
+    two_manifold: bool,
+    oriented: bool,
+    genus_ok: bool,
+    self_intersections: usize,
+    wall: ReportWall,
+    volume: f64,
+}
+
+#[derive(Deserialize)]
+struct ReportWall {
+    thin_triangles: usize,
+}
+
+/// Overlap beyond rounding, as the report judges it: relative 1e-5 of the union's volume.
+const OVERLAP_RELATIVE: f64 = 1e-5;
+
+impl Report {
+    /// The failed checks by name, in the order the report lists them.
+    fn failed(&self) -> Vec<FailedCheck> {
+        let mut failed = Vec::new();
+        for b in self.bodies.iter().chain([&self.union]) {
+            let judged_walls = b.role == "frame" || b.role == "union";
+            for (fails, check) in [
+                (b.manifold_status != "ok", FailedCheck::Manifold),
+                (
+                    !(b.watertight && b.two_manifold && b.oriented),
+                    FailedCheck::NotClosed,
+                ),
+                (!b.genus_ok, FailedCheck::Genus),
+                (b.self_intersections > 0, FailedCheck::SelfIntersections),
+                (
+                    judged_walls && b.wall.thin_triangles > 0,
+                    FailedCheck::ThinWalls,
+                ),
+            ] {
+                if fails && !failed.contains(&check) {
+                    failed.push(check);
+                }
+            }
+        }
+        if self.overlap_volume.abs() > OVERLAP_RELATIVE * self.union.volume.abs().max(1.0) {
+            failed.push(FailedCheck::Overlap);
+        }
+        failed
+    }
+}
+
+/// What the census needs to run a print.
+pub struct CensusPlan<'a> {
+    /// Profile name or TOML path, passed to `regmap build --profile`.
+    pub profile: &'a str,
+    /// Where the prints go: `OUT/NAME/`.
+    pub out: &'a Path,
+    /// Worker threads, each running one child at a time.
+    pub jobs: Option<usize>,
+}
+
+/// Prints every realized map of `results` and records each outcome in its result.
+pub fn print_realized(results: &mut [SearchResult], plan: &CensusPlan) -> Result<(), CliError> {
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::failure(format!("cannot find this binary: {e}")))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(plan.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::failure(format!("cannot start workers: {e}")))?;
+    let realized: Vec<&mut SearchResult> = results.iter_mut().filter(|r| r.realized).collect();
+    let bar = ProgressBar::new(realized.len() as u64).with_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} prints ({elapsed}, eta {eta})")
+            .expect("constant template"),
+    );
+    pool.install(|| {
+        realized
+            .into_par_iter()
+            .progress_with(bar.clone())
+            .for_each(|r| r.print = Some(print_one(&exe, &r.name, plan)));
+    });
+    bar.finish_and_clear();
+    Ok(())
+}
+
+/// One print, by `regmap build` in a child process.
+fn print_one(exe: &PathBuf, name: &str, plan: &CensusPlan) -> PrintResult {
+    let (clock, started) = (Instant::now(), SystemTime::now());
+    let output = Command::new(exe)
+        .args(["build", name, "--profile", plan.profile])
+        .arg("--out")
+        .arg(plan.out)
+        .args(["--backend", &backend().to_string()])
+        .output();
+    let seconds = clock.elapsed().as_secs_f64();
+    let message = match &output {
+        Ok(o) if o.status.success() => None,
+        Ok(o) => String::from_utf8_lossy(&o.stderr)
+            .lines()
+            .last()
+            .map(str::to_string),
+        Err(e) => Some(format!("cannot run regmap build: {e}")),
+    };
+    let report = fresh_report(&plan.out.join(name).join("report.json"), started);
+    match report {
+        Some(report) => PrintResult {
+            passed: report.passed,
+            style: Some(report.style.clone()),
+            size_mm: Some(report.profile.print.size),
+            failed: report.failed(),
+            seconds,
+            peak_mib: report
+                .timings
+                .peak_memory_mib
+                .values()
+                .copied()
+                .reduce(f64::max),
+            message,
+        },
+        None => PrintResult {
+            passed: false,
+            style: None,
+            size_mm: None,
+            failed: vec![FailedCheck::NoReport],
+            seconds,
+            peak_mib: None,
+            message,
+        },
+    }
+}
+
+/// The report at `path` if this build wrote it (not one left by an earlier run).
+fn fresh_report(path: &Path, started: SystemTime) -> Option<Report> {
+    let written = std::fs::metadata(path).and_then(|m| m.modified()).ok()?;
+    if written < started {
+        return None;
+    }
+    serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()
+}
+
+/// The census lines of the summary: passes by genus band, with tubes and painted apart, and
+/// how often each check failed.
+pub fn summary(results: &[SearchResult]) -> String {
+    use std::fmt::Write as _;
+    let printed: Vec<(&SearchResult, &PrintResult)> = results
+        .iter()
+        .filter_map(|r| r.print.as_ref().map(|p| (r, p)))
+        .collect();
+    if printed.is_empty() {
+        return String::new();
+    }
+    let passed = printed.iter().filter(|(_, p)| p.passed).count();
+    let mut text = format!(
+        "prints: {passed} of {} realized models pass every check\n\
+         genus    passed/printed  with tubes  painted\n",
+        printed.len()
+    );
+    for (lo, hi) in super::search::GENUS_BANDS {
+        let band: Vec<&PrintResult> = printed
+            .iter()
+            .filter(|(r, _)| (lo..=hi).contains(&r.genus))
+            .map(|(_, p)| *p)
+            .collect();
+        if band.is_empty() {
+            continue;
+        }
+        let pass = |style: Option<&str>| {
+            band.iter()
+                .filter(|p| p.passed && style.is_none_or(|s| p.style.as_deref() == Some(s)))
+                .count()
+        };
+        let tubes = pass(None) - pass(Some("painted"));
+        let _ = writeln!(
+            text,
+            "{:>7}  {:>6}/{:<7}  {:>10}  {:>7}",
+            format!("{lo}–{hi}"),
+            pass(None),
+            band.len(),
+            tubes,
+            pass(Some("painted"))
+        );
+    }
+    let mut counts: std::collections::BTreeMap<FailedCheck, usize> = Default::default();
+    for (_, p) in &printed {
+        for &c in &p.failed {
+            *counts.entry(c).or_default() += 1;
+        }
+    }
+    if !counts.is_empty() {
+        let list: Vec<String> = counts.iter().map(|(c, n)| format!("{c} {n}")).collect();
+        let _ = writeln!(text, "failed checks: {}", list.join(", "));
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A report whose union and one tile body pass everything, as JSON.
+    fn passing() -> serde_json::Value {
+        let body = |role: &str| {
+            serde_json::json!({
+                "role": role, "manifold_status": "ok", "watertight": true, "two_manifold": true,
+                "oriented": true, "genus_ok": true, "self_intersections": 0,
+                "wall": { "thin_triangles": 0 }, "volume": 100.0
+            })
+        };
+        serde_json::json!({
+            "style": "shell", "profile": { "print": { "size": 100.0 } },
+            "bodies": [body("tiles"), body("frame")], "union": body("union"),
+            "overlap_volume": 0.0, "passed": true,
+            "timings": { "peak_memory_mib": { "bodies": 12.0, "checks": 30.0 } }
+        })
+    }
+
+    fn failed(report: serde_json::Value) -> Vec<FailedCheck> {
+        serde_json::from_value::<Report>(report).unwrap().failed()
+    }
+
+    #[test]
+    fn each_failure_of_a_report_is_named_once_and_only_it() {
+        assert_eq!(failed(passing()), vec![]);
+        let cases: [(&str, &str, serde_json::Value, Option<FailedCheck>); 7] = [
+            (
+                "union",
+                "manifold_status",
+                "not manifold".into(),
+                Some(FailedCheck::Manifold),
+            ),
+            (
+                "tiles",
+                "watertight",
+                false.into(),
+                Some(FailedCheck::NotClosed),
+            ),
+            (
+                "frame",
+                "oriented",
+                false.into(),
+                Some(FailedCheck::NotClosed),
+            ),
+            ("tiles", "genus_ok", false.into(), Some(FailedCheck::Genus)),
+            (
+                "union",
+                "self_intersections",
+                3.into(),
+                Some(FailedCheck::SelfIntersections),
+            ),
+            (
+                "frame",
+                "wall",
+                serde_json::json!({ "thin_triangles": 5 }),
+                Some(FailedCheck::ThinWalls),
+            ),
+            // Tiles end in thin wedges against their tubes: their walls are not judged.
+            (
+                "tiles",
+                "wall",
+                serde_json::json!({ "thin_triangles": 5 }),
+                None,
+            ),
+        ];
+        for (role, key, value, expected) in cases {
+            let mut report = passing();
+            let body = if role == "union" {
+                &mut report["union"]
+            } else {
+                let k = usize::from(role == "frame");
+                &mut report["bodies"][k]
+            };
+            body[key] = value.clone();
+            // The same failure in two bodies is still one check.
+            report["bodies"][0][key] = value;
+            assert_eq!(
+                failed(report),
+                expected.into_iter().collect::<Vec<_>>(),
+                "{role} {key}"
+            );
+        }
+        let mut report = passing();
+        report["overlap_volume"] = 0.5.into();
+        assert_eq!(failed(report), vec![FailedCheck::Overlap]);
+    }
+
+    #[test]
+    fn check_names_are_their_json_names() {
+        for check in [
+            FailedCheck::NotClosed,
+            FailedCheck::SelfIntersections,
+            FailedCheck::NoReport,
+        ] {
+            let json = serde_json::to_string(&check).unwrap();
+            assert_eq!(json, format!("\"{check}\""));
+            assert_eq!(serde_json::from_str::<FailedCheck>(&json).unwrap(), check);
+        }
+    }
+}
