@@ -191,6 +191,18 @@ fn the_census_prints_every_realized_model_of_its_shard_and_counts_the_passes() {
     let realized: Vec<&serde_json::Value> = all.iter().filter(|r| r["realized"] == true).collect();
     assert!(!realized.is_empty(), "the shard realizes some genus-2 map");
     for r in &all {
+        // Every unrealized map says why in one of four words; a realized one has no failure.
+        let failure = r["failure"].as_str();
+        assert_eq!(failure.is_none(), r["realized"] == true, "{r}");
+        if let Some(f) = failure {
+            let kinds = [
+                "no-target",
+                "actions-differ",
+                "search-gave-up",
+                "not-verified",
+            ];
+            assert!(kinds.contains(&f), "{r}");
+        }
         let print = &r["print"];
         if r["realized"] == false {
             assert!(print.is_null(), "{r}");

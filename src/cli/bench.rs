@@ -311,7 +311,7 @@ fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
         None => {
             let (built, _) =
                 build_on_some_target(map, options, &targets_of_genus(map.genus() as i64))
-                    .map_err(|(e, _)| CliError::failure(e.to_string()))?;
+                    .map_err(|no| CliError::failure(no.error.to_string()))?;
             built.target.id
         }
     };

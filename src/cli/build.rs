@@ -182,7 +182,7 @@ pub(super) fn build_print(
             super::showing_targets(name, |progress| {
                 build_ranked(map, choice.options(), targets, progress)
             })
-            .map_err(|(err, _)| CliError::input(format!("{name} has no space model: {err}")))?
+            .map_err(|no| CliError::input(format!("{name} has no space model: {}", no.error)))?
             .0
         }
         None => Vec::new(),

@@ -11,7 +11,8 @@ use regmap::fabricate::bodies::{centre_line, tube};
 use regmap::fabricate::export::{ColouredMesh, glb};
 use regmap::fabricate::mesh::TriMesh;
 use regmap::mapping::model::{
-    BuiltModel, ModelOptions, TargetProgress, build_on_target, build_ranked, targets_of_genus,
+    Attempt, BuiltModel, ModelOptions, TargetProgress, build_on_target, build_ranked,
+    targets_of_genus,
 };
 use regmap::plane::svg::shades;
 use regmap::regular::RegularMap;
@@ -124,25 +125,25 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
             progress,
         )
         .map(|(mut ranked, tried)| (ranked.swap_remove(0), tried))
-        .map_err(|(e, tried)| {
-            let out_of_time = FailureReason::OutOfTime.to_string();
-            let mut lines: Vec<String> = tried
+        .map_err(|no| {
+            let mut lines: Vec<String> = no
+                .attempts
                 .iter()
-                .filter(|(_, why)| !why.contains(&out_of_time))
-                .map(|(t, why)| format!("  {t}: {why}"))
+                .filter(|a| !a.error.out_of_time())
+                .map(|a| format!("  {}: {}", a.target, a.error))
                 .collect();
-            let late = tried.len() - lines.len();
+            let late = no.attempts.len() - lines.len();
             if late > 0 {
                 lines.push(format!(
-                    "  {late} target(s): {out_of_time} after {} s; pass a larger --budget, or 0 \
-                     for no limit",
+                    "  {late} target(s): {} after {} s; pass a larger --budget, or 0 for no limit",
+                    FailureReason::OutOfTime,
                     args.budget
                 ));
             }
-            CliError::failure(format!("{e}\n{}", lines.join("\n")))
+            CliError::failure(format!("{}\n{}", no.error, lines.join("\n")))
         }),
     });
-    let (built, tried): (BuiltModel, Vec<(String, String)>) = outcome?;
+    let (built, tried): (BuiltModel, Vec<Attempt>) = outcome?;
     let regular = RegularMap::build(map)?;
     let facts = regular.facts();
     let expected = ExpectedMap::of(&regular);
@@ -202,7 +203,10 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         colours: colouring.colours,
         seconds: &built.times,
         verification: &verification,
-        tried,
+        tried: tried
+            .iter()
+            .map(|a| (a.target.clone(), a.error.to_string()))
+            .collect(),
     };
     let json = serde_json::to_string_pretty(&report)
         .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;

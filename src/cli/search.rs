@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use regmap::align::{FailureReason, SearchLimits};
 use regmap::allowance::with_work;
 use regmap::catalog::{Catalogue, MapRef};
-use regmap::mapping::model::{ModelOptions, build_on_some_target, targets_of_genus};
+use regmap::mapping::model::{Failure, ModelOptions, build_on_some_target, targets_of_genus};
 use regmap::target::{Target, TargetSurface};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -108,6 +108,9 @@ pub struct SearchResult {
     pub realized: bool,
     pub target: Option<String>,
     pub reason: Option<String>,
+    /// Why no model, in one of four words (unrealized maps only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<Failure>,
     pub seconds: f64,
     /// The print of the model, when the run was a census (`--build`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -164,17 +167,16 @@ fn try_map(
         Allowance::Work(units) => with_work(units, || build_on_some_target(map, options, targets)),
         _ => build_on_some_target(map, options, targets),
     };
-    let (realized, target, reason) = match outcome {
+    let (realized, target, reason, failure) = match outcome {
         // The mapping keeps only models its file-level proof accepts.
-        Ok((built, _)) => (true, Some(built.target.id), None),
-        Err((e, failures)) => {
-            let out_of_time = FailureReason::OutOfTime.to_string();
-            let reason = if failures.iter().any(|(_, why)| why.contains(&out_of_time)) {
-                format!("{e}: {out_of_time}")
+        Ok((built, _)) => (true, Some(built.target.id), None, None),
+        Err(no) => {
+            let reason = if no.out_of_time() {
+                format!("{}: {}", no.error, FailureReason::OutOfTime)
             } else {
-                e.to_string()
+                no.error.to_string()
             };
-            (false, None, Some(reason))
+            (false, None, Some(reason), Some(no.failure()))
         }
     };
     SearchResult {
@@ -185,6 +187,7 @@ fn try_map(
         realized,
         target,
         reason,
+        failure,
         seconds: clock.elapsed().as_secs_f64(),
         print: None,
     }
@@ -380,7 +383,46 @@ fn summary(results: &[SearchResult], results_path: &Path) -> Result<(), CliError
     for (g, (ok, all)) in by_genus {
         let _ = writeln!(text, "{g:>5}  {ok}/{all}");
     }
+    text += &failures_by_band(results);
     text += &super::census::summary(results);
     let _ = writeln!(text, "results → {}", results_path.display());
     print_text(&text)
+}
+
+/// The unrealized maps by genus band and failure: a table, one row per band that has any.
+fn failures_by_band(results: &[SearchResult]) -> String {
+    use std::fmt::Write as _;
+    const KINDS: [Failure; 4] = [
+        Failure::NoTarget,
+        Failure::ActionsDiffer,
+        Failure::SearchGaveUp,
+        Failure::NotVerified,
+    ];
+    let mut text = String::from("failures  genus");
+    for kind in KINDS {
+        let _ = write!(text, "  {kind:>14}");
+    }
+    text.push('\n');
+    let mut any = false;
+    for (lo, hi) in GENUS_BANDS {
+        let band = results
+            .iter()
+            .filter(|r| (lo..=hi).contains(&r.genus) && !r.realized);
+        let mut counts = [0usize; KINDS.len()];
+        for r in band {
+            if let Some(k) = r.failure.and_then(|f| KINDS.iter().position(|&x| x == f)) {
+                counts[k] += 1;
+            }
+        }
+        if counts.iter().all(|&n| n == 0) {
+            continue;
+        }
+        any = true;
+        let _ = write!(text, "{:>15}", format!("{lo}–{hi}"));
+        for n in counts {
+            let _ = write!(text, "  {n:>14}");
+        }
+        text.push('\n');
+    }
+    if any { text } else { String::new() }
 }

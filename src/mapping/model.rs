@@ -18,7 +18,7 @@ use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
 use crate::target_mesh::{MeshParams, TargetMesher};
 use crate::verify::{ExpectedMap, verify};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 use thiserror::Error;
 
@@ -603,8 +603,112 @@ pub fn face_area_spread(model: &SpaceModel) -> f64 {
     if lo > 0.0 { hi / lo } else { f64::INFINITY }
 }
 
-/// A target tried and why it did not give a model.
-pub type TargetFailure = (String, String);
+/// A target [`build_ranked`] tried, and why it gave no model.
+#[derive(Debug)]
+pub struct Attempt {
+    /// The target's id.
+    pub target: String,
+    /// Why it gave no model.
+    pub error: AttemptError,
+}
+
+/// Why one target gave a map no model.
+#[derive(Debug, Error)]
+pub enum AttemptError {
+    /// The map's budget ran out before this target's turn.
+    #[error("{}", FailureReason::OutOfTime)]
+    NotReached,
+    /// No subgroup class H_S of the map's G⁺ has the target's |H|, signature and fingerprint.
+    #[error("no subgroup of G⁺ has its |H|, signature and fingerprint")]
+    NoSubgroup,
+    /// The braid orbits prove that H acts differently on the map and on the target (the text
+    /// says how many classes of H_S were compared).
+    #[error("{0}")]
+    ActionsDiffer(String),
+    /// The target matched but its alignment or mapping failed.
+    #[error(transparent)]
+    Model(ModelError),
+}
+
+impl AttemptError {
+    /// Whether the map's budget ended this attempt (before it began, or during its search).
+    pub fn out_of_time(&self) -> bool {
+        matches!(
+            self,
+            AttemptError::NotReached
+                | AttemptError::Model(ModelError::NotAligned {
+                    reason: FailureReason::OutOfTime,
+                    ..
+                })
+        )
+    }
+}
+
+/// Why a map has no space model, in one of four words: how far its best target got.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Failure {
+    /// No target of the library matches: none has the map's genus, an |H| dividing |G⁺|, and a
+    /// subgroup class of G⁺ with its |H|, signature and fingerprint.
+    NoTarget,
+    /// Targets matched, but the braid orbits prove that no alignment exists on any of them.
+    ActionsDiffer,
+    /// A target matched, but the search ended (budget, node limit or radius) without an
+    /// alignment that mapped.
+    SearchGaveUp,
+    /// A target aligned, but no mapping of it passed verification.
+    NotVerified,
+}
+
+impl Failure {
+    /// The failure of a map from its attempts: the farthest stage any target reached.
+    pub fn of(attempts: &[Attempt]) -> Failure {
+        attempts
+            .iter()
+            .map(|a| match &a.error {
+                AttemptError::NoSubgroup => Failure::NoTarget,
+                AttemptError::ActionsDiffer(_) => Failure::ActionsDiffer,
+                AttemptError::NotReached => Failure::SearchGaveUp,
+                AttemptError::Model(ModelError::Mapping(_)) => Failure::NotVerified,
+                AttemptError::Model(_) => Failure::SearchGaveUp,
+            })
+            .max()
+            .unwrap_or(Failure::NoTarget)
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Failure::NoTarget => "no-target",
+            Failure::ActionsDiffer => "actions-differ",
+            Failure::SearchGaveUp => "search-gave-up",
+            Failure::NotVerified => "not-verified",
+        })
+    }
+}
+
+/// A map with no space model: why, and every target tried.
+#[derive(Debug, Error)]
+#[error("{error}")]
+pub struct NoModel {
+    /// What ended the attempt as a whole.
+    pub error: ModelError,
+    /// Each target tried and why it gave no model, in the order tried.
+    pub attempts: Vec<Attempt>,
+}
+
+impl NoModel {
+    /// Why, in one of four words.
+    pub fn failure(&self) -> Failure {
+        Failure::of(&self.attempts)
+    }
+
+    /// Whether the map's budget ended some target's attempt.
+    pub fn out_of_time(&self) -> bool {
+        self.attempts.iter().any(|a| a.error.out_of_time())
+    }
+}
 
 /// Every target of one genus with its surface, built once and shared by the maps of that genus.
 pub fn targets_of_genus(genus: i64) -> Vec<(TargetSurface, Target)> {
@@ -645,13 +749,13 @@ pub fn build_on_some_target(
     map: MapRef,
     options: ModelOptions,
     candidates: &[(TargetSurface, Target)],
-) -> Result<(BuiltModel, Vec<TargetFailure>), (ModelError, Vec<TargetFailure>)> {
+) -> Result<(BuiltModel, Vec<Attempt>), NoModel> {
     let (mut ranked, failures) = build_ranked(map, options, candidates, &|_| {})?;
     Ok((ranked.swap_remove(0), failures))
 }
 
 /// Models best layout first (never empty), with the failures met before the best one's target.
-pub type RankedModels = (Vec<BuiltModel>, Vec<TargetFailure>);
+pub type RankedModels = (Vec<BuiltModel>, Vec<Attempt>);
 
 /// Where [`build_ranked`] has got to: the target about to be tried, its place among the
 /// targets that fit the map, and their number.
@@ -672,9 +776,9 @@ pub fn build_ranked(
     options: ModelOptions,
     candidates: &[(TargetSurface, Target)],
     progress: &dyn Fn(TargetProgress),
-) -> Result<RankedModels, (ModelError, Vec<TargetFailure>)> {
+) -> Result<RankedModels, NoModel> {
     let order = map.entry.rotation_order as usize;
-    let mut failures = Vec::new();
+    let mut failures: Vec<Attempt> = Vec::new();
     let mut fitting: Vec<&(TargetSurface, Target)> = candidates
         .iter()
         .filter(|(_, t)| t.genus == map.genus() as i64 && order.is_multiple_of(t.h_order))
@@ -682,7 +786,12 @@ pub fn build_ranked(
     fitting.sort_by(|a, b| b.1.h_order.cmp(&a.1.h_order).then(a.1.id.cmp(&b.1.id)));
     let surface = match Surface::regular(map) {
         Ok(s) => s,
-        Err(e) => return Err((e.into(), failures)),
+        Err(e) => {
+            return Err(NoModel {
+                error: e.into(),
+                attempts: failures,
+            });
+        }
     };
     // Only targets with a matching H_S, and only where the braid orbits leave the actions of H
     // possibly equal: the others cannot align, whatever region is tried.
@@ -725,7 +834,10 @@ pub fn build_ranked(
     let of = fitting.len();
     for (i, (ts, t)) in fitting.into_iter().enumerate() {
         if past(options.search.deadline) {
-            failures.push((t.id.clone(), FailureReason::OutOfTime.to_string()));
+            failures.push(Attempt {
+                target: t.id.clone(),
+                error: AttemptError::NotReached,
+            });
             continue;
         }
         progress(TargetProgress {
@@ -739,14 +851,17 @@ pub fn build_ranked(
             .map(|m| m.subgroup.clone())
             .collect();
         if subgroups.is_empty() {
-            failures.push((
-                t.id.clone(),
-                "no subgroup of G⁺ has its |H|, signature and fingerprint".to_string(),
-            ));
+            failures.push(Attempt {
+                target: t.id.clone(),
+                error: AttemptError::NoSubgroup,
+            });
             continue;
         }
         if let Some(why) = actions_differ(&mut proofs, &subgroups, ts, t, &driver) {
-            failures.push((t.id.clone(), why));
+            failures.push(Attempt {
+                target: t.id.clone(),
+                error: AttemptError::ActionsDiffer(why),
+            });
             continue;
         }
         match build_with(map, ts, t, shorter) {
@@ -772,7 +887,10 @@ pub fn build_ranked(
                 if farther_may_help(&e) {
                     beyond.push((ts, t, failures.len(), i));
                 }
-                failures.push((t.id.clone(), e.to_string()));
+                failures.push(Attempt {
+                    target: t.id.clone(),
+                    error: AttemptError::Model(e),
+                });
             }
         }
     }
@@ -799,7 +917,10 @@ pub fn build_ranked(
         })
         .collect();
     let Some(&(_, tried)) = ranked.first() else {
-        return Err((ModelError::NoTarget(map.name()), failures));
+        return Err(NoModel {
+            error: ModelError::NoTarget(map.name()),
+            attempts: failures,
+        });
     };
     // The failures met before the kept model's target, as when it was the first.
     failures.truncate(tried);
@@ -826,7 +947,7 @@ impl Sweep<'_, '_> {
         &self,
         retries: Vec<Retry>,
         options: ModelOptions,
-        failures: &mut Vec<TargetFailure>,
+        failures: &mut Vec<Attempt>,
         built: &mut Vec<(BuiltModel, usize)>,
     ) {
         for (ts, t, at, i) in retries {
@@ -844,7 +965,7 @@ impl Sweep<'_, '_> {
                     built.push((model, at));
                     return;
                 }
-                Err(e) => failures[at].1 = e.to_string(),
+                Err(e) => failures[at].error = AttemptError::Model(e),
             }
         }
     }
@@ -891,6 +1012,52 @@ mod tests {
             "{name}: {} sweeps",
             built.model.smoothing_sweeps
         );
+    }
+
+    /// A failure is the farthest stage any attempt reached, whatever the order of the attempts.
+    #[test]
+    fn a_maps_failure_is_the_farthest_stage_its_attempts_reached() {
+        let attempt = |k: usize| Attempt {
+            target: format!("t{k}"),
+            error: match k {
+                0 => AttemptError::NoSubgroup,
+                1 => AttemptError::ActionsDiffer("differ".into()),
+                2 => AttemptError::NotReached,
+                3 => AttemptError::Model(ModelError::NotAligned {
+                    map: "m".into(),
+                    target: "t".into(),
+                    reason: FailureReason::NodeLimit,
+                }),
+                _ => AttemptError::Model(ModelError::Mapping(MappingError::Lost)),
+            },
+        };
+        let stage = [
+            Failure::NoTarget,
+            Failure::ActionsDiffer,
+            Failure::SearchGaveUp,
+            Failure::SearchGaveUp,
+            Failure::NotVerified,
+        ];
+        assert_eq!(Failure::of(&[]), Failure::NoTarget);
+        // Every subset of the five kinds, in both orders.
+        for subset in 1u32..32 {
+            let kinds: Vec<usize> = (0..5).filter(|k| subset & (1 << k) != 0).collect();
+            let expected = kinds.iter().map(|&k| stage[k]).max().unwrap();
+            let forward: Vec<Attempt> = kinds.iter().map(|&k| attempt(k)).collect();
+            let backward: Vec<Attempt> = kinds.iter().rev().map(|&k| attempt(k)).collect();
+            assert_eq!(Failure::of(&forward), expected, "{kinds:?}");
+            assert_eq!(Failure::of(&backward), expected, "{kinds:?}");
+            let timed_out = kinds.contains(&2);
+            let no = NoModel {
+                error: ModelError::NoTarget("m".into()),
+                attempts: forward,
+            };
+            assert_eq!(no.out_of_time(), timed_out, "{kinds:?}");
+        }
+        for f in stage {
+            let json = serde_json::to_string(&f).unwrap();
+            assert_eq!(json, format!("\"{f}\""));
+        }
     }
 
     #[test]
