@@ -84,13 +84,32 @@ pub struct TargetAlignment {
     pub braid: Vec<i32>,
     /// The target's chain region (tiles as words) whose vector was braided.
     pub region: Vec<String>,
-    /// "braid" (matched to the map's own vector) or "direct".
-    pub method: &'static str,
+    /// How the vector was found: braided onto the map's own, or searched directly.
+    pub method: Method,
     /// The alignment found: the placed cone points, the polygon and the isomorphism.
     pub alignment: Alignment,
     /// The rotations of `vector` as elements of the target's group G_T.
     #[serde(skip)]
     pub rotations: Vec<Element>,
+}
+
+/// How a target's cone vector was chosen for the alignment search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// The region's vector braided until it matched the map's own subgroup H_S's vector.
+    Braid,
+    /// A vector of the target's regions searched as it is.
+    Direct,
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Method::Braid => "braid",
+            Method::Direct => "direct",
+        })
+    }
 }
 
 /// Why a target did not align, with what was tried.
@@ -754,7 +773,7 @@ pub fn align_on_target(
                 orders: orders.clone(),
             };
             match align(sg, map.p, map.q, &cone, limits.search) {
-                Ok(a) => return Ok(success(h0, w, orders, braid, "braid", a)),
+                Ok(a) => return Ok(success(h0, w, orders, braid, Method::Braid, a)),
                 Err(f) => record(&f, &mut failure),
             }
         }
@@ -779,7 +798,7 @@ pub fn align_on_target(
                     v.rotations.clone(),
                     v.orders.clone(),
                     Vec::new(),
-                    "direct",
+                    Method::Direct,
                     a,
                 ));
             }

@@ -55,8 +55,8 @@ impl Default for SearchLimits {
 pub struct CornerPoint {
     /// The corner's position in the model plane (the Poincaré disk).
     pub point: Complex,
-    /// 0 = face centre M, 1 = vertex N, 2 = edge midpoint O.
-    pub kind: usize,
+    /// Which corner of its triangle: face centre M, vertex N or edge midpoint O.
+    pub kind: Corner,
     /// Order of the corner's rotation (p, q or 2).
     pub order: u32,
     /// A flag whose triangle has this corner, and that triangle's transform.
@@ -290,10 +290,37 @@ impl std::fmt::Display for FailureReason {
     }
 }
 
-const KIND_LETTERS: [char; 3] = ['M', 'N', 'O'];
+/// A corner of a triangle of the tiling, in the order [`Triangle::corners`] lists them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Corner {
+    /// The face centre, where the rotation ab of order p turns.
+    M,
+    /// The map vertex, where the rotation bc of order q turns.
+    N,
+    /// The edge midpoint, where the half-turn ca turns.
+    O,
+}
 
-/// Rotation about a base corner: M by ab, N by bc, O by ca.
-const CORNER_ROTATION: [[u8; 2]; 3] = [[0, 1], [1, 2], [2, 0]];
+impl Corner {
+    /// The three corners, in the order of [`Triangle::corners`].
+    pub const ALL: [Corner; 3] = [Corner::M, Corner::N, Corner::O];
+
+    /// The corner's place in [`Triangle::corners`] and in per-corner arrays.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The corner's letter, as the alignment reports print it.
+    pub fn letter(self) -> char {
+        ['M', 'N', 'O'][self.index()]
+    }
+
+    /// The two reflections whose product is the rotation about this corner: M by ab, N by bc,
+    /// O by ca.
+    fn rotation_generators(self) -> [u8; 2] {
+        [[0, 1], [1, 2], [2, 0]][self.index()]
+    }
+}
 
 /// Corners of the tiling within `radius` of the origin, nearest first.
 pub fn corner_candidates(group: &Group, triangle: &Triangle, radius: f64) -> Vec<CornerPoint> {
@@ -325,14 +352,14 @@ pub(super) fn corners_reached(
     seen_triangles.insert(key(triangle.centre));
     queue.push_back((identity, 0 as Element));
     while let Some((t, g)) = queue.pop_front() {
-        for (kind, &c) in triangle.corners().iter().enumerate() {
+        for (kind, &c) in Corner::ALL.into_iter().zip(triangle.corners().iter()) {
             let point = t.apply(c);
             let distance = geometry.distance(Complex::ZERO, point);
             if distance <= radius {
                 corners.entry(key(point)).or_insert(CornerPoint {
                     point,
                     kind,
-                    order: orders[kind],
+                    order: orders[kind.index()],
                     flag: g,
                     transform: t,
                     distance,
@@ -376,7 +403,7 @@ fn corner_rotation(
         .compose(&to);
     // T ∘ ρ^j ∘ T⁻¹ turns counter-clockwise when T preserves orientation, clockwise otherwise.
     let j = (c.order / m) as usize;
-    let [u, v] = CORNER_ROTATION[c.kind];
+    let [u, v] = c.kind.rotation_generators();
     let turn = if c.transform.is_reflection() {
         Word::dihedral(v, u, j)
     } else {
@@ -783,7 +810,7 @@ pub fn align_many(
 /// The corners M, N, O of the fundamental triangle itself.
 fn is_base_corner(search: &Search, i: usize) -> bool {
     let c = &search.candidates[i];
-    let base = search.triangle.corners()[c.kind];
+    let base = search.triangle.corners()[c.kind.index()];
     (c.point - base).abs() < 1e-9
 }
 
@@ -956,7 +983,7 @@ impl Search<'_> {
         &self,
         z: Complex,
         m: u32,
-        kind: usize,
+        kind: Corner,
         e: Element,
         rotation: Isometry,
     ) -> PlacedCone {
@@ -964,7 +991,7 @@ impl Search<'_> {
             position: [z.re, z.im],
             distance: self.triangle.geometry.distance(Complex::ZERO, z),
             order: m,
-            corner: KIND_LETTERS[kind],
+            corner: kind.letter(),
             image: self.group.word(e).to_string(),
             element: e,
             rotation,
@@ -977,11 +1004,13 @@ impl Search<'_> {
         let orders = [self.triangle.p, self.triangle.q, 2];
         let corners = self.triangle.corners();
         let geometry = self.triangle.geometry;
-        let kind = (0..3).find(|&k| geometry.distance(location.base_point, corners[k]) < 1e-6)?;
+        let kind = Corner::ALL
+            .into_iter()
+            .find(|k| geometry.distance(location.base_point, corners[k.index()]) < 1e-6)?;
         Some(CornerPoint {
             point: z,
             kind,
-            order: orders[kind],
+            order: orders[kind.index()],
             flag: location.flag(self.group),
             transform: location.transform,
             distance: geometry.distance(Complex::ZERO, z),

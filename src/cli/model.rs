@@ -8,7 +8,7 @@ use regmap::catalog::Catalogue;
 use regmap::colouring::face_colouring;
 use regmap::decorated::Colour;
 use regmap::fabricate::bodies::{centre_line, tube};
-use regmap::fabricate::export::{ColouredMesh, glb};
+use regmap::fabricate::export::{ColouredMesh, Material, glb, hex_channels, mtl_text};
 use regmap::fabricate::mesh::TriMesh;
 use regmap::mapping::model::{
     Attempt, BuiltModel, ModelOptions, TargetProgress, build_on_target, build_ranked,
@@ -171,16 +171,10 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         Some("surface.mtl"),
     );
     write_atomically(&dir.join("surface.obj"), text.as_bytes())?;
-    let mut mtl = String::new();
-    for k in 0..colouring.colours {
-        let (_, dark) = shades(k, colouring.colours);
-        let rgb = hex_rgb(&dark);
-        mtl.push_str(&format!(
-            "newmtl colour_{k}\nKd {:.4} {:.4} {:.4}\nKa 0 0 0\nKs 0.1 0.1 0.1\nNs 20\n\n",
-            rgb[0], rgb[1], rgb[2]
-        ));
-    }
-    write_atomically(&dir.join("surface.mtl"), mtl.as_bytes())?;
+    let materials: Vec<Material> = (0..colouring.colours)
+        .map(|k| Material::of_hex(format!("colour_{k}"), &shades(k, colouring.colours).1))
+        .collect();
+    write_atomically(&dir.join("surface.mtl"), mtl_text(&materials).as_bytes())?;
     write_atomically(
         &dir.join("surface.glb"),
         &surface_glb(&built, &colour_of_face, colouring.colours),
@@ -251,7 +245,7 @@ fn surface_glb(built: &BuiltModel, colour_of_face: &dyn Fn(u32) -> u32, colours:
         .collect();
     let mut palette: Vec<Colour> = (0..colours)
         .map(|k| {
-            let rgb = hex_rgb(&shades(k, colours).1).map(|c| (c * 255.0).round() as u8);
+            let rgb = hex_channels(&shades(k, colours).1).map(|c| (c * 255.0).round() as u8);
             Colour {
                 name: format!("colour_{k}"),
                 rgb,
@@ -285,8 +279,3 @@ fn surface_glb(built: &BuiltModel, colour_of_face: &dyn Fn(u32) -> u32, colours:
 /// The material of the edge tubes in surface.glb, and their radius (mm of the 100 mm model).
 pub const EDGE_TUBES: &str = "edges";
 const EDGE_TUBE_RADIUS: f64 = 0.5;
-
-fn hex_rgb(hex: &str) -> [f64; 3] {
-    let v = u32::from_str_radix(hex.trim_start_matches('#'), 16).unwrap_or(0);
-    [(v >> 16) & 255, (v >> 8) & 255, v & 255].map(|c| c as f64 / 255.0)
-}

@@ -3,7 +3,7 @@
 use super::{CliError, write_atomically};
 use regmap::catalog::Catalogue;
 use regmap::decorated::{Colour, PALETTE};
-use regmap::fabricate::export::{ColouredMesh, glb};
+use regmap::fabricate::export::{ColouredMesh, Material, glb, mtl_text};
 use regmap::fabricate::mesh::TriMesh;
 use regmap::plane::svg::shades;
 use regmap::target::{TargetLimits, target_by_id};
@@ -92,14 +92,10 @@ pub fn run(args: TargetArgs) -> Result<(), CliError> {
             mtl_file.as_deref(),
         );
         write_atomically(path, text.as_bytes())?;
-        let mut mtl = String::new();
-        for k in 0..colours {
-            let (light, _) = shades(k, colours);
-            let v = u32::from_str_radix(light.trim_start_matches('#'), 16).unwrap_or(0);
-            let [r, g, b] = [(v >> 16) & 255, (v >> 8) & 255, v & 255].map(|c| c as f64 / 255.0);
-            mtl.push_str(&format!("newmtl colour_{k}\nKd {r:.4} {g:.4} {b:.4}\n\n"));
-        }
-        write_atomically(&mtl_name, mtl.as_bytes())?;
+        let materials: Vec<Material> = (0..colours)
+            .map(|k| Material::of_hex(format!("colour_{k}"), &shades(k, colours).0))
+            .collect();
+        write_atomically(&mtl_name, mtl_text(&materials).as_bytes())?;
         say!("  OBJ → {}", path.display())?;
     }
     if let Some(path) = &args.glb {

@@ -45,6 +45,45 @@ fn material_name(c: &Colour) -> String {
         .collect()
 }
 
+/// One material of an MTL file: a name an OBJ's `usemtl` refers to, and a diffuse colour.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// The material's name (letters, digits and `_`).
+    pub name: String,
+    /// Its diffuse colour, sRGB channels scaled to 0–1.
+    pub diffuse: [f64; 3],
+}
+
+impl Material {
+    /// A material of a `#rrggbb` colour; an unreadable one is black.
+    pub fn of_hex(name: String, hex: &str) -> Material {
+        Material {
+            name,
+            diffuse: hex_channels(hex),
+        }
+    }
+}
+
+/// The channels of a `#rrggbb` colour scaled to 0–1; an unreadable colour is black.
+pub fn hex_channels(hex: &str) -> [f64; 3] {
+    let v = u32::from_str_radix(hex.trim_start_matches('#'), 16).unwrap_or(0);
+    [(v >> 16) & 255, (v >> 8) & 255, v & 255].map(|c| c as f64 / 255.0)
+}
+
+/// MTL text: every material matte, opaque and lit without specular highlights — the one MTL
+/// form regmap writes, for prints, space models and target surfaces alike.
+pub fn mtl_text(materials: &[Material]) -> String {
+    let mut mtl = String::from("# regmap colours\n");
+    for Material { name, diffuse } in materials {
+        let [r, g, b] = diffuse;
+        let _ = writeln!(
+            mtl,
+            "\nnewmtl {name}\nKd {r:.4} {g:.4} {b:.4}\nKa 0 0 0\nd 1\nillum 1"
+        );
+    }
+    mtl
+}
+
 /// OBJ text (referring to `mtl_name`) and MTL text, one material and group per colour used.
 pub fn obj_and_mtl(m: &ColouredMesh, mtl_name: &str) -> (String, String) {
     let mut obj = String::new();
@@ -57,7 +96,7 @@ pub fn obj_and_mtl(m: &ColouredMesh, mtl_name: &str) -> (String, String) {
     for p in &m.mesh.positions {
         let _ = writeln!(obj, "v {:.6} {:.6} {:.6}", p.x, p.y, p.z);
     }
-    let mut mtl = String::from("# regmap colours\n");
+    let mut materials = Vec::new();
     for (c, colour) in m.colours.iter().enumerate() {
         let tris: Vec<&[u32; 3]> = m
             .mesh
@@ -71,17 +110,16 @@ pub fn obj_and_mtl(m: &ColouredMesh, mtl_name: &str) -> (String, String) {
             continue;
         }
         let name = material_name(colour);
-        let [r, g, b] = colour.linear();
-        let _ = writeln!(
-            mtl,
-            "\nnewmtl {name}\nKd {r:.4} {g:.4} {b:.4}\nKa 0 0 0\nd 1\nillum 1"
-        );
         let _ = writeln!(obj, "g {name}\nusemtl {name}");
         for t in tris {
             let _ = writeln!(obj, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
         }
+        materials.push(Material {
+            name,
+            diffuse: colour.linear(),
+        });
     }
-    (obj, mtl)
+    (obj, mtl_text(&materials))
 }
 
 /// The per-triangle paint code of PrusaSlicer, Bambu Studio and OrcaSlicer for a whole

@@ -6,7 +6,7 @@ use crate::align::chain::{Chain, chain};
 use crate::align::cut::{CutLimits, cut_chains};
 use crate::align::driver::{DriverLimits, MapProofs, actions_differ, chain_vectors};
 use crate::align::matching::{TargetIndex, matches};
-use crate::align::search::align_many;
+use crate::align::search::{Corner, align_many};
 use crate::align::{Alignment, FailureReason, SearchLimits, Tiling};
 use crate::allowance::{past, spend};
 use crate::catalog::{Catalogue, MapRef};
@@ -571,10 +571,10 @@ fn distinct(
                 .map(|&z| g.distance(polygon[0], z))
                 .fold(0.0, f64::max);
             // Distances to three corners: two would not tell a placement from its mirror image.
-            let mut marks: Vec<(usize, [i64; 3])> = tiling
+            let mut marks: Vec<(Corner, [i64; 3])> = tiling
                 .corners
                 .iter()
-                .filter(|c| c.kind != 2 && g.distance(polygon[0], c.point) <= reach)
+                .filter(|c| c.kind != Corner::O && g.distance(polygon[0], c.point) <= reach)
                 .map(|c| {
                     (
                         c.kind,
