@@ -5,6 +5,7 @@
 //! - [`group`]: coset enumeration into the permutation group on flags, subgroups, cosets,
 //!   fingerprints;
 //! - [`regular`]: the facts a map's group gives (V, E, F, genus, Petrie length, duality);
+//! - [`chiral`]: chiral maps as their rotation groups on darts, and their chirality;
 //! - [`geometry`]: isometries of the disk, sphere and plane, the fundamental triangle, point
 //!   location;
 //! - [`plane`]: plane models (one triangle per flag, side pairings) and their pictures;
@@ -58,6 +59,7 @@
 pub mod align;
 pub mod allowance;
 pub mod catalog;
+pub mod chiral;
 pub mod colouring;
 pub mod decorated;
 pub mod embed;

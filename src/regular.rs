@@ -22,8 +22,11 @@ pub struct MapFacts {
     pub genus: i64,
     pub p: u32,
     pub q: u32,
-    /// Order of the full group <a, b, c> as enumerated.
+    /// Number of flags, 4E: the order of the full group <a, b, c> of a reflexible map; twice the
+    /// rotation group's order for a chiral one.
     pub flags: usize,
+    /// Number of darts (arcs), 2E: the order of the rotation group G⁺.
+    pub darts: usize,
     pub vertices: usize,
     pub edges: usize,
     pub faces: usize,
@@ -31,8 +34,12 @@ pub struct MapFacts {
     pub petrie: u32,
     /// The full group has twice the listed order of the rotation group.
     pub reflexible: bool,
-    /// a ↔ c extends to an automorphism of the group (p = q needed).
+    /// a ↔ c extends to an automorphism of the group (p = q needed); for a chiral map, the dual is
+    /// the map itself.
     pub self_dual: bool,
+    /// The dual is the map's mirror image (for a reflexible map, its own mirror image: the same
+    /// as `self_dual`). A chiral map whose dual is its mirror image is counted once with it.
+    pub dual_is_mirror: bool,
 }
 
 impl<'a> RegularMap<'a> {
@@ -75,18 +82,21 @@ impl<'a> RegularMap<'a> {
         let edges = self.group.generator_cosets(&[C, A]).classes;
         let faces = self.group.generator_cosets(&[A, B]).classes;
         let chi = vertices as i64 - edges as i64 + faces as i64;
+        let self_dual = self.is_self_dual();
         MapFacts {
             name: self.map.name(),
             genus: (2 - chi) / 2,
             p,
             q,
             flags: self.group.order(),
+            darts: self.group.order() / 2,
             vertices,
             edges,
             faces,
             petrie: self.petrie_length(),
             reflexible: self.is_reflexible(),
-            self_dual: self.is_self_dual(),
+            self_dual,
+            dual_is_mirror: self_dual,
         }
     }
 

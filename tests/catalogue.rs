@@ -15,7 +15,11 @@ fn conder_entries() -> Vec<&'static MapEntry> {
 }
 
 fn map(entry: &MapEntry) -> MapRef<'_> {
-    MapRef { entry, dual: false }
+    MapRef {
+        entry,
+        dual: false,
+        mirror: false,
+    }
 }
 
 #[test]

@@ -200,3 +200,61 @@ fn commands_that_print_a_few_lines_survive_a_closed_pipe() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn chiral_maps_are_listed_and_shown_from_their_rotation_groups() {
+    let rows = json(&["list", "--chiral", "--genus", "7", "--json"]);
+    let rows = rows.as_array().unwrap();
+    let c71 = rows
+        .iter()
+        .find(|r| r["name"] == "C7.1")
+        .expect("C7.1 listed");
+    let n = |k: &str| c71[k].as_i64().unwrap();
+    assert_eq!((n("p"), n("q"), n("genus")), (6, 9, 7));
+    assert_eq!((n("vertices"), n("edges"), n("faces")), (6, 27, 9));
+    assert_eq!((n("darts"), n("flags")), (54, 108));
+    assert_eq!(c71["reflexible"], false);
+    // Without --chiral only reflexible maps; with --mirrors each chiral map's mirror image too.
+    let plain = json(&["list", "--genus", "7", "--json"]);
+    assert!(
+        plain
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["reflexible"] == true)
+    );
+    let mirrors = json(&["list", "--mirrors", "--genus", "7", "--json"]);
+    let chiral_rows = rows.iter().filter(|r| r["reflexible"] == false).count();
+    assert_eq!(mirrors.as_array().unwrap().len(), rows.len() + chiral_rows);
+    assert!(
+        mirrors
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|r| r["name"] == "C7.1~")
+    );
+
+    let info = json(&["info", "C7.1'", "--json"]);
+    assert_eq!(info["enumerated"], "darts");
+    assert_eq!((info["p"].as_i64(), info["q"].as_i64()), (Some(9), Some(6)));
+    assert_eq!(info["fingerprint"]["order"], 54);
+    assert_eq!(info["source"]["tgq"], "7.6");
+    let out = regmap(&["info", "C7.1"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("C7.1  {6,9}  genus 7"), "{text}");
+    assert!(text.contains("V 6  E 27  F 9"), "{text}");
+}
+
+#[test]
+fn commands_that_need_reflections_refuse_chiral_maps_by_name() {
+    for cmd in [
+        vec!["model", "C7.1"],
+        vec!["match", "C7.1"],
+        vec!["align", "C7.1~"],
+    ] {
+        let out = regmap(&cmd);
+        assert_eq!(out.status.code(), Some(2), "{cmd:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains("C7.1") && err.contains("is chiral"), "{err}");
+    }
+}

@@ -98,9 +98,23 @@ fn the_default_path_is_under_output_and_bad_requests_fail() {
     assert_eq!(bad.status.code(), Some(2));
     let unknown = regmap(&dir, &["plane", "no-such-map"]);
     assert_eq!(unknown.status.code(), Some(2));
-    // A chiral entry: its flag group collapses, so there is nothing to draw.
-    let chiral = regmap(&dir, &["plane", "C7.6"]);
-    assert_eq!(chiral.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&chiral.stderr).contains("chiral"));
+    // A chiral map's mirror image is drawn from its rotation group, two triangles per dart.
+    let chiral = regmap(&dir, &["plane", "C7.1~"]);
+    assert!(
+        chiral.status.success(),
+        "{}",
+        String::from_utf8_lossy(&chiral.stderr)
+    );
+    let said = String::from_utf8_lossy(&chiral.stdout);
+    assert!(
+        said.contains("C7.1~ {6,9} Hyperbolic: 108 triangles"),
+        "{said}"
+    );
+    let svg = dir.join("output").join("C7.1-mirror").join("plane.svg");
+    assert!(!element_names(&svg).is_empty());
+    // A reflexible map is its own mirror image: asking for one is an error naming it.
+    let mirror = regmap(&dir, &["plane", "R3.1~"]);
+    assert_eq!(mirror.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&mirror.stderr).contains("R3.1 is reflexible"));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -36,6 +36,7 @@ fn reference_surfaces_of_maps_and_duals_prove_them() {
             let map = MapRef {
                 entry: maps[i],
                 dual,
+                mirror: false,
             };
             let r = RegularMap::build(map).unwrap();
             let v = verify(&reference_surface(&r.group), &expected(&r));

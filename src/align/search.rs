@@ -1007,7 +1007,11 @@ mod tests {
             .iter()
             .filter(|e| (2..=4).contains(&e.genus) && e.listed_reflexible)
         {
-            let map = MapRef { entry, dual: false };
+            let map = MapRef {
+                entry,
+                dual: false,
+                mirror: false,
+            };
             let (p, q) = map.pq();
             let group = RegularMap::build(map).unwrap().group;
             let tiling = Tiling::new(&group, p, q, 2.5);

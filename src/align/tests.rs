@@ -399,9 +399,11 @@ fn maps_up_to(max_genus: u32) -> Vec<MapRef<'static>> {
         .iter()
         .filter(|e| (2..=max_genus).contains(&e.genus) && e.listed_reflexible)
         .flat_map(|entry| {
-            [false, true]
-                .into_iter()
-                .map(move |dual| MapRef { entry, dual })
+            [false, true].into_iter().map(move |dual| MapRef {
+                entry,
+                dual,
+                mirror: false,
+            })
         })
         .collect()
 }
@@ -462,6 +464,7 @@ fn the_tight_corner_walk_finds_every_corner_a_generous_walk_finds() {
         let r = RegularMap::build(crate::catalog::MapRef {
             entry: m,
             dual: false,
+            mirror: false,
         })
         .unwrap();
         let triangle = Triangle::new(p, q);

@@ -35,6 +35,14 @@ pub fn parse_list(text: &str, file: &str) -> Result<Vec<MapEntry>, CatalogueErro
         };
         entries.push(parse_line(line).map_err(error)?);
     }
+    // Chiral entries are numbered within their genus in the list's order, as Conder numbers his
+    // chiral maps: Cg.i, i from 1.
+    let mut counts: std::collections::HashMap<u32, usize> = std::collections::HashMap::new();
+    for entry in entries.iter_mut().filter(|e| !e.listed_reflexible) {
+        let i = counts.entry(entry.genus).or_insert(0);
+        *i += 1;
+        entry.name = format!("C{}.{i}", entry.genus);
+    }
     Ok(entries)
 }
 
@@ -78,7 +86,8 @@ fn parse_line(line: &str) -> Result<MapEntry, String> {
     let self_dual_flag = flags.split(',').any(|f| f == "n");
     let tgq = fields[1].trim().to_string();
     let name = match fields[0].trim() {
-        "-" if !reflexible => format!("C{tgq}"),
+        // Named by its rank in its genus once the whole list is read (parse_list).
+        "-" if !reflexible => String::new(),
         n if reflexible && n.starts_with('R') => n.to_string(),
         n => {
             return Err(format!(

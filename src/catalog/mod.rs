@@ -1,9 +1,12 @@
 //! The catalogue: every map the program knows, by name, with its presentation over a, b, c.
 //!
-//! Names: Conder's `Rg.i` for the reflexible maps of genus 2–101, `C<tgq>` for the chiral entries
-//! of his list (their full group collapses), and for genus 0 and 1 `tetrahedron`, `octahedron`,
-//! `cube`, `icosahedron`, `dodecahedron`, `hosohedron-n` {2,n}, `dihedron-n` {n,2} and
-//! `T<p><q>-<b>-<c>` for the torus map {p,q}_(b,c). A trailing prime (`R3.1'`) asks for the dual.
+//! Names: Conder's `Rg.i` for the reflexible maps of genus 2–101, `Cg.i` for the chiral ones (the
+//! i-th chiral entry of genus g in the list's order, as Conder numbers them; the list's own
+//! triangle-group-quotient index stays in [`Source::Conder`]), and for genus 0 and 1
+//! `tetrahedron`, `octahedron`, `cube`, `icosahedron`, `dodecahedron`, `hosohedron-n` {2,n},
+//! `dihedron-n` {n,2} and `T<p><q>-<b>-<c>` for the torus map {p,q}_(b,c). A trailing prime
+//! (`R3.1'`) asks for the dual, a trailing tilde (`C7.1~`) for the mirror image of a chiral map,
+//! and both (`C7.1~'`) for the dual of the mirror image.
 
 pub mod conder;
 pub mod small;
@@ -13,20 +16,43 @@ use serde::Serialize;
 use std::sync::OnceLock;
 use thiserror::Error;
 
+/// Why the catalogue could not be read or a name not resolved.
 #[derive(Debug, Error, Clone, PartialEq, Eq)]
 pub enum CatalogueError {
+    /// A line of a list that does not parse.
     #[error("{file}:{line}: {message}")]
     Line {
+        /// The list's file name, as given to the parser.
         file: String,
+        /// Its 1-based line number.
         line: usize,
+        /// What was wrong with it.
         message: String,
     },
+    /// A name that no entry has.
     #[error("no map is named {name:?}{}", suggestion_text(.suggestions))]
     UnknownName {
+        /// The name as given.
         name: String,
+        /// The nearest names of the catalogue.
         suggestions: Vec<String>,
     },
+    /// A mirror suffix `~` on a map that is its own mirror image.
+    #[error(
+        "{name:?} asks for a mirror image, but {base} is reflexible and so its own mirror image;          `~` is for chiral maps (Cg.i~)"
+    )]
+    MirrorOfReflexible {
+        /// The name as given.
+        name: String,
+        /// The entry it named.
+        base: String,
+    },
 }
+
+/// The suffix of a name that asks for the dual.
+pub const DUAL_SUFFIX: char = '\'';
+/// The suffix of a name that asks for the mirror image of a chiral map.
+pub const MIRROR_SUFFIX: char = '~';
 
 fn suggestion_text(suggestions: &[String]) -> String {
     if suggestions.is_empty() {
@@ -66,23 +92,37 @@ pub struct MapEntry {
     pub source: Source,
 }
 
-/// A map as the user names it: an entry, or its dual.
+/// A map as the user names it: an entry, its dual, and for a chiral entry its mirror image and
+/// the mirror image's dual.
 #[derive(Clone, Copy, Debug)]
 pub struct MapRef<'a> {
+    /// The catalogue entry.
     pub entry: &'a MapEntry,
+    /// The dual map (faces and vertices swapped).
     pub dual: bool,
+    /// The mirror image (orientation reversed): a different map only for a chiral entry.
+    pub mirror: bool,
 }
 
 /// Swapping a and c turns a map into its dual.
 pub const DUALITY: [Gen; 3] = [2, 1, 0];
 
 impl MapRef<'_> {
+    /// The name: the entry's, then `~` for the mirror image and `'` for the dual.
     pub fn name(&self) -> String {
-        if self.dual {
-            format!("{}'", self.entry.name)
-        } else {
-            self.entry.name.clone()
+        let mut name = self.entry.name.clone();
+        if self.mirror {
+            name.push(MIRROR_SUFFIX);
         }
+        if self.dual {
+            name.push(DUAL_SUFFIX);
+        }
+        name
+    }
+
+    /// Whether the entry is listed as chiral (its rotation group is the map's whole group).
+    pub fn is_chiral(&self) -> bool {
+        matches!(self.entry.source, Source::Conder { .. }) && !self.entry.listed_reflexible
     }
 
     /// Face size p and vertex degree q of this map (swapped for a dual).
@@ -136,30 +176,57 @@ impl Catalogue {
         let mut out = Vec::new();
         for entry in self.conder_reflexible() {
             if (min..=max).contains(&entry.genus) {
-                out.push(MapRef { entry, dual: false });
+                out.push(MapRef {
+                    entry,
+                    dual: false,
+                    mirror: false,
+                });
                 if !entry.listed_self_dual {
-                    out.push(MapRef { entry, dual: true });
+                    out.push(MapRef {
+                        entry,
+                        dual: true,
+                        mirror: false,
+                    });
                 }
             }
         }
         out
     }
 
-    /// Looks a name up; a trailing `'` asks for the dual.
+    /// Looks a name up; a trailing `'` asks for the dual and a trailing `~` for the mirror image
+    /// of a chiral map (`C7.1~'` and `C7.1'~` both name the mirror image's dual).
     pub fn find(&self, name: &str) -> Result<MapRef<'_>, CatalogueError> {
-        let trimmed = name.trim();
-        let (base, dual) = match trimmed.strip_suffix('\'') {
-            Some(b) => (b, true),
-            None => (trimmed, false),
-        };
-        self.entries
+        let mut base = name.trim();
+        let (mut dual, mut mirror) = (false, false);
+        loop {
+            if !dual && let Some(b) = base.strip_suffix(DUAL_SUFFIX) {
+                (base, dual) = (b, true);
+            } else if !mirror && let Some(b) = base.strip_suffix(MIRROR_SUFFIX) {
+                (base, mirror) = (b, true);
+            } else {
+                break;
+            }
+        }
+        let entry = self
+            .entries
             .iter()
             .find(|e| e.name.eq_ignore_ascii_case(base))
-            .map(|entry| MapRef { entry, dual })
             .ok_or_else(|| CatalogueError::UnknownName {
                 name: name.to_string(),
                 suggestions: self.nearest_names(base, 5),
-            })
+            })?;
+        let map = MapRef {
+            entry,
+            dual,
+            mirror,
+        };
+        if mirror && !map.is_chiral() {
+            return Err(CatalogueError::MirrorOfReflexible {
+                name: name.to_string(),
+                base: entry.name.clone(),
+            });
+        }
+        Ok(map)
     }
 
     /// The names closest to a mistyped one (edit distance, then catalogue order).
@@ -192,6 +259,13 @@ impl Catalogue {
         self.entries
             .iter()
             .filter(|e| matches!(e.source, Source::Conder { .. }) && e.listed_reflexible)
+    }
+
+    /// The chiral entries of Conder's list (one per mirror pair), in its order.
+    pub fn conder_chiral(&self) -> impl Iterator<Item = &MapEntry> {
+        self.entries
+            .iter()
+            .filter(|e| matches!(e.source, Source::Conder { .. }) && !e.listed_reflexible)
     }
 }
 

@@ -74,13 +74,8 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
     }
     let catalogue = Catalogue::shipped();
     let map = catalogue.find(&args.name)?;
+    super::refuse_chiral(map, "alignment")?;
     let regular = RegularMap::build(map)?;
-    if !regular.is_reflexible() {
-        return Err(CliError::input(format!(
-            "{} is chiral: it has no plane model of reflected triangles to align in",
-            map.name()
-        )));
-    }
     let surface = Surface::regular(map)?;
     let (p, q) = map.pq();
     let index = TargetIndex::of_genus(catalogue, map.genus() as i64);

@@ -305,6 +305,7 @@ fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
         ModelOptions, StageTimes, build_on_some_target, build_on_target, targets_of_genus,
     };
     let map = Catalogue::shipped().find(&args.name)?;
+    super::refuse_chiral(map, "a space model")?;
     let options = ModelOptions::default();
     let target = match &args.target {
         Some(id) => id.clone(),

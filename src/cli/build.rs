@@ -145,6 +145,7 @@ pub(super) fn build_print(
     let mut timings = Timings::default();
     let started = Instant::now();
     let map = Catalogue::shipped().find(name)?;
+    super::refuse_chiral(map, "a print")?;
     let facts = RegularMap::build(map)?.facts();
     timings.group_ms = ms(started);
     timings.peak_memory_mib.group = peak_memory_mib();

@@ -1,7 +1,9 @@
-//! `regmap info NAME`: everything the group says about one map.
+//! `regmap info NAME`: everything the group says about one map: its flag group for a reflexible
+//! map, its rotation group on darts for a chiral one.
 
 use super::{CliError, print_json, print_text};
 use regmap::catalog::{Catalogue, Source};
+use regmap::chiral::{ChiralMap, column_word};
 use regmap::group::Fingerprint;
 use regmap::regular::{MapFacts, RegularMap};
 use serde::Serialize;
@@ -17,6 +19,16 @@ pub struct InfoArgs {
     json: bool,
 }
 
+/// The group a map is enumerated as.
+#[derive(Serialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+enum Enumerated {
+    /// The full group <a, b, c> on the flags (reflexible maps).
+    Flags,
+    /// The rotation group <x, y> on the darts (chiral maps).
+    Darts,
+}
+
 #[derive(Serialize)]
 struct Info {
     #[serde(flatten)]
@@ -24,6 +36,8 @@ struct Info {
     listed_genus: u32,
     listed_rotation_order: u64,
     source: Source,
+    enumerated: Enumerated,
+    /// Over a, b, c for a flag group; over x, y and Y = y⁻¹ for a rotation group on darts.
     relators: Vec<String>,
     fingerprint: Fingerprint,
 }
@@ -31,14 +45,32 @@ struct Info {
 pub fn run(args: InfoArgs) -> Result<(), CliError> {
     let catalogue = Catalogue::shipped();
     let map = catalogue.find(&args.name)?;
-    let regular = RegularMap::build(map)?;
-    let info = Info {
-        facts: regular.facts(),
-        listed_genus: map.genus(),
-        listed_rotation_order: map.entry.rotation_order,
-        source: map.entry.source.clone(),
-        relators: map.relators().iter().map(|r| r.to_string()).collect(),
-        fingerprint: regular.fingerprint(),
+    let info = if map.is_chiral() {
+        let chiral = ChiralMap::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+        Info {
+            facts: chiral.facts(),
+            listed_genus: map.genus(),
+            listed_rotation_order: map.entry.rotation_order,
+            source: map.entry.source.clone(),
+            enumerated: Enumerated::Darts,
+            relators: regmap::chiral::rotation_relators(map)
+                .map_err(|e| CliError::failure(e.to_string()))?
+                .iter()
+                .map(column_word)
+                .collect(),
+            fingerprint: chiral.fingerprint(),
+        }
+    } else {
+        let regular = RegularMap::build(map)?;
+        Info {
+            facts: regular.facts(),
+            listed_genus: map.genus(),
+            listed_rotation_order: map.entry.rotation_order,
+            source: map.entry.source.clone(),
+            enumerated: Enumerated::Flags,
+            relators: map.relators().iter().map(|r| r.to_string()).collect(),
+            fingerprint: regular.fingerprint(),
+        }
     };
     if args.json {
         return print_json(&info);
@@ -47,23 +79,37 @@ pub fn run(args: InfoArgs) -> Result<(), CliError> {
     let mut text = String::new();
     let f = &info.facts;
     let _ = writeln!(text, "{}  {{{},{}}}  genus {}", f.name, f.p, f.q, f.genus);
-    if !f.reflexible {
+    if info.enumerated == Enumerated::Darts {
         let _ = writeln!(
             text,
-            "  chiral: the full group collapses to {} elements (listed rotation group: {})",
-            f.flags, info.listed_rotation_order
+            "  chiral: rotation group G+ = <x, y> on {} darts{}",
+            f.darts,
+            if f.reflexible {
+                ", but it has an orientation-reversing automorphism: the list's chiral entry is                  reflexible"
+            } else {
+                "; no automorphism reverses the orientation"
+            }
         );
+        if let Source::Conder { tgq, .. } = &info.source {
+            let _ = writeln!(text, "  listed as tgq {tgq}");
+        }
     }
     let _ = writeln!(
         text,
-        "  flags {}  V {}  E {}  F {}",
-        f.flags, f.vertices, f.edges, f.faces
+        "  flags {}  darts {}  V {}  E {}  F {}",
+        f.flags, f.darts, f.vertices, f.edges, f.faces
     );
     let _ = writeln!(text, "  Petrie length {}", f.petrie);
     let _ = writeln!(
         text,
-        "  reflexible {}  self-dual {}",
-        f.reflexible, f.self_dual
+        "  reflexible {}  self-dual {}{}",
+        f.reflexible,
+        f.self_dual,
+        if !f.reflexible && f.dual_is_mirror {
+            "  dual = mirror image"
+        } else {
+            ""
+        }
     );
     let fp = &info.fingerprint;
     let _ = writeln!(text, "  rotation group G+: order {}", fp.order);
@@ -78,7 +124,14 @@ pub fn run(args: InfoArgs) -> Result<(), CliError> {
         "    abelian invariants {:?}  centre {}  derived {}  classes {}",
         fp.abelian_invariants, fp.centre, fp.derived, fp.classes
     );
-    let _ = writeln!(text, "  relators over a, b, c:");
+    let _ = writeln!(
+        text,
+        "  relators over {}:",
+        match info.enumerated {
+            Enumerated::Flags => "a, b, c",
+            Enumerated::Darts => "x, y, Y = y^-1 (z = Yx)",
+        }
+    );
     for r in &info.relators {
         let _ = writeln!(text, "    {r}");
     }

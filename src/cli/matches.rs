@@ -22,6 +22,7 @@ pub struct MatchArgs {
 pub fn run(args: MatchArgs) -> Result<(), CliError> {
     let catalogue = Catalogue::shipped();
     let map = catalogue.find(&args.name)?;
+    super::refuse_chiral(map, "matching")?;
     let (_, index, found) = matches_of(catalogue, map)?;
     if args.json {
         return print_json(&found);

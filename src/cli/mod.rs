@@ -38,9 +38,11 @@ use std::process::ExitCode;
     about = "Regular maps from Conder's catalogue: flag groups, plane models, space models, prints",
     long_about = "Regular maps from Marston Conder's catalogue (genus 2–101) and the genus-0 and \
                   genus-1 maps, each enumerated as a permutation group on its flags.\n\n\
-                  Names: Rg.i (reflexible maps of Conder's list), C<g.i> (its chiral entries), \
-                  tetrahedron, octahedron, cube, icosahedron, dodecahedron, hosohedron-n, dihedron-n, \
-                  T<p><q>-<b>-<c> for the torus map {p,q}_(b,c). Append ' for the dual: R3.1'."
+                  Names: Rg.i (reflexible maps of Conder's list, the i-th of genus g), Cg.i (its \
+                  chiral maps, the i-th chiral entry of genus g, enumerated as rotation groups on \
+                  darts), tetrahedron, octahedron, cube, icosahedron, dodecahedron, hosohedron-n, \
+                  dihedron-n, T<p><q>-<b>-<c> for the torus map {p,q}_(b,c). Append ' for the \
+                  dual (R3.1'), ~ for the mirror image of a chiral map (C7.1~), or both (C7.1~')."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -103,6 +105,20 @@ impl From<regmap::group::EnumerationError> for CliError {
     fn from(e: regmap::group::EnumerationError) -> Self {
         CliError::failure(e.to_string())
     }
+}
+
+/// Matching, alignment, space models and their proofs are built for reflexible maps only: the
+/// Coxeter-polygon model they stand on needs the reflections a chiral map lacks
+/// (docs/design.md §15). A chiral name gets this clear error rather than a collapsed group.
+pub fn refuse_chiral(map: regmap::catalog::MapRef<'_>, what: &str) -> Result<(), CliError> {
+    if map.is_chiral() {
+        return Err(CliError::input(format!(
+            "{} is chiral: {what} is built for reflexible maps only (`regmap info`, `list` and \
+             `plane` cover chiral maps)",
+            map.name()
+        )));
+    }
+    Ok(())
 }
 
 pub fn run() -> ExitCode {

@@ -91,6 +91,7 @@ struct ModelReport<'a> {
 
 pub fn run(args: ModelArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.name)?;
+    super::refuse_chiral(map, "a space model")?;
     let options = ModelOptions {
         search: SearchLimits {
             radius: args.radius,

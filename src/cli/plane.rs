@@ -1,21 +1,27 @@
-//! `regmap plane NAME`: the plane model of a map as an SVG picture (and optionally a PNG).
+//! `regmap plane NAME`: the plane model of a map as an SVG picture (and optionally a PNG): the
+//! triangles of a reflexible map's flag group, or of a chiral map's rotation group on darts (two
+//! triangles per dart).
 
 use super::{CliError, write_atomically};
 use regmap::catalog::Catalogue;
-use regmap::colouring::face_colourings;
+use regmap::chiral::{ChiralMap, ChiralTriangles};
+use regmap::colouring::{FaceColouring, face_colourings};
 use regmap::plane::png::render_png;
 use regmap::plane::svg::{SvgOptions, plane_svg};
-use regmap::plane::{PlaneError, PlaneModel};
+use regmap::plane::{Flags, PlaneError, PlaneModel};
 use regmap::regular::RegularMap;
 use std::path::{Path, PathBuf};
 
 /// Draw a map's plane model: one triangle per flag in the Poincaré disk, on the sphere
-/// (stereographic picture) or in the plane, faces coloured by cosets of a subgroup.
+/// (stereographic picture) or in the plane, faces coloured by cosets of a subgroup. A chiral map
+/// (Cg.i, Cg.i~ its mirror image) is drawn from its rotation group: two triangles per dart,
+/// faces coloured by cosets of a subgroup over the face rotation.
 #[derive(clap::Args)]
 pub struct PlaneArgs {
     /// Map name, e.g. R7.1, R3.1' (dual), cube, T44-2-0.
     name: String,
-    /// SVG file to write [default: output/NAME/plane.svg, a dual's NAME ending in -dual].
+    /// SVG file to write [default: output/NAME/plane.svg, a dual's NAME ending in -dual, a mirror
+    /// image's in -mirror].
     #[arg(short, long)]
     output: Option<PathBuf>,
     /// Also render the picture to this PNG file.
@@ -45,18 +51,18 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
         ));
     }
     let map = Catalogue::shipped().find(&args.name)?;
-    let regular = RegularMap::build(map)?;
-    let group = &regular.group;
-    if !regular.is_reflexible() {
-        return Err(CliError::input(format!(
-            "{} is chiral: its group collapses to {} elements when the reflections are added, so \
-             it has no plane model of reflected triangles",
-            map.name(),
-            group.order()
-        )));
-    }
-    let model = PlaneModel::build(group)?;
-    let candidates = face_colourings(group);
+    let (flags, candidates): (Box<dyn Flags>, Vec<FaceColouring>) = if map.is_chiral() {
+        let chiral = ChiralMap::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+        (
+            Box::new(ChiralTriangles::of(&chiral)),
+            chiral.face_colourings(),
+        )
+    } else {
+        let regular = RegularMap::build(map)?;
+        let colourings = face_colourings(&regular.group);
+        (Box::new(regular.group), colourings)
+    };
+    let model = PlaneModel::build(flags.as_ref())?;
     let colouring = match args.colours {
         None => &candidates[0],
         Some(k) => candidates.iter().find(|c| c.colours == k).ok_or_else(|| {
@@ -74,10 +80,10 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
         pairings: args.pairings,
         title: format!("{} {{{p},{q}}} plane model", map.name()),
     };
-    let svg = plane_svg(&model, colouring, group, &options);
+    let svg = plane_svg(&model, colouring, flags.as_ref(), &options);
     let svg_path = args.output.clone().unwrap_or_else(|| {
         Path::new("output")
-            .join(map.name().replace('\'', "-dual"))
+            .join(map.name().replace('~', "-mirror").replace('\'', "-dual"))
             .join("plane.svg")
     });
     write_atomically(&svg_path, svg.as_bytes())?;

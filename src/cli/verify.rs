@@ -27,6 +27,7 @@ pub struct VerifyArgs {
 
 pub fn run(args: VerifyArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.map)?;
+    super::refuse_chiral(map, "verification")?;
     let shown = args.file.display().to_string();
     let text = std::fs::read_to_string(&args.file)
         .map_err(|e| CliError::input(format!("cannot read {shown}: {e}")))?;

@@ -1,7 +1,9 @@
 //! Plane models (docs/design.md §5): one triangle of the tiling of the disk, sphere or plane for every
 //! flag of a map, chosen by a walk from the identity that always takes the candidate triangle
 //! nearest the origin, so the region is compact, connected and close to a Dirichlet domain; and the
-//! side pairings that glue its boundary into the surface.
+//! side pairings that glue its boundary into the surface. The flags are given through [`Flags`]:
+//! a reflexible map's flag group, or a chiral map's triangles, two per dart
+//! ([`crate::chiral::ChiralTriangles`]), on which the rotation group acts with two orbits.
 
 pub mod png;
 pub mod svg;
@@ -9,7 +11,7 @@ pub mod svg;
 mod tests;
 
 use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
-use crate::group::{Element, Gen, Group};
+use crate::group::{Element, Gen, Group, Partition, Word};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use thiserror::Error;
@@ -26,6 +28,39 @@ pub enum PlaneError {
         vertex: usize,
         edge: usize,
     },
+}
+
+/// The flags of a map as the plane model draws them: the triangles of its barycentric
+/// subdivision, flag 0 the base triangle, each with a neighbour across its sides a, b and c.
+pub trait Flags {
+    /// Number of flags (4E).
+    fn flag_count(&self) -> usize;
+    /// The flag across side s (0 = a, 1 = b, 2 = c) of a flag.
+    fn neighbour(&self, flag: Element, side: Gen) -> Element;
+    /// 0 for a flag a rotation carries the base flag onto, 1 for a reflected one.
+    fn parity(&self, flag: Element) -> u32;
+    /// The flag a word of reflections reaches from the base flag.
+    fn walk_from_base(&self, word: &Word) -> Element {
+        word.0.iter().fold(0, |f, &s| self.neighbour(f, s))
+    }
+}
+
+impl Flags for Group {
+    fn flag_count(&self) -> usize {
+        self.order()
+    }
+
+    fn neighbour(&self, flag: Element, side: Gen) -> Element {
+        self.right(flag, side)
+    }
+
+    fn parity(&self, flag: Element) -> u32 {
+        self.length(flag) % 2
+    }
+
+    fn walk_from_base(&self, word: &Word) -> Element {
+        self.eval(word)
+    }
 }
 
 /// One triangle of the model: the flag it stands for and where it lies.
@@ -86,13 +121,14 @@ pub struct PlaneModel {
 const SAME_TILE: f64 = 1e-7;
 
 impl PlaneModel {
-    /// The plane model of a map's flag group (generators a, b, c).
-    pub fn build(group: &Group) -> Result<PlaneModel, PlaneError> {
-        let (p, q) = corner_orders(group)?;
+    /// The plane model of a map's flags (a flag group with generators a, b, c, or a chiral map's
+    /// triangles).
+    pub fn build<F: Flags + ?Sized>(group: &F) -> Result<PlaneModel, PlaneError> {
+        let (p, q) = flag_corner_orders(group)?;
         let triangle = Triangle::new(p, q);
         let geometry = triangle.geometry;
         let reflections = [0, 1, 2].map(|s| triangle.reflection(s));
-        let n = group.order();
+        let n = group.flag_count();
         let mut tiles: Vec<Tile> = Vec::with_capacity(n);
         let mut tile_of_flag = vec![u32::MAX; n];
         // Candidates by distance of their centre from the origin (the chart radius is monotone in
@@ -117,7 +153,7 @@ impl PlaneModel {
                 centre: transform.apply(triangle.centre),
             });
             for s in 0..3u8 {
-                let next = group.right(flag, s);
+                let next = group.neighbour(flag, s);
                 if tile_of_flag[next as usize] != u32::MAX {
                     continue;
                 }
@@ -139,11 +175,11 @@ impl PlaneModel {
         Ok(model)
     }
 
-    fn find_pairings(&mut self, group: &Group, reflections: &[Isometry; 3]) {
+    fn find_pairings<F: Flags + ?Sized>(&mut self, group: &F, reflections: &[Isometry; 3]) {
         for i in 0..self.tiles.len() {
             let flag = self.tiles[i].flag;
             for s in 0..3u8 {
-                let partner = group.right(flag, s);
+                let partner = group.neighbour(flag, s);
                 let outside = self.tiles[i].transform.compose(&reflections[s as usize]);
                 let there = self.tile(partner).transform;
                 if outside.approx_eq(&there, SAME_TILE) {
@@ -188,8 +224,8 @@ impl PlaneModel {
 
     /// The flag whose triangle of the tiling holds a point (by point location, so also for
     /// points outside the model's region).
-    pub fn flag_at(&self, group: &Group, z: Complex) -> Option<Element> {
-        locate(&self.triangle, z).map(|l| l.flag(group))
+    pub fn flag_at<F: Flags + ?Sized>(&self, group: &F, z: Complex) -> Option<Element> {
+        locate(&self.triangle, z).map(|l| group.walk_from_base(&l.word))
     }
 
     /// Sum of the tiles' areas, each measured from its corners.
@@ -232,4 +268,32 @@ pub fn corner_orders(group: &Group) -> Result<(u32, u32), PlaneError> {
         return Err(PlaneError::Degenerate { face, vertex, edge });
     }
     Ok((p, q))
+}
+
+/// The orders p of ab and q of bc on any flags, after checking that every face, vertex and edge
+/// has 2p, 2q and 4 flags (else they are no flags of a map of type {p,q}).
+pub fn flag_corner_orders<F: Flags + ?Sized>(flags: &F) -> Result<(u32, u32), PlaneError> {
+    let n = flags.flag_count();
+    let side =
+        |s: Gen| -> Vec<Element> { (0..n as Element).map(|f| flags.neighbour(f, s)).collect() };
+    let sides = [side(0), side(1), side(2)];
+    let orbits = |u: usize, v: usize| Partition::orbits(n, &[sides[u].clone(), sides[v].clone()]);
+    let uniform = |p: &Partition| {
+        let sizes = p.sizes();
+        if sizes.iter().all(|&s| s == sizes[0]) {
+            sizes[0]
+        } else {
+            0
+        }
+    };
+    let (face, vertex, edge) = (
+        uniform(&orbits(0, 1)),
+        uniform(&orbits(1, 2)),
+        uniform(&orbits(2, 0)),
+    );
+    let fixed = (0..3).any(|s| sides[s][0] == 0);
+    if fixed || face % 2 != 0 || vertex % 2 != 0 || edge != 4 || face < 4 || vertex < 4 {
+        return Err(PlaneError::Degenerate { face, vertex, edge });
+    }
+    Ok(((face / 2) as u32, (vertex / 2) as u32))
 }

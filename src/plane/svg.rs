@@ -4,10 +4,11 @@
 //! (sides NO, mirror c) heavier than the subdivision, and optionally the side pairings as numbered
 //! arrows. A pure function: the caller writes the text.
 
+use super::Flags;
 use super::PlaneModel;
 use crate::colouring::FaceColouring;
 use crate::geometry::{Complex, Geometry, Isometry};
-use crate::group::{Gen, Group};
+use crate::group::Gen;
 use std::fmt::Write;
 
 #[derive(Clone, Debug)]
@@ -237,20 +238,20 @@ pub struct Overlay {
 }
 
 /// The picture of a plane model with a face colouring.
-pub fn plane_svg(
+pub fn plane_svg<F: Flags + ?Sized>(
     model: &PlaneModel,
     colouring: &FaceColouring,
-    group: &Group,
+    group: &F,
     options: &SvgOptions,
 ) -> String {
     plane_svg_with(model, colouring, group, options, &Overlay::default())
 }
 
 /// The picture of a plane model with a face colouring and an overlay on top.
-pub fn plane_svg_with(
+pub fn plane_svg_with<F: Flags + ?Sized>(
     model: &PlaneModel,
     colouring: &FaceColouring,
-    group: &Group,
+    group: &F,
     options: &SvgOptions,
     overlay: &Overlay,
 ) -> String {
@@ -280,7 +281,7 @@ pub fn plane_svg_with(
     let mut fills = vec![[String::new(), String::new()]; colours];
     for tile in &model.tiles {
         let colour = colouring.colour_of_flag[tile.flag as usize] as usize;
-        let shade = (group.length(tile.flag) % 2) as usize;
+        let shade = group.parity(tile.flag) as usize;
         view.polygon(&mut fills[colour][shade], &tile.corners);
     }
     for (k, pair) in fills.iter().enumerate() {
@@ -301,7 +302,7 @@ pub fn plane_svg_with(
     for s in [0u8, 1, 2] {
         let mut by_width: Vec<(f64, String)> = Vec::new();
         for tile in &model.tiles {
-            let partner = group.right(tile.flag, s);
+            let partner = group.neighbour(tile.flag, s);
             let boundary = model.pairing(tile.flag, s).is_some();
             if !boundary && partner < tile.flag {
                 continue;

@@ -1,9 +1,11 @@
-//! Properties of plane models over many maps: areas, pairings, no overlaps, point location.
+//! Properties of plane models over many maps: areas, pairings, no overlaps, point location; for
+//! reflexible maps (flag groups) and chiral maps (triangles of the rotation group on darts).
 
 use super::*;
 use crate::catalog::{Catalogue, MapRef, Source};
+use crate::chiral::{ChiralMap, ChiralTriangles};
 use crate::geometry::locate;
-use crate::regular::RegularMap;
+use crate::regular::{MapFacts, RegularMap};
 use std::f64::consts::PI;
 
 /// A small deterministic generator (xorshift64*), so samples are the same on every run.
@@ -24,13 +26,31 @@ impl Rng {
     }
 }
 
-/// The genus-0 and genus-1 maps, every reflexible map of genus ≤ 10 with its dual, and a seeded
-/// sample of the larger ones.
+/// The four maps of a chiral entry: itself, its mirror image, and their duals.
+fn chiral_variants(entry: &'static crate::catalog::MapEntry) -> [MapRef<'static>; 4] {
+    [(false, false), (false, true), (true, false), (true, true)].map(|(dual, mirror)| MapRef {
+        entry,
+        dual,
+        mirror,
+    })
+}
+
+/// The genus-0 and genus-1 maps, every reflexible map of genus ≤ 10 with its dual, every chiral
+/// map of genus ≤ 12 with its dual and mirror images, and a seeded sample of the larger ones of
+/// both kinds. With REGMAP_ALL_MAPS set: every map of Conder's list, duals and mirror images too.
 fn sample_maps() -> Vec<MapRef<'static>> {
     if std::env::var_os("REGMAP_ALL_MAPS").is_some() {
-        return Catalogue::shipped()
+        let cat = Catalogue::shipped();
+        return cat
             .conder_reflexible()
-            .flat_map(|entry| [false, true].map(|dual| MapRef { entry, dual }))
+            .flat_map(|entry| {
+                [false, true].map(|dual| MapRef {
+                    entry,
+                    dual,
+                    mirror: false,
+                })
+            })
+            .chain(cat.conder_chiral().flat_map(chiral_variants))
             .collect();
     }
     let cat = Catalogue::shipped();
@@ -41,8 +61,16 @@ fn sample_maps() -> Vec<MapRef<'static>> {
             Source::Conder { .. } => entry.listed_reflexible && entry.genus <= 10,
         };
         if wanted {
-            maps.push(MapRef { entry, dual: false });
-            maps.push(MapRef { entry, dual: true });
+            maps.push(MapRef {
+                entry,
+                dual: false,
+                mirror: false,
+            });
+            maps.push(MapRef {
+                entry,
+                dual: true,
+                mirror: false,
+            });
         }
     }
     let rest: Vec<_> = cat.conder_reflexible().filter(|e| e.genus > 10).collect();
@@ -52,7 +80,20 @@ fn sample_maps() -> Vec<MapRef<'static>> {
         maps.push(MapRef {
             entry,
             dual: rng.next() % 2 == 1,
+            mirror: false,
         });
+    }
+    let chiral: Vec<_> = cat.conder_chiral().collect();
+    maps.extend(
+        chiral
+            .iter()
+            .filter(|e| e.genus <= 12)
+            .flat_map(|&e| chiral_variants(e)),
+    );
+    let rest: Vec<_> = chiral.iter().filter(|e| e.genus > 12).collect();
+    for _ in 0..16 {
+        let entry = rest[rng.below(rest.len())];
+        maps.push(chiral_variants(entry)[rng.below(4)]);
     }
     maps
 }
@@ -62,24 +103,31 @@ fn g_extent(model: &PlaneModel) -> f64 {
     model.geometry.distance_at(model.extent())
 }
 
-fn model_of(map: MapRef<'_>) -> (RegularMap<'_>, PlaneModel) {
-    let regular = RegularMap::build(map).unwrap();
-    let model = PlaneModel::build(&regular.group).unwrap();
-    (regular, model)
+/// The flags of a map (its flag group, or a chiral map's triangles), its facts and its model.
+fn model_of(map: MapRef<'_>) -> (Box<dyn Flags>, MapFacts, PlaneModel) {
+    let (flags, facts): (Box<dyn Flags>, MapFacts) = if map.is_chiral() {
+        let chiral = ChiralMap::build(map).unwrap();
+        (Box::new(ChiralTriangles::of(&chiral)), chiral.facts())
+    } else {
+        let regular = RegularMap::build(map).unwrap();
+        let facts = regular.facts();
+        (Box::new(regular.group), facts)
+    };
+    let model = PlaneModel::build(flags.as_ref()).unwrap();
+    (flags, facts, model)
 }
 
 #[test]
 fn every_flag_has_one_tile_and_the_areas_add_up() {
     for map in sample_maps() {
-        let (regular, model) = model_of(map);
+        let (flags, facts, model) = model_of(map);
         let name = map.name();
-        let n = regular.group.order();
+        let n = flags.flag_count();
         assert_eq!(model.tiles.len(), n, "{name}");
         assert_eq!((model.p(), model.q()), map.pq(), "{name}");
         for (i, tile) in model.tiles.iter().enumerate() {
             assert_eq!(model.tile_of_flag[tile.flag as usize] as usize, i);
         }
-        let facts = regular.facts();
         let chi = facts.vertices as f64 - facts.edges as f64 + facts.faces as f64;
         let expected = match model.geometry {
             Geometry::Hyperbolic => -2.0 * PI * chi,
@@ -111,7 +159,7 @@ fn every_flag_has_one_tile_and_the_areas_add_up() {
 #[test]
 fn pairings_take_each_boundary_side_onto_its_partner() {
     for map in sample_maps() {
-        let (regular, model) = model_of(map);
+        let (flags, _, model) = model_of(map);
         let name = map.name();
         let g = model.geometry;
         if g == Geometry::Spherical {
@@ -123,10 +171,7 @@ fn pairings_take_each_boundary_side_onto_its_partner() {
         for pairing in &model.pairings {
             let p = &pairing.isometry;
             assert!(!p.is_reflection(), "{name}");
-            assert_eq!(
-                pairing.partner,
-                regular.group.right(pairing.flag, pairing.side)
-            );
+            assert_eq!(pairing.partner, flags.neighbour(pairing.flag, pairing.side));
             let from = model.side_ends(pairing.flag, pairing.side);
             let to = model.side_ends(pairing.partner, pairing.side);
             // Through the base triangle to 1e-9; by the matrix as well as its size allows (the
@@ -270,7 +315,7 @@ fn overlapping_tiles(model: &PlaneModel) -> Vec<(Element, Element)> {
 #[test]
 fn no_two_tiles_overlap() {
     for map in sample_maps() {
-        let (_, model) = model_of(map);
+        let (_, _, model) = model_of(map);
         for tile in &model.tiles {
             let w = tile.transform.inverse().apply(tile.centre);
             assert!(model.triangle.contains(w, 1e-9));
@@ -290,7 +335,7 @@ fn point_location_finds_the_flag_of_random_points() {
     let mut rng = Rng(0x10ca7e);
     let mut geometries = std::collections::HashSet::new();
     for map in sample_maps() {
-        let (regular, model) = model_of(map);
+        let (flags, _, model) = model_of(map);
         let g = model.geometry;
         geometries.insert(g);
         let corners = model.triangle.corners().map(|z| g.lift(z));
@@ -301,9 +346,14 @@ fn point_location_finds_the_flag_of_random_points() {
             let w = [rng.unit() + 0.02, rng.unit() + 0.02, rng.unit() + 0.02];
             let v = [0, 1, 2].map(|i| (0..3).map(|k| w[k] * corners[k][i]).sum::<f64>());
             let z = tile.transform.apply(g.project(v));
-            assert_eq!(model.flag_at(&regular.group, z), Some(tile.flag));
+            assert_eq!(model.flag_at(flags.as_ref(), z), Some(tile.flag));
             let location = locate(&model.triangle, z).expect("located");
-            assert_eq!(location.flag(&regular.group), tile.flag, "{}", map.name());
+            assert_eq!(
+                flags.walk_from_base(&location.word),
+                tile.flag,
+                "{}",
+                map.name()
+            );
             assert!((location.transform.apply(location.base_point) - z).abs() < 1e-9);
         }
     }
@@ -319,7 +369,7 @@ fn point_location_finds_the_flag_of_random_points() {
 fn report_tile_accuracy() {
     let mut worst = (0.0f64, String::new());
     for map in sample_maps() {
-        let (_, model) = model_of(map);
+        let (_, _, model) = model_of(map);
         if model.geometry != Geometry::Hyperbolic {
             continue;
         }

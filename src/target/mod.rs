@@ -571,7 +571,18 @@ pub fn targets(catalogue: &Catalogue, limits: &TargetLimits) -> (Vec<Target>, Ve
         .entries
         .iter()
         .filter(|e| e.genus <= 1 && 2 * e.rotation_order as usize <= limits.max_base_flags)
-        .flat_map(|entry| Chops::all().map(move |chops| (MapRef { entry, dual: false }, chops)))
+        .flat_map(|entry| {
+            Chops::all().map(move |chops| {
+                (
+                    MapRef {
+                        entry,
+                        dual: false,
+                        mirror: false,
+                    },
+                    chops,
+                )
+            })
+        })
         .filter(|&(map, chops)| {
             let (_, genus) = chopped_genus(map, chops);
             (limits.min_genus..=limits.max_genus).contains(&genus)

@@ -235,7 +235,11 @@ fn rotations_about_points_generate_every_subgroup_with_a_genus_0_quotient() {
 fn every_chopped_double_up_to_genus_30_has_genus_2g_plus_k_minus_1() {
     let cat = Catalogue::shipped();
     for entry in cat.entries.iter().filter(|e| e.genus <= 1) {
-        let map = MapRef { entry, dual: false };
+        let map = MapRef {
+            entry,
+            dual: false,
+            mirror: false,
+        };
         for chops in Chops::all() {
             let (_, genus) = chopped_genus(map, chops);
             if genus > 30 {
