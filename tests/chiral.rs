@@ -123,3 +123,58 @@ fn the_rotation_groups_fingerprint_agrees_with_the_flag_groups_on_a_sample() {
         assert_eq!(darts, flags, "{}", e.name);
     }
 }
+
+#[test]
+fn matching_in_the_rotation_group_on_darts_agrees_with_the_flag_group_on_reflexible_maps() {
+    use regmap::align::matching::{TargetIndex, dart_matches, matches_of};
+    let cat = Catalogue::shipped();
+    for genus in 2..=3 {
+        let index = TargetIndex::of_genus(cat, genus as i64);
+        for entry in cat.conder_reflexible().filter(|e| e.genus == genus) {
+            for dual in [false, true] {
+                let map = MapRef {
+                    entry,
+                    dual,
+                    mirror: false,
+                };
+                let key = |m: &regmap::align::matching::Match| {
+                    (
+                        m.target.clone(),
+                        m.h_order,
+                        m.signature.clone(),
+                        m.conjugates,
+                        format!("{:?}", m.fingerprint),
+                    )
+                };
+                let (_, _, flags) = matches_of(cat, map).unwrap();
+                let darts = dart_matches(&ChiralMap::build(map).unwrap(), &index);
+                let mut a: Vec<_> = flags.iter().map(key).collect();
+                let mut b: Vec<_> = darts.iter().map(key).collect();
+                a.sort();
+                b.sort();
+                assert_eq!(a, b, "{}", map.name());
+            }
+        }
+    }
+}
+
+#[test]
+fn chiral_signatures_satisfy_riemann_hurwitz() {
+    // The signature's genus comes from the quotient's own Euler characteristic, so
+    // Riemann–Hurwitz is an independent check of the cone orders.
+    use regmap::align::matching::dart_genus_zero_classes;
+    for e in chiral_entries().into_iter().filter(|e| e.genus <= 12) {
+        let c = ChiralMap::build(map(e)).unwrap();
+        let chi = 2 - 2 * e.genus as i64;
+        let classes = dart_genus_zero_classes(&c, c.darts());
+        assert!(!classes.is_empty(), "{}", e.name);
+        for (class, signature) in classes {
+            assert!(
+                signature.satisfies_riemann_hurwitz(chi, class.subgroup.order()),
+                "{}: {signature} for |H| = {}",
+                e.name,
+                class.subgroup.order()
+            );
+        }
+    }
+}

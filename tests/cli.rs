@@ -249,7 +249,7 @@ fn chiral_maps_are_listed_and_shown_from_their_rotation_groups() {
 fn commands_that_need_reflections_refuse_chiral_maps_by_name() {
     for cmd in [
         vec!["model", "C7.1"],
-        vec!["match", "C7.1"],
+        vec!["verify", "no-such-file.obj", "--map", "C7.1"],
         vec!["align", "C7.1~"],
     ] {
         let out = regmap(&cmd);

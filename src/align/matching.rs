@@ -3,6 +3,7 @@
 //! are looked up in that index. A match is only a promise: the alignment proves it.
 
 use crate::catalog::{Catalogue, MapRef};
+use crate::chiral::{ChiralMap, X, Y, column_word};
 use crate::factor::{self, SubgroupLimits, subgroup_classes};
 use crate::group::{EnumerationLimits, Fingerprint, Gen, Group, Subgroup, Word};
 use crate::surface::Surface;
@@ -124,6 +125,67 @@ pub fn matches(surface: &Surface, index: &TargetIndex) -> Vec<Match> {
                     .generators
                     .iter()
                     .map(|&x| group.word(x).to_string())
+                    .collect(),
+                conjugates: class.conjugates,
+                target_index: i,
+                subgroup: h.clone(),
+            });
+        }
+    }
+    found.sort_by(|a, b| a.target.cmp(&b.target));
+    found
+}
+
+/// The genus-0 subgroup classes of a map's G⁺ on darts (a chiral map, or a reflexible one through
+/// its rotation group) up to order `max_order`, up to conjugacy in G⁺, with their signatures.
+pub fn dart_genus_zero_classes(
+    map: &ChiralMap<'_>,
+    max_order: usize,
+) -> Vec<(factor::SubgroupClass, factor::Signature)> {
+    let pool = map.rotations_about_points();
+    let conjugators = [Word(vec![X]), Word(vec![Y])];
+    let limits = SubgroupLimits {
+        max_order: Some(max_order),
+        max_generators: None,
+    };
+    subgroup_classes(&map.group, &pool, &conjugators, limits)
+        .into_iter()
+        .filter(|c| c.subgroup.order() > 1)
+        .filter_map(|c| {
+            let s = map.signature(&c.subgroup);
+            (s.genus == 0).then_some((c, s))
+        })
+        .collect()
+}
+
+/// Every target of `index` a map's rotation group on darts could be drawn on: as [`matches`],
+/// with H_S ≤ G⁺ = ⟨x, y⟩ and its generators as words in x, y, Y = y⁻¹. Only the promise: the
+/// alignment of a chiral map is not built (docs/design.md §15).
+pub fn dart_matches(map: &ChiralMap<'_>, index: &TargetIndex) -> Vec<Match> {
+    let Some(&max_order) = index.orders().last() else {
+        return Vec::new();
+    };
+    let group = &map.group;
+    let orders = index.orders();
+    let mut found = Vec::new();
+    for (class, signature) in dart_genus_zero_classes(map, max_order) {
+        let h = &class.subgroup;
+        if orders.binary_search(&h.order()).is_err() {
+            continue;
+        }
+        let fp = Fingerprint::of(group, h);
+        for &i in index.lookup(h.order(), &signature.orders, &fp) {
+            let t = &index.targets[i];
+            found.push(Match {
+                target: t.id.clone(),
+                h_order: t.h_order,
+                signature: t.signature.clone(),
+                structure: structure(&fp),
+                fingerprint: fp.clone(),
+                map_subgroup: h
+                    .generators
+                    .iter()
+                    .map(|&x| column_word(&group.word(x)))
                     .collect(),
                 conjugates: class.conjugates,
                 target_index: i,

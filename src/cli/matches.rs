@@ -2,14 +2,17 @@
 //! genus-0 subgroups up in the index of targets of its genus.
 
 use super::{CliError, print_json, print_text};
-use regmap::align::matching::matches_of;
+use regmap::align::matching::{TargetIndex, dart_matches, matches_of};
 use regmap::catalog::Catalogue;
+use regmap::chiral::ChiralMap;
 use std::fmt::Write as _;
 
 /// List the targets a map could be drawn on: target id, |H|, signature, structure of H.
 ///
 /// A match means genus, |H|, the signature and the fingerprint of H agree between a subgroup H_S
 /// of the map's rotation group (up to conjugacy) and a target's H_T; `regmap align` proves it.
+/// A chiral map (Cg.i) is matched in its rotation group on darts, H_S given in x, y and Y = y⁻¹;
+/// its alignment is not built yet.
 #[derive(clap::Args)]
 pub struct MatchArgs {
     /// Map name, e.g. R7.1, R3.1' (dual).
@@ -22,8 +25,15 @@ pub struct MatchArgs {
 pub fn run(args: MatchArgs) -> Result<(), CliError> {
     let catalogue = Catalogue::shipped();
     let map = catalogue.find(&args.name)?;
-    super::refuse_chiral(map, "matching")?;
-    let (_, index, found) = matches_of(catalogue, map)?;
+    let (index, found) = if map.is_chiral() {
+        let chiral = ChiralMap::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+        let index = TargetIndex::of_genus(catalogue, map.genus() as i64);
+        let found = dart_matches(&chiral, &index);
+        (index, found)
+    } else {
+        let (_, index, found) = matches_of(catalogue, map)?;
+        (index, found)
+    };
     if args.json {
         return print_json(&found);
     }

@@ -113,8 +113,8 @@ impl From<regmap::group::EnumerationError> for CliError {
 pub fn refuse_chiral(map: regmap::catalog::MapRef<'_>, what: &str) -> Result<(), CliError> {
     if map.is_chiral() {
         return Err(CliError::input(format!(
-            "{} is chiral: {what} is built for reflexible maps only (`regmap info`, `list` and \
-             `plane` cover chiral maps)",
+            "{} is chiral: {what} is built for reflexible maps only (`regmap info`, `list`, \
+             `plane` and `match` cover chiral maps)",
             map.name()
         )));
     }

@@ -32,7 +32,13 @@ pub struct SubgroupLimits {
 /// w·x·w⁻¹ for a word w.
 pub fn conjugate_by_word(group: &Group, w: &Word, x: Element) -> Element {
     let left = w.0.iter().rev().fold(x, |y, &s| group.left(s, y));
-    group.walk(left, &w.inverse().0)
+    // w⁻¹ letter by letter: each generator's inverse column (itself for an involution).
+    let inverse: Vec<u8> =
+        w.0.iter()
+            .rev()
+            .map(|&s| group.inverse_generator(s))
+            .collect();
+    group.walk(left, &inverse)
 }
 
 /// Shortlex rank of every element: its place in the breadth-first walk from the identity with the
