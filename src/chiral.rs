@@ -632,8 +632,8 @@ mod tests {
     fn a_corrupted_entry_is_named_in_a_typed_error() {
         let cat = Catalogue::shipped();
         let mut entry = cat.find("C7.1").unwrap().entry.clone();
-        // Dropping the last relator leaves an infinite or larger group; a wrong listed order is
-        // caught as an order mismatch.
+        // A listed order the relators do not give is an order error naming the entry and both
+        // orders.
         entry.rotation_order = 108;
         let map = MapRef {
             entry: &entry,
