@@ -34,6 +34,7 @@ use crate::surface::{Polygon, Surface};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt;
+use std::str::FromStr;
 
 /// The wall-swapping reflection.
 pub const D: Gen = 3;
@@ -571,12 +572,13 @@ fn assign_ids(targets: &mut [Target]) {
         let mut j = i;
         while j < targets.len() && targets[j].h_order == targets[i].h_order {
             let t = &mut targets[j];
-            let letter = letters(j - i);
-            t.id = if t.chops.is_empty() {
-                format!("{}/{}{letter}", t.base, t.h_order)
-            } else {
-                format!("{}+d/{}/{}{letter}", t.base, t.chops, t.h_order)
-            };
+            t.id = TargetId {
+                base: t.base.clone(),
+                chops: t.chops.clone(),
+                h_order: t.h_order,
+                letters: letters(j - i),
+            }
+            .to_string();
             j += 1;
         }
         i = j;
@@ -644,14 +646,78 @@ pub fn targets(catalogue: &Catalogue, limits: &TargetLimits) -> (Vec<Target>, Ve
     (targets, undecided)
 }
 
+/// A target's id, `<base>+d/<chops>/<|H_T|><letters>` for a doubled base (e.g.
+/// `tetrahedron+d/M/24a`) or `<wheel>/<|H_T|><letters>` for a wheel (e.g. `wheel-7/14a`): the
+/// surface the target lies on, and its place among that surface's targets of one |H_T|.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct TargetId {
+    /// The base map's name, or the wheel (`wheel-<n>`, `wheel-<n>x2`).
+    pub base: String,
+    /// The chopped corner types of a doubled base (`M`, `MN`, …); empty for a wheel.
+    pub chops: String,
+    /// The order of the target's group H_T.
+    pub h_order: usize,
+    /// Letters telling apart the targets of one |H_T| on one surface: a, b, …, z, aa, …
+    pub letters: String,
+}
+
+impl fmt::Display for TargetId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.chops.is_empty() {
+            write!(f, "{}/{}{}", self.base, self.h_order, self.letters)
+        } else {
+            write!(
+                f,
+                "{}+d/{}/{}{}",
+                self.base, self.chops, self.h_order, self.letters
+            )
+        }
+    }
+}
+
+impl FromStr for TargetId {
+    type Err = TargetError;
+
+    /// Reads an id's parts; whether its surface and target exist is [`target_by_id`]'s to say.
+    fn from_str(id: &str) -> Result<TargetId, TargetError> {
+        let bad = || TargetError::BadId(id.to_string());
+        let (base, chops, tail) = match id.split_once("+d/") {
+            Some((base, rest)) => {
+                let (chops, tail) = rest.split_once('/').ok_or_else(bad)?;
+                (base, chops, tail)
+            }
+            None if id.starts_with("wheel-") => {
+                let (base, tail) = id.split_once('/').ok_or_else(bad)?;
+                (base, "", tail)
+            }
+            None => return Err(bad()),
+        };
+        let digits = tail.bytes().take_while(u8::is_ascii_digit).count();
+        let (order, letters) = tail.split_at(digits);
+        let h_order = order.parse().map_err(|_| bad())?;
+        if base.is_empty() || letters.is_empty() || !letters.bytes().all(|c| c.is_ascii_lowercase())
+        {
+            return Err(bad());
+        }
+        Ok(TargetId {
+            base: base.to_string(),
+            chops: chops.to_string(),
+            h_order,
+            letters: letters.to_string(),
+        })
+    }
+}
+
 /// Why an id names no target.
 #[derive(Debug, thiserror::Error)]
 pub enum TargetError {
     /// The id does not read as a doubled-map or wheel target id.
     #[error(
         "a target id reads <base>+d/<chops>/<order><letter>, e.g. tetrahedron+d/M/24a, or \
-         wheel-<n>/<order><letter> or wheel-<n>x2/<order><letter> (2 ≤ n ≤ 12, two rings up to 10), e.g. \
-         wheel-7/14a; found {0:?}"
+         wheel-<n>/<order><letter> or wheel-<n>x2/<order><letter> (2 ≤ n ≤ {spokes}, two rings \
+         up to {two_rings}), e.g. wheel-7/14a; found {0:?}",
+        spokes = MAX_WHEEL_SPOKES,
+        two_rings = most_spokes(MAX_WHEEL_RINGS)
     )]
     BadId(String),
     /// The base map's name is not in the catalogue.
@@ -680,12 +746,8 @@ pub fn target_by_id(
     limits: &TargetLimits,
 ) -> Result<(TargetSurface, Target), TargetError> {
     let bad = || TargetError::BadId(id.to_string());
-    let (base, chops) = match id.split_once("+d/") {
-        Some((base, rest)) => (base, rest.split_once('/').ok_or_else(bad)?.0),
-        None if id.starts_with("wheel-") => (id.split_once('/').ok_or_else(bad)?.0, ""),
-        None => return Err(bad()),
-    };
-    let ts = TargetSurface::named(catalogue, base, chops).map_err(|e| match e {
+    let parsed: TargetId = id.parse()?;
+    let ts = TargetSurface::named(catalogue, &parsed.base, &parsed.chops).map_err(|e| match e {
         TargetError::BadId(_) => bad(),
         e => e,
     })?;

@@ -379,3 +379,35 @@ fn hosohedra_and_dihedra_give_dual_targets() {
         }
     }
 }
+
+/// Every target id up to genus 6 reads back as the parts it was written from, and the parts
+/// name its surface: the id is a type, not a string taken apart by hand.
+#[test]
+fn target_ids_round_trip_through_their_parts() {
+    let limits = TargetLimits {
+        max_genus: 6,
+        ..Default::default()
+    };
+    let (targets, _) = targets(Catalogue::shipped(), &limits);
+    assert!(targets.len() > 50, "{} targets", targets.len());
+    for t in &targets {
+        let id: TargetId = t.id.parse().unwrap_or_else(|e| panic!("{}: {e}", t.id));
+        assert_eq!(id.to_string(), t.id);
+        assert_eq!(
+            (&id.base, &id.chops, id.h_order),
+            (&t.base, &t.chops, t.h_order)
+        );
+    }
+    for bad in [
+        "tetrahedron+d/M/24",
+        "tetrahedron+d/M/a",
+        "+d/M/24a",
+        "wheel-7/14A",
+        "cube",
+    ] {
+        assert!(
+            matches!(bad.parse::<TargetId>(), Err(TargetError::BadId(_))),
+            "{bad}"
+        );
+    }
+}
