@@ -289,3 +289,60 @@ fn the_hurwitz_surface_prints_painted_where_tubes_do_not_fit() {
     assert_eq!(report["union"]["genus_measured"], serde_json::json!([7]));
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// With the resin profile, which forbids sealed cavities, the shells of R3.1 and R5.6 get escape
+/// holes: every cavity at least the profile's number, each at least its diameter, the union one
+/// boundary component with no cavity left, and every check passes (stderr says what was drilled).
+#[test]
+fn resin_prints_have_no_sealed_cavity() {
+    for name in ["R3.1", "R5.6"] {
+        let out =
+            std::env::temp_dir().join(format!("regmap-build-{name}-resin-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let dir = out.to_str().unwrap();
+        let (code, stdout, stderr) = regmap(&["build", name, "--profile", "resin", "--out", dir]);
+        assert_eq!(code, 0, "{name}: {stderr}");
+        assert!(
+            stderr.contains("drilled 2 escape holes of 3.5 mm"),
+            "{name}: {stderr}"
+        );
+        assert!(
+            stdout.contains("boundaries 1 (expected 1)"),
+            "{name}: {stdout}"
+        );
+        let report: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join(name).join("report.json")).unwrap())
+                .unwrap();
+        assert_eq!(report["passed"], true, "{name}");
+        let (holes, diameter) = (
+            report["profile"]["cavities"]["holes"].as_u64().unwrap(),
+            report["profile"]["cavities"]["hole_diameter"]
+                .as_f64()
+                .unwrap(),
+        );
+        let union = &report["union"];
+        assert_eq!(union["boundaries"], 1, "{name}");
+        assert_eq!(union["boundaries_expected"], 1, "{name}");
+        assert_eq!(union["cavities"], serde_json::json!([]), "{name}");
+        let drainage = &report["drainage"];
+        assert_eq!(drainage["action"], "drilled", "{name}");
+        let cavities = drainage["cavities"].as_array().unwrap();
+        assert!(!cavities.is_empty(), "{name}");
+        for cavity in cavities {
+            assert!(cavity["volume"].as_f64().unwrap() > 0.0, "{name}");
+            assert!(
+                cavity["holes"].as_array().unwrap().len() as u64 >= holes,
+                "{name}"
+            );
+        }
+        for hole in drainage["holes"].as_array().unwrap() {
+            assert!(
+                hole["diameter"].as_f64().unwrap() >= diameter,
+                "{name}: {hole}"
+            );
+        }
+        let md = std::fs::read_to_string(out.join(name).join("report.md")).unwrap();
+        assert!(md.contains("| hole | position mm |"), "{name}");
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}

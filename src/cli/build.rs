@@ -5,6 +5,7 @@ use regmap::catalog::Catalogue;
 use regmap::decorated::DecoratedSurface;
 use regmap::fabricate::bodies::{fabricate, print_scale};
 use regmap::fabricate::clearance::FrameTouches;
+use regmap::fabricate::drain::{DrainAction, Drainage};
 use regmap::fabricate::package::{BuildReport, Timings, peak_memory_mib, write_print};
 use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
 use regmap::fabricate::report::FabricationReport;
@@ -85,7 +86,7 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     for b in report.checks.bodies.iter().chain([&report.checks.union]) {
         say!(
             "{:<10} {:<6} {:<14} {:>8} triangles  watertight {:<5} genus {:?} (expected {:?})  \
-             self-intersections {}  min wall {}  {:.1} mm³",
+             boundaries {} (expected {})  self-intersections {}  min wall {}  {:.1} mm³",
             report.map.name,
             report.checks.style,
             b.name,
@@ -93,6 +94,8 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
             b.watertight && b.two_manifold && b.oriented,
             b.genus_measured,
             b.genus_expected,
+            b.boundaries,
+            b.boundaries_expected,
             b.self_intersections,
             b.wall.min.map_or("–".to_string(), |w| format!("{w:.2} mm")),
             b.volume
@@ -131,6 +134,47 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         "checks failed{crowded}{touching}; see {}",
         dir.join("report.md").display()
     )))
+}
+
+/// What became of a print's sealed cavities, on standard error, when it had any its profile
+/// forbids.
+fn tell_drainage(d: &Drainage, profile: &Profile) {
+    let volumes: Vec<String> = d
+        .cavities
+        .iter()
+        .map(|c| format!("{:.0} mm³", c.volume))
+        .collect();
+    let cavities = format!(
+        "{} sealed {} ({})",
+        d.cavities.len(),
+        if d.cavities.len() == 1 {
+            "cavity"
+        } else {
+            "cavities"
+        },
+        volumes.join(", ")
+    );
+    let c = &profile.cavities;
+    match d.action {
+        DrainAction::Kept => {}
+        DrainAction::Drilled => eprintln!(
+            "{cavities}, which the {} profile cannot print: drilled {} escape holes of {} mm",
+            profile.name,
+            d.holes.len(),
+            c.hole_diameter
+        ),
+        DrainAction::NoRoom => eprintln!(
+            "{cavities}, which the {} profile cannot print, and no room for {} escape holes of {} \
+             mm clear of the frame",
+            profile.name, c.holes, c.hole_diameter
+        ),
+        DrainAction::Solid => eprintln!(
+            "{cavities} in the {} style, which the {} profile cannot print: printing the solid \
+             style instead (cavities.policy = \"solid\")",
+            d.replaced_style.map_or("–".to_string(), |s| s.to_string()),
+            profile.name
+        ),
+    }
 }
 
 /// Builds, checks and writes the print of one map into `out/NAME/`; the report says whether the
@@ -254,6 +298,7 @@ pub(super) fn build_print(
         timings.bodies_ms += ms(started);
         timings.peak_memory_mib.bodies = peak_memory_mib();
         let started = Instant::now();
+        tell_drainage(&fabrication.drainage, &profile);
         let checks = FabricationReport::of(&fabrication, &profile);
         timings.checks_ms += ms(started);
         timings.peak_memory_mib.checks = peak_memory_mib();

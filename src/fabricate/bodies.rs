@@ -4,9 +4,10 @@
 
 use crate::decorated::{Colour, DecoratedSurface, EDGE_COLOUR};
 use crate::fabricate::clearance::{Clearance, FrameTouches};
+use crate::fabricate::drain::{self, Cavity, DrainAction, Drainage};
 use crate::fabricate::manifold::{Manifold, ManifoldError};
 use crate::fabricate::mesh::{TriMesh, UnionFind};
-use crate::fabricate::profile::{Profile, Style};
+use crate::fabricate::profile::{CavityPolicy, Profile, Style};
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -50,6 +51,9 @@ pub struct Body {
     pub mesh: TriMesh,
     /// Genus of each connected component of its surface, as the construction predicts (sorted).
     pub expected_genus: Vec<i64>,
+    /// Boundary components the body must have: one per component of `expected_genus`, less the
+    /// sealed cavities among them where the profile forbids those.
+    pub expected_boundaries: usize,
     /// Manifold's own volume of the solid.
     pub manifold_volume: f64,
     /// Pieces the boolean left below the smallest printable feature, removed.
@@ -66,7 +70,10 @@ pub struct Debris {
 }
 
 /// Removes the components of a solid whose volume is below `min_volume`.
-fn without_debris(solid: Manifold, min_volume: f64) -> Result<(Manifold, Debris), ManifoldError> {
+pub(crate) fn without_debris(
+    solid: Manifold,
+    min_volume: f64,
+) -> Result<(Manifold, Debris), ManifoldError> {
     let mesh = solid.to_mesh().mesh;
     let mut debris = Debris::default();
     let mut keep = vec![true; mesh.triangles.len()];
@@ -101,10 +108,71 @@ pub struct Fabrication {
     pub clearance: Clearance,
     /// Where the frame's tubes and balls touch as the map's edges and vertices do not.
     pub touches: FrameTouches,
+    /// The surface the print was built on, in the print's place.
+    pub surface: PrintSurface,
+    /// The sealed cavities of the print and the escape holes drilled into them.
+    pub drainage: Drainage,
+}
+
+/// The decorated surface as printed (mm, standing where the print stands), with the reach of
+/// the bodies around it: what escape holes are placed by.
+#[derive(Clone, Debug)]
+pub struct PrintSurface {
+    /// The surface, scaled and moved as the print.
+    pub surface: DecoratedSurface,
+    /// How far the tiles reach outward of the surface, mm.
+    pub outward: f64,
+    /// How far the tiles (or the paint) reach inward, mm.
+    pub inward: f64,
+    /// The edge tubes' radius, mm; None without tubes.
+    pub tube_radius: Option<f64>,
+    /// Segments around each tube and ball.
+    pub segments: u32,
+    /// The vertex balls' radius, mm.
+    pub ball_radius: f64,
 }
 
 /// Builds the print of a decorated surface with a profile; `style` overrides the profile's.
+/// Where the union encloses a sealed cavity the profile's process forbids, the profile's policy
+/// drills escape holes into it or builds the solid style instead ([`Fabrication::drainage`]
+/// says which).
 pub fn fabricate(
+    surface: &DecoratedSurface,
+    profile: &Profile,
+    style: Option<Style>,
+) -> Result<Fabrication, FabricateError> {
+    let built = fabricate_sealed(surface, profile, style)?;
+    if profile.cavities.sealed_ok {
+        return Ok(built);
+    }
+    let cavities = drain::sealed_cavities(&built.union.mesh);
+    if cavities.is_empty() {
+        return Ok(built);
+    }
+    match profile.cavities.policy {
+        CavityPolicy::Drill => drain::drill(built, cavities, profile),
+        CavityPolicy::Solid => {
+            let mut solid = fabricate_sealed(surface, profile, Some(Style::Solid))?;
+            solid.drainage = Drainage {
+                action: DrainAction::Solid,
+                cavities: cavities
+                    .iter()
+                    .map(|c| Cavity {
+                        volume: c.volume,
+                        genus: c.genus,
+                        holes: Vec::new(),
+                    })
+                    .collect(),
+                holes: Vec::new(),
+                replaced_style: Some(built.style),
+            };
+            Ok(solid)
+        }
+    }
+}
+
+/// The print as its style builds it, sealed cavities and all.
+fn fabricate_sealed(
     surface: &DecoratedSurface,
     profile: &Profile,
     style: Option<Style>,
@@ -232,6 +300,7 @@ pub fn fabricate(
                         colour: colour.clone(),
                         mesh: tiles.to_mesh().mesh,
                         expected_genus: vec![0; faces],
+                        expected_boundaries: faces,
                         manifold_volume: tiles.volume(),
                         debris,
                     })
@@ -246,6 +315,7 @@ pub fn fabricate(
                     colour: core_colour,
                     mesh: core.to_mesh().mesh,
                     expected_genus: vec![genus],
+                    expected_boundaries: 1,
                     manifold_volume: core.volume(),
                     debris: Debris::default(),
                 });
@@ -276,6 +346,10 @@ pub fn fabricate(
             Some(_) => vec![e - v + 1],
             None => vec![0; v as usize],
         },
+        expected_boundaries: match tubes {
+            Some(_) => 1,
+            None => v as usize,
+        },
         manifold_volume: frame_volume,
         debris: Debris::default(),
     });
@@ -303,6 +377,12 @@ pub fn fabricate(
             Style::Solid | Style::Painted => vec![genus],
             Style::Wire => vec![e - v + 1],
         },
+        // The shell's inside is a sealed cavity: a boundary component the profile may forbid.
+        expected_boundaries: match style {
+            Style::Shell if !profile.cavities.sealed_ok => 1,
+            Style::Shell => 2,
+            _ => 1,
+        },
         manifold_volume: union_volume,
         debris: Debris::default(),
     };
@@ -317,7 +397,16 @@ pub fn fabricate(
         for b in bodies.iter_mut().chain([&mut union]) {
             b.mesh.transform(1.0, shift);
         }
+        surface.mesh.transform(1.0, shift);
     }
+    let surface = PrintSurface {
+        surface,
+        outward: reach.outward.unwrap_or(0.0),
+        inward: reach.inward,
+        tube_radius: tubes,
+        segments,
+        ball_radius: r_ball,
+    };
     Ok(Fabrication {
         style,
         bodies,
@@ -326,6 +415,8 @@ pub fn fabricate(
         overlap_volume,
         clearance,
         touches,
+        surface,
+        drainage: Drainage::default(),
     })
 }
 
@@ -451,6 +542,14 @@ const JOINT_COS: f64 = 0.906;
 /// A joint ball whose faces lie a little outside the tube's rings, so that the tube's end caps
 /// lie inside it (the faces of a coarse ball cut well inside its radius).
 const JOINT_BALL: f64 = 1.05;
+
+/// How far the frame reaches from an edge's centre line, in tube radii: a ring in a bend is
+/// stretched by at most 1 / cos(half the sharpest turn a sweep takes, [`JOINT_COS`]), and a joint
+/// ball has radius [`JOINT_BALL`] over its inscribed fraction.
+pub(crate) fn frame_reach(segments: u32) -> f64 {
+    let ring = 1.0 / (JOINT_COS.acos() / 2.0).cos();
+    ring.max(JOINT_BALL / inscribed_fraction(segments))
+}
 
 /// How far the nearest face of a ball of `segments` lies from its centre, as a fraction of its
 /// radius: 0.92 at 8 segments, where the caps of a tube of the ball's radius poke out as slivers.

@@ -7,6 +7,7 @@
 //! - [`bodies`]: frame (tubes and balls), face tiles minus the frame, core, and their union
 //!   with each triangle's body through Manifold's original IDs;
 //! - [`clearance`]: how close non-incident edges and a face's boundary come at print scale;
+//! - [`drain`]: escape holes into sealed cavities, for processes that cannot print those;
 //! - [`mesh`], [`inspect`], [`report`]: watertight / 2-manifold / oriented / genus checks,
 //!   self-intersections and wall thickness (parry3d), as numbers per body;
 //! - [`export`], [`render`], [`package`]: STL, OBJ + MTL, 3MF, GLB, preview.png and the
@@ -15,6 +16,7 @@
 
 pub mod bodies;
 pub mod clearance;
+pub mod drain;
 pub mod export;
 pub mod import;
 pub mod inspect;

@@ -3,6 +3,7 @@
 
 use crate::decorated::Colour;
 use crate::fabricate::bodies::Fabrication;
+use crate::fabricate::drain::DrainAction;
 use crate::fabricate::export::{
     ColouredMesh, Part, glb, obj_and_mtl, write_3mf, write_3mf_parts, write_stl,
 };
@@ -197,6 +198,59 @@ pub fn write_print(
     Ok(target)
 }
 
+/// The sealed cavities and escape holes, when the print had any.
+fn drainage(s: &mut String, r: &BuildReport) {
+    let d = &r.checks.drainage;
+    if d.cavities.is_empty() {
+        return;
+    }
+    let c = &r.profile.cavities;
+    let what = match d.action {
+        DrainAction::Kept => "kept: the process prints them".to_string(),
+        DrainAction::Drilled => format!(
+            "escape holes drilled (the profile asks for {} of at least {} mm into each)",
+            c.holes, c.hole_diameter
+        ),
+        DrainAction::NoRoom => format!(
+            "**sealed**: no room for {} escape holes of {} mm clear of the frame",
+            c.holes, c.hole_diameter
+        ),
+        DrainAction::Solid => format!(
+            "printed in the solid style instead of {}",
+            d.replaced_style.map_or("–".to_string(), |s| s.to_string())
+        ),
+    };
+    let _ = writeln!(
+        s,
+        "\nSealed cavities of the {} style: {what}.\n",
+        d.replaced_style.unwrap_or(r.checks.style)
+    );
+    s.push_str("| cavity | volume mm³ | wall genus | holes |\n|---:|---:|---:|---|\n");
+    for (k, cavity) in d.cavities.iter().enumerate() {
+        let holes: Vec<String> = cavity.holes.iter().map(|h| h.to_string()).collect();
+        let _ = writeln!(
+            s,
+            "| {k} | {:.1} | {} | {} |",
+            cavity.volume,
+            cavity.genus,
+            holes.join(", ")
+        );
+    }
+    if d.holes.is_empty() {
+        return;
+    }
+    s.push_str("\n| hole | position mm | axis | diameter mm | rim diameter mm | length mm | face | cavity |\n|---:|---|---|---:|---:|---:|---:|---:|\n");
+    for (k, h) in d.holes.iter().enumerate() {
+        let [x, y, z] = h.position;
+        let [a, b, c] = h.axis;
+        let _ = writeln!(
+            s,
+            "| {k} | ({x:.2}, {y:.2}, {z:.2}) | ({a:.3}, {b:.3}, {c:.3}) | {:.2} | {:.2} | {:.2} | {} | {} |",
+            h.diameter, h.rim_diameter, h.length, h.face, h.cavity
+        );
+    }
+}
+
 fn yes(b: bool) -> &'static str {
     if b { "yes" } else { "**no**" }
 }
@@ -263,8 +317,8 @@ pub fn markdown(r: &BuildReport) -> String {
         );
     }
     s.push_str(
-        "| body | colour | triangles | Manifold | watertight | 2-manifold | oriented | genus expected | genus measured | self-intersections | min wall mm (thin area) | volume mm³ | area mm² | size mm |\n\
-         |---|---|---:|---|---|---|---|---|---|---:|---|---:|---:|---|\n",
+        "| body | colour | triangles | Manifold | watertight | 2-manifold | oriented | genus expected | genus measured | boundaries expected | boundaries measured | self-intersections | min wall mm (thin area) | volume mm³ | area mm² | size mm |\n\
+         |---|---|---:|---|---|---|---|---|---|---:|---:|---:|---|---:|---:|---|\n",
     );
     for b in r.checks.bodies.iter().chain([&r.checks.union]) {
         let size = b
@@ -284,7 +338,7 @@ pub fn markdown(r: &BuildReport) -> String {
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {:?} | {:?} | {} | {} | {:.1} | {:.1} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {:?} | {:?} | {} | {} | {} | {} | {:.1} | {:.1} | {} |",
             b.name,
             b.colour,
             b.triangles,
@@ -294,6 +348,8 @@ pub fn markdown(r: &BuildReport) -> String {
             yes(b.oriented),
             b.genus_expected,
             b.genus_measured,
+            b.boundaries_expected,
+            b.boundaries,
             b.self_intersections,
             wall,
             b.volume,
@@ -301,6 +357,7 @@ pub fn markdown(r: &BuildReport) -> String {
             size
         );
     }
+    drainage(&mut s, r);
     let t = &r.timings;
     let _ = writeln!(
         s,

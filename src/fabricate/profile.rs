@@ -83,6 +83,8 @@ pub struct Profile {
     pub tessellation: Tessellation,
     pub colours: Colours,
     pub limits: Limits,
+    /// Sealed hollows: whether the process prints them, and what `build` does where it does not.
+    pub cavities: Cavities,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -125,6 +127,58 @@ pub struct Colours {
 pub struct Limits {
     pub min_wall: f64,
     pub min_feature: f64,
+}
+
+/// What `build` does with a print whose union encloses a sealed cavity its process forbids.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CavityPolicy {
+    /// Drill escape holes from the outer skin into every cavity, through face tiles.
+    Drill,
+    /// Print the solid style instead, which has no cavity.
+    Solid,
+}
+
+/// A cavity policy that is neither `drill` nor `solid`.
+#[derive(Debug, Error, Clone, PartialEq, Eq)]
+#[error("unknown cavity policy `{0}`: expected `drill` or `solid`")]
+pub struct UnknownCavityPolicy(pub String);
+
+impl std::str::FromStr for CavityPolicy {
+    type Err = UnknownCavityPolicy;
+    fn from_str(s: &str) -> Result<CavityPolicy, UnknownCavityPolicy> {
+        match s {
+            "drill" => Ok(CavityPolicy::Drill),
+            "solid" => Ok(CavityPolicy::Solid),
+            other => Err(UnknownCavityPolicy(other.to_string())),
+        }
+    }
+}
+
+impl fmt::Display for CavityPolicy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(match self {
+            CavityPolicy::Drill => "drill",
+            CavityPolicy::Solid => "solid",
+        })
+    }
+}
+
+/// Sealed cavities: a hollow the print closes all round (the shell style's inside). FDM prints
+/// one as it prints air; resin stays liquid in it and the closed hollow sucks at the vat's film
+/// (cupping), and powder processes leave it full of powder, so their print services ask for
+/// escape holes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cavities {
+    /// Whether the process prints a sealed cavity as it is.
+    pub sealed_ok: bool,
+    /// What to do with a sealed cavity where `sealed_ok` is false.
+    pub policy: CavityPolicy,
+    /// Smallest diameter of an escape hole the process drains through, mm.
+    pub hole_diameter: f64,
+    /// Fewest escape holes into each cavity (one lets the content out, a second lets air in).
+    pub holes: u32,
 }
 
 impl Profile {
@@ -234,6 +288,13 @@ impl Profile {
             64.0,
         )?;
         plain("colours.limit", self.colours.limit as f64, 1.0, 16.0)?;
+        plain(
+            "cavities.hole_diameter",
+            self.cavities.hole_diameter,
+            1.0,
+            20.0,
+        )?;
+        plain("cavities.holes", self.cavities.holes as f64, 1.0, 8.0)?;
         Ok(())
     }
 }
@@ -253,6 +314,50 @@ mod tests {
         assert_eq!((sls.limits.min_wall, sls.limits.min_feature), (0.7, 1.0));
         assert_eq!(Profile::load("resin").unwrap().limits.min_wall, 0.5);
         assert_eq!(Profile::default_profile().name, DEFAULT_PROFILE);
+        // FDM prints a closed hollow; resin and powder need escape holes.
+        for (name, sealed_ok) in [
+            ("fdm-0.4mm", true),
+            ("preview", true),
+            ("resin", false),
+            ("sls-pa12", false),
+        ] {
+            assert_eq!(
+                Profile::load(name).unwrap().cavities.sealed_ok,
+                sealed_ok,
+                "{name}"
+            );
+        }
+        let resin = Profile::load("resin").unwrap().cavities;
+        assert!(resin.holes >= 2 && resin.hole_diameter >= 3.5, "{resin:?}");
+        let powder = sls.cavities;
+        assert!(
+            powder.holes >= 2 && powder.hole_diameter >= 5.0,
+            "{powder:?}"
+        );
+    }
+
+    #[test]
+    fn cavity_keys_are_range_checked_and_policies_parse() {
+        let e = with("hole_diameter = 3.5", "hole_diameter = 0.2")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("my.toml: cavities.hole_diameter = 0.2 ") && e.ends_with("1 ..= 20"),
+            "{e}"
+        );
+        let e = with("holes = 2", "holes = 0").unwrap_err().to_string();
+        assert!(
+            e.contains("cavities.holes = 0") && e.contains("1 ..= 8"),
+            "{e}"
+        );
+        let e = with("policy = \"drill\"", "policy = \"fill\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("my.toml: ") && e.contains("fill"), "{e}");
+        for policy in [CavityPolicy::Drill, CavityPolicy::Solid] {
+            assert_eq!(policy.to_string().parse::<CavityPolicy>(), Ok(policy));
+        }
+        assert!("fill".parse::<CavityPolicy>().is_err());
     }
 
     fn with(replace: &str, by: &str) -> Result<Profile, ProfileError> {

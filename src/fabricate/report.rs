@@ -3,6 +3,7 @@
 
 use crate::fabricate::bodies::{Body, Fabrication, Role};
 use crate::fabricate::clearance::{Clearance, FrameTouches};
+use crate::fabricate::drain::Drainage;
 use crate::fabricate::inspect::{WallThickness, self_intersections, wall_thickness};
 use crate::fabricate::manifold::Manifold;
 use crate::fabricate::mesh::{BoundingBox, MeshCheck};
@@ -32,6 +33,15 @@ pub struct BodyReport {
     pub genus_measured: Vec<i64>,
     pub genus_expected: Vec<i64>,
     pub genus_ok: bool,
+    /// Boundary components of the solid (the connected components of its surface).
+    pub boundaries: usize,
+    /// Boundary components the construction and the profile allow (a sealed cavity the profile
+    /// forbids is one too many).
+    pub boundaries_expected: usize,
+    /// Whether the two agree.
+    pub boundaries_ok: bool,
+    /// Volume of each sealed cavity (a boundary component facing inward), mm³.
+    pub cavities: Vec<f64>,
     /// Splinters below the smallest feature that the boolean left and the build removed.
     pub debris: crate::fabricate::bodies::Debris,
     /// Triangle pairs that cross or touch (pairs sharing a vertex skipped).
@@ -84,6 +94,15 @@ impl BodyReport {
             degenerate_triangles: check.degenerate_triangles,
             components: check.components.len(),
             genus_ok: genus_measured == genus_expected,
+            boundaries: check.components.len(),
+            boundaries_expected: body.expected_boundaries,
+            boundaries_ok: check.components.len() == body.expected_boundaries,
+            cavities: check
+                .components
+                .iter()
+                .filter(|c| c.volume < 0.0)
+                .map(|c| -c.volume)
+                .collect(),
             genus_measured,
             genus_expected,
             self_intersections: self_intersections(&body.mesh),
@@ -103,6 +122,7 @@ impl BodyReport {
             && self.two_manifold
             && self.oriented
             && self.genus_ok
+            && self.boundaries_ok
             && self.self_intersections == 0
     }
 
@@ -139,6 +159,154 @@ fn runs(genera: &[i64]) -> String {
     out.join(", ")
 }
 
+/// One failed check of a print.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Failure {
+    /// Manifold refuses the body's exported mesh.
+    Manifold {
+        /// The body.
+        body: String,
+        /// Manifold's error.
+        status: String,
+    },
+    /// The body is not a closed, consistently oriented 2-manifold.
+    NotClosed {
+        /// The body.
+        body: String,
+    },
+    /// The genera of the body's components differ from the construction's.
+    Genus {
+        /// The body.
+        body: String,
+        /// Measured, sorted.
+        measured: Vec<i64>,
+        /// Expected, sorted.
+        expected: Vec<i64>,
+    },
+    /// The body has other than the expected number of boundary components.
+    Boundaries {
+        /// The body.
+        body: String,
+        /// Boundary components measured.
+        measured: usize,
+        /// Boundary components expected.
+        expected: usize,
+        /// Volumes of its sealed cavities, mm³.
+        cavities: Vec<f64>,
+    },
+    /// Triangles of the body cross.
+    SelfIntersections {
+        /// The body.
+        body: String,
+        /// Crossing pairs.
+        pairs: usize,
+    },
+    /// Walls thinner than the profile's minimum.
+    ThinWalls {
+        /// The body.
+        body: String,
+        /// Triangles whose inward ray is too short.
+        triangles: usize,
+    },
+    /// The colour bodies overlap.
+    Overlap {
+        /// Σ body volumes − union volume, mm³.
+        volume: f64,
+    },
+}
+
+impl Failure {
+    /// The body that failed, if the failure is one body's.
+    pub fn body(&self) -> Option<&str> {
+        match self {
+            Failure::Manifold { body, .. }
+            | Failure::NotClosed { body }
+            | Failure::Genus { body, .. }
+            | Failure::Boundaries { body, .. }
+            | Failure::SelfIntersections { body, .. }
+            | Failure::ThinWalls { body, .. } => Some(body),
+            Failure::Overlap { .. } => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    /// What failed, without the body's name.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Manifold { status, .. } => write!(f, "Manifold {status}"),
+            Failure::NotClosed { .. } => write!(f, "not a closed oriented 2-manifold"),
+            Failure::Genus {
+                measured, expected, ..
+            } => write!(f, "genus [{}] for [{}]", runs(measured), runs(expected)),
+            Failure::Boundaries {
+                measured,
+                expected,
+                cavities,
+                ..
+            } => {
+                write!(f, "{measured} boundary components for {expected}")?;
+                if !cavities.is_empty() {
+                    let volumes: Vec<String> = cavities.iter().map(|v| format!("{v:.1}")).collect();
+                    write!(f, " (sealed cavities of {} mm³)", volumes.join(", "))?;
+                }
+                Ok(())
+            }
+            Failure::SelfIntersections { pairs, .. } => write!(f, "{pairs} self-intersections"),
+            Failure::ThinWalls { triangles, .. } => {
+                write!(f, "{triangles} triangles under the minimum wall")
+            }
+            Failure::Overlap { volume } => write!(f, "bodies overlap by {volume:.3} mm³"),
+        }
+    }
+}
+
+impl BodyReport {
+    /// This body's failed checks.
+    pub fn failures(&self) -> Vec<Failure> {
+        let body = self.name.clone();
+        let mut out = Vec::new();
+        if self.manifold_status != "ok" {
+            out.push(Failure::Manifold {
+                body: body.clone(),
+                status: self.manifold_status.clone(),
+            });
+        }
+        if !(self.watertight && self.two_manifold && self.oriented) {
+            out.push(Failure::NotClosed { body: body.clone() });
+        }
+        if !self.genus_ok {
+            out.push(Failure::Genus {
+                body: body.clone(),
+                measured: self.genus_measured.clone(),
+                expected: self.genus_expected.clone(),
+            });
+        }
+        if !self.boundaries_ok {
+            out.push(Failure::Boundaries {
+                body: body.clone(),
+                measured: self.boundaries,
+                expected: self.boundaries_expected,
+                cavities: self.cavities.clone(),
+            });
+        }
+        if self.self_intersections > 0 {
+            out.push(Failure::SelfIntersections {
+                body: body.clone(),
+                pairs: self.self_intersections,
+            });
+        }
+        if self.walls_judged() && !self.walls_ok() {
+            out.push(Failure::ThinWalls {
+                body,
+                triangles: self.wall.thin_triangles,
+            });
+        }
+        out
+    }
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct FabricationReport {
     pub style: Style,
@@ -150,43 +318,38 @@ pub struct FabricationReport {
     pub clearance: Clearance,
     /// Where the frame's tubes and balls touch as the map's edges and vertices do not.
     pub touches: FrameTouches,
+    /// The sealed cavities and the escape holes drilled into them.
+    pub drainage: Drainage,
     pub passed: bool,
 }
 
 impl FabricationReport {
+    /// Every failed check, body by body, then the overlap.
+    pub fn failure_list(&self) -> Vec<Failure> {
+        let mut out: Vec<Failure> = self
+            .bodies
+            .iter()
+            .chain([&self.union])
+            .flat_map(BodyReport::failures)
+            .collect();
+        if overlapping(self.overlap_volume, self.union.volume) {
+            out.push(Failure::Overlap {
+                volume: self.overlap_volume,
+            });
+        }
+        out
+    }
+
     /// What failed, in a line: each failing body with its failed checks (empty when passed).
     pub fn failures(&self) -> String {
         let mut out: Vec<String> = Vec::new();
-        for b in self.bodies.iter().chain([&self.union]) {
-            let mut why: Vec<String> = Vec::new();
-            if b.manifold_status != "ok" {
-                why.push(format!("Manifold {}", b.manifold_status));
-            }
-            if !(b.watertight && b.two_manifold && b.oriented) {
-                why.push("not a closed oriented 2-manifold".into());
-            }
-            if !b.genus_ok {
-                why.push(format!(
-                    "genus [{}] for [{}]",
-                    runs(&b.genus_measured),
-                    runs(&b.genus_expected)
-                ));
-            }
-            if b.self_intersections > 0 {
-                why.push(format!("{} self-intersections", b.self_intersections));
-            }
-            if b.walls_judged() && !b.walls_ok() {
-                why.push(format!(
-                    "{} triangles under the minimum wall",
-                    b.wall.thin_triangles
-                ));
-            }
-            if !why.is_empty() {
-                out.push(format!("{}: {}", b.name, why.join(", ")));
-            }
-        }
-        if overlapping(self.overlap_volume, self.union.volume) {
-            out.push(format!("bodies overlap by {:.3} mm³", self.overlap_volume));
+        let list = self.failure_list();
+        for group in list.chunk_by(|a, b| a.body() == b.body()) {
+            let why: Vec<String> = group.iter().map(Failure::to_string).collect();
+            out.push(match group[0].body() {
+                Some(body) => format!("{body}: {}", why.join(", ")),
+                None => why.join(", "),
+            });
         }
         out.join("; ")
     }
@@ -223,6 +386,7 @@ impl FabricationReport {
             overlap_volume: f.overlap_volume,
             clearance: f.clearance,
             touches: f.touches.clone(),
+            drainage: f.drainage.clone(),
             passed,
         }
     }
