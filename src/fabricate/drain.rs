@@ -349,6 +349,11 @@ struct Bore {
 /// torus tube of 10 mm radius (T44-b-0 at 60 mm) is flat enough across a 3.5 mm hole.
 const FLATNESS: f64 = 0.75;
 
+/// Samples along each side of a triangle where the flatness under a hole is checked: the surface
+/// meshes of the space models have triangles as wide as a hole (R5.6 at 60 mm), and a hole across
+/// a fold between two of them had no vertex under it (44 triangles of walls under 0.5 mm).
+const FLATNESS_SAMPLES: usize = 8;
+
 /// How much a countersink widens per unit of depth. A straight hole's wall faces along the
 /// layers it cuts, and where a layer curves away, the inward ray from a sliver at the rim leaves
 /// through the layer within a hair, read as a wall thinner than the limit (2 triangles of 0.01
@@ -511,15 +516,23 @@ impl<'a> Ground<'a> {
             })
             .filter(|&t| segment_triangle_distance(from, to, mesh.corners(t)) < width)
             .collect();
-        // Every vertex under the countersinks lies within the flatness of the tangent plane.
+        // The surface under the countersinks lies within the flatness of the tangent plane:
+        // sampled across each triangle, as a coarse mesh has no vertex under the hole.
         let sag = FLATNESS * bore.layer;
+        let steps = FLATNESS_SAMPLES;
         for &t in &near {
-            for v in mesh.triangles[t] {
-                let d = mesh.positions[v as usize] - site.point;
-                let along = d.dot(site.axis);
-                let radial = (d - site.axis * along).length();
-                if radial < bore.rim && along.abs() > sag {
-                    return false;
+            let [a, b, c] = mesh.corners(t);
+            for i in 0..=steps {
+                for j in 0..=steps - i {
+                    let x = a
+                        + (b - a) * (i as f64 / steps as f64)
+                        + (c - a) * (j as f64 / steps as f64);
+                    let d = x - site.point;
+                    let along = d.dot(site.axis);
+                    let radial = (d - site.axis * along).length();
+                    if radial < bore.rim && along.abs() > sag {
+                        return false;
+                    }
                 }
             }
         }
