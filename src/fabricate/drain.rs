@@ -345,9 +345,10 @@ struct Bore {
 /// How far the surface under a hole's countersinks may stray from its tangent plane there, as a
 /// fraction of the tiles' reach: the countersinks reach their full width half as far again
 /// beyond that (for the sag between the vertices sampled), so both layers meet the sloping
-/// walls, not the narrow waist or the straight ends. At 0.75 of the resin profile's 0.6 mm, a
-/// torus tube of 10 mm radius (T44-b-0 at 60 mm) is flat enough across a 3.5 mm hole.
-const FLATNESS: f64 = 0.75;
+/// walls, not the narrow waist or the straight ends. At the whole 0.6 mm of the resin profile,
+/// a torus tube of 10 mm radius (T44-b-0 at 60 mm), faceted in 16 around, is flat enough across
+/// a 3.5 mm hole (at 0.75 T44-1-0's facets, 22.5° apart, were not).
+const FLATNESS: f64 = 1.0;
 
 /// Samples along each side of a triangle where the flatness under a hole is checked: the surface
 /// meshes of the space models have triangles as wide as a hole (R5.6 at 60 mm), and a hole across
@@ -358,7 +359,7 @@ const FLATNESS_SAMPLES: usize = 8;
 /// layers it cuts, and where a layer curves away, the inward ray from a sliver at the rim leaves
 /// through the layer within a hair, read as a wall thinner than the limit (2 triangles of 0.01
 /// mm on T44-1-0 at 60 mm); a sloping wall faces into the tile, steeper than any layer within
-/// [`FLATNESS`] of a tangent plane across the hole (slope below 0.4 for the resin profile).
+/// [`FLATNESS`] of a tangent plane across the hole (slope below 0.5 for the resin profile).
 const COUNTERSINK_SLOPE: f64 = 0.5;
 
 impl Bore {
