@@ -24,6 +24,9 @@ pub enum FailedCheck {
     NotClosed,
     /// A body's components have other genera than its construction predicts.
     Genus,
+    /// A body has other than the expected number of boundary components (a sealed cavity its
+    /// profile forbids).
+    Boundaries,
     /// A body's triangles cross each other.
     SelfIntersections,
     /// The union or the frame has walls under the profile's minimum.
@@ -95,6 +98,9 @@ struct ReportBody {
     two_manifold: bool,
     oriented: bool,
     genus_ok: bool,
+    /// Absent from reports written before the boundary check, which all passed it.
+    #[serde(default = "passed_by_default")]
+    boundaries_ok: bool,
     self_intersections: usize,
     wall: ReportWall,
     volume: f64,
@@ -103,6 +109,10 @@ struct ReportBody {
 #[derive(Deserialize)]
 struct ReportWall {
     thin_triangles: usize,
+}
+
+fn passed_by_default() -> bool {
+    true
 }
 
 /// Overlap beyond rounding, as the report judges it: relative 1e-5 of the union's volume.
@@ -121,6 +131,7 @@ impl Report {
                     FailedCheck::NotClosed,
                 ),
                 (!b.genus_ok, FailedCheck::Genus),
+                (!b.boundaries_ok, FailedCheck::Boundaries),
                 (b.self_intersections > 0, FailedCheck::SelfIntersections),
                 (
                     judged_walls && b.wall.thin_triangles > 0,
@@ -291,7 +302,7 @@ mod tests {
         let body = |role: &str| {
             serde_json::json!({
                 "role": role, "manifold_status": "ok", "watertight": true, "two_manifold": true,
-                "oriented": true, "genus_ok": true, "self_intersections": 0,
+                "oriented": true, "genus_ok": true, "boundaries_ok": true, "self_intersections": 0,
                 "wall": { "thin_triangles": 0 }, "volume": 100.0
             })
         };
@@ -310,7 +321,7 @@ mod tests {
     #[test]
     fn each_failure_of_a_report_is_named_once_and_only_it() {
         assert_eq!(failed(passing()), vec![]);
-        let cases: [(&str, &str, serde_json::Value, Option<FailedCheck>); 7] = [
+        let cases: [(&str, &str, serde_json::Value, Option<FailedCheck>); 8] = [
             (
                 "union",
                 "manifold_status",
@@ -330,6 +341,12 @@ mod tests {
                 Some(FailedCheck::NotClosed),
             ),
             ("tiles", "genus_ok", false.into(), Some(FailedCheck::Genus)),
+            (
+                "union",
+                "boundaries_ok",
+                false.into(),
+                Some(FailedCheck::Boundaries),
+            ),
             (
                 "union",
                 "self_intersections",
