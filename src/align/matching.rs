@@ -114,9 +114,22 @@ pub fn matches(surface: &Surface, index: &TargetIndex) -> Vec<Match> {
         return Vec::new();
     };
     let group = &surface.group;
+    let classes = genus_zero_classes(surface, max_order);
+    matches_among(group, classes, index, |x| group.word(x).to_string())
+}
+
+/// The targets of `index` that one of `classes` (subgroups of `group` with their signatures)
+/// matches by |H|, signature and fingerprint, each H_S's generators spelled by `word`; ordered by
+/// target id.
+fn matches_among(
+    group: &Group,
+    classes: Vec<(factor::SubgroupClass, factor::Signature)>,
+    index: &TargetIndex,
+    word: impl Fn(crate::group::Element) -> String,
+) -> Vec<Match> {
     let orders = index.orders();
     let mut found = Vec::new();
-    for (class, signature) in genus_zero_classes(surface, max_order) {
+    for (class, signature) in classes {
         let h = &class.subgroup;
         if orders.binary_search(&h.order()).is_err() {
             continue;
@@ -130,11 +143,7 @@ pub fn matches(surface: &Surface, index: &TargetIndex) -> Vec<Match> {
                 signature: t.signature.clone(),
                 structure: structure(&fp),
                 fingerprint: fp.clone(),
-                map_subgroup: h
-                    .generators
-                    .iter()
-                    .map(|&x| group.word(x).to_string())
-                    .collect(),
+                map_subgroup: h.generators.iter().map(|&x| word(x)).collect(),
                 conjugates: class.conjugates,
                 target_index: i,
                 subgroup: h.clone(),
@@ -175,35 +184,8 @@ pub fn dart_matches(map: &ChiralMap<'_>, index: &TargetIndex) -> Vec<Match> {
         return Vec::new();
     };
     let group = &map.group;
-    let orders = index.orders();
-    let mut found = Vec::new();
-    for (class, signature) in dart_genus_zero_classes(map, max_order) {
-        let h = &class.subgroup;
-        if orders.binary_search(&h.order()).is_err() {
-            continue;
-        }
-        let fp = Fingerprint::of(group, h);
-        for &i in index.lookup(h.order(), &signature.orders, &fp) {
-            let t = &index.targets[i];
-            found.push(Match {
-                target: t.id.clone(),
-                h_order: t.h_order,
-                signature: t.signature.clone(),
-                structure: structure(&fp),
-                fingerprint: fp.clone(),
-                map_subgroup: h
-                    .generators
-                    .iter()
-                    .map(|&x| column_word(&group.word(x)))
-                    .collect(),
-                conjugates: class.conjugates,
-                target_index: i,
-                subgroup: h.clone(),
-            });
-        }
-    }
-    found.sort_by(|a, b| a.target.cmp(&b.target));
-    found
+    let classes = dart_genus_zero_classes(map, max_order);
+    matches_among(group, classes, index, |x| column_word(&group.word(x)))
 }
 
 /// The matches of a catalogue map (or dual) on the targets of its genus.
