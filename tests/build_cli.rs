@@ -68,7 +68,10 @@ fn maps_without_a_space_model_and_bad_options_are_clear_errors() {
     assert!(stderr.contains("no profile named \"laser\""), "{stderr}");
     let (code, _, stderr) = regmap(&["build", "cube", "--style", "lattice"]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("allowed shell, solid, wire"), "{stderr}");
+    assert!(
+        stderr.contains("possible values: shell, solid, wire, painted"),
+        "{stderr}"
+    );
     let (code, _, stderr) = regmap(&["build", "R3.1", "--target", "tetrus/no-such"]);
     assert_eq!(code, 2);
     assert!(

@@ -34,9 +34,9 @@ pub struct BuildArgs {
     /// Print profile: fdm-0.4mm (default), resin, sls-pa12, preview, or a path to a .toml file.
     #[arg(long, default_value = DEFAULT_PROFILE)]
     profile: String,
-    /// Body style, overriding the profile's: shell, solid, wire or painted.
-    #[arg(long)]
-    style: Option<String>,
+    /// Body style, overriding the profile's.
+    #[arg(long, value_enum)]
+    style: Option<Style>,
     /// Output folder; the files go to OUT/NAME/.
     #[arg(long, default_value = "output")]
     out: PathBuf,
@@ -72,15 +72,7 @@ fn ms(since: Instant) -> f64 {
 
 pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let profile = Profile::load(&args.profile).map_err(|e| CliError::input(e.to_string()))?;
-    let style = match &args.style {
-        None => None,
-        Some(s) => Some(Style::parse(s).ok_or_else(|| {
-            CliError::input(format!(
-                "--style {s:?}: allowed shell, solid, wire, painted"
-            ))
-        })?),
-    };
-    let (report, dir) = build_print(&args.name, profile, style, &args.out, &args.models)?;
+    let (report, dir) = build_print(&args.name, profile, args.style, &args.out, &args.models)?;
     let passed = report.checks.passed;
     // One line per body: the watertightness table CI prints.
     for b in report.checks.bodies.iter().chain([&report.checks.union]) {

@@ -17,8 +17,9 @@ pub const SHIPPED: [(&str, &str); 4] = [
 /// The profile `regmap build` uses when none is given.
 pub const DEFAULT_PROFILE: &str = "fdm-0.4mm";
 
-/// How a print is made of bodies (docs/design.md §10).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// How a print is made of bodies (docs/design.md §10). Its names are the profiles' and
+/// `--style`'s: `shell`, `solid`, `wire`, `painted`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Style {
     /// The surface thickened both ways, each map face a coloured tile, edges as tubes.
@@ -30,19 +31,6 @@ pub enum Style {
     /// The filled handlebody with each face's colour painted on as a skin, edges where colours
     /// meet, vertices as balls of the tube radius: no tubes to crowd where faces are narrow.
     Painted,
-}
-
-impl Style {
-    /// The style named `shell`, `solid`, `wire` or `painted`, if `text` is one.
-    pub fn parse(text: &str) -> Option<Style> {
-        match text {
-            "shell" => Some(Style::Shell),
-            "solid" => Some(Style::Solid),
-            "wire" => Some(Style::Wire),
-            "painted" => Some(Style::Painted),
-            _ => None,
-        }
-    }
 }
 
 impl fmt::Display for Style {
