@@ -490,16 +490,7 @@ impl ChiralMap<'_> {
                     dart_of[cell as usize] = dart as u32;
                 }
             }
-            let perms: Vec<Vec<Element>> = lefts
-                .iter()
-                .map(|left| {
-                    dart_of
-                        .iter()
-                        .map(|&d| points.class_of[left[d as usize] as usize])
-                        .collect()
-                })
-                .collect();
-            let orbits = Partition::orbits(points.classes, &perms);
+            let orbits = crate::factor::point_orbits_of(points, &lefts);
             point_orbits += orbits.classes;
             let mut first = vec![u32::MAX; orbits.classes];
             for (cell, &orbit) in orbits.class_of.iter().enumerate() {

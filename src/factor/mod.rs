@@ -118,7 +118,7 @@ pub fn signature(surface: &Surface, h: &Subgroup) -> Signature {
 }
 
 /// Orbits of H (acting on the left) on the points of one corner type.
-fn point_orbits_of(points: &Partition, lefts: &[Vec<Element>]) -> Partition {
+pub(crate) fn point_orbits_of(points: &Partition, lefts: &[Vec<Element>]) -> Partition {
     let mut representative = vec![u32::MAX; points.classes];
     for (tile, &point) in points.class_of.iter().enumerate() {
         if representative[point as usize] == u32::MAX {
