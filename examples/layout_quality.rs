@@ -3,8 +3,8 @@
 //! and the smallest angle between edges at a vertex:
 //! `cargo run --release --example layout_quality -- DIR/NAME/surface.obj P Q`.
 
+use regmap::clearance::Clearance;
 use regmap::decorated::DecoratedSurface;
-use regmap::fabricate::clearance::Clearance;
 use regmap::mapping::SpaceModel;
 use regmap::mapping::model::face_area_spread;
 use regmap::mapping::quality::min_vertex_angle_ratio;

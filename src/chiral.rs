@@ -14,10 +14,10 @@
 //! the Cayley graph. The code path also runs on reflexible entries (their G⁺ from the same
 //! relators), which is how the tests check these conventions against the flag groups.
 
-use crate::align::isomorphism::extend;
 use crate::catalog::conder::parse_relator;
 use crate::catalog::{MapRef, Source};
 use crate::colouring::{FaceColouring, coset_colourings};
+use crate::group::isomorphism::extend;
 use crate::group::{
     Element, EnumerationError, EnumerationLimits, Fingerprint, Gen, Group, Partition, Word,
     enumerate_with_inverses,

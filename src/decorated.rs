@@ -3,7 +3,7 @@
 //! vertices (docs/design.md §10). Built here for the genus-0 and genus-1 maps whose space models are
 //! the sphere and the torus themselves; the space-model stage produces the same structure.
 
-use crate::fabricate::mesh::{MeshCheck, TriMesh};
+use crate::mesh::{MeshCheck, TriMesh};
 use glam::DVec3;
 use serde::Serialize;
 use std::collections::{BTreeSet, HashMap};

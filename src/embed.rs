@@ -7,6 +7,7 @@
 //! plane (z = 0) for the torus; `to_space` takes them into 3D with a unit normal.
 
 use crate::group::{Group, Word};
+use crate::tolerance::{ROUNDING, SAME_MATRIX};
 use glam::{DMat2, DMat3, DVec2, DVec3};
 use std::f64::consts::PI;
 use thiserror::Error;
@@ -91,8 +92,8 @@ fn reflection_through(normal: DVec3, point: DVec3) -> Motion {
 pub fn embed(group: &Group, p: u32, q: u32, relators: &[Word]) -> Result<Embedding, EmbedError> {
     let (pf, qf) = (p as f64, q as f64);
     let curvature = 1.0 / pf + 1.0 / qf - 0.5;
-    let spherical = curvature > 1e-12;
-    if curvature < -1e-12 {
+    let spherical = curvature > ROUNDING;
+    if curvature < -ROUNDING {
         return Err(EmbedError::Hyperbolic { p, q });
     }
     let (m, n, o) = if spherical {
@@ -176,7 +177,7 @@ fn torus_surface(
         .0
         .iter()
         .fold(identity, |acc, &s| acc.then(&reflections[s as usize]));
-    if (t.linear - DMat3::IDENTITY).abs_diff_eq(DMat3::ZERO, 1e-9) {
+    if (t.linear - DMat3::IDENTITY).abs_diff_eq(DMat3::ZERO, SAME_MATRIX) {
         let v = DVec2::new(t.shift.x, t.shift.y);
         let angle = 2.0 * PI / turn as f64;
         let w = DMat2::from_angle(angle) * v;
@@ -237,7 +238,7 @@ impl BaseSurface {
         };
         let (t0, t1) = (tangent(toward), tangent(then));
         let across = t1 - t0 * t0.dot(t1);
-        let dir = if across.length() < 1e-12 {
+        let dir = if across.length() < ROUNDING {
             t0
         } else {
             let angle = across.length().atan2(t0.dot(t1)) * fraction;

@@ -19,9 +19,15 @@
 //! - [`align`]: target regions placed in a map's hyperbolic plane, proven by an isomorphism;
 //! - [`mapping`]: the aligned target mesh cut along the map and copied to every face;
 //! - [`verify`]: proof from a space-model file alone that it carries the named map;
+//! - [`mesh`]: indexed triangle meshes and their checks (closed, oriented, genus,
+//!   self-intersections), shared by the target meshes, the decorated surface and the solids;
 //! - [`decorated`]: a closed mesh carrying a map (faces, colours, edge polylines, vertices);
+//! - [`clearance`]: how close a decorated surface's edges and faces come at print scale;
 //! - [`fabricate`]: print profiles, solids through Manifold, checks and exports;
-//! - [`gallery`]: the static web site of every model (index, pages, WebGL viewer).
+//! - [`selection`]: which of a map's space models is printed, and in which style: layouts
+//!   ranked by clearance, tried in turn, painted when no frame fits;
+//! - [`gallery`]: the static web site of every model (index, pages, WebGL viewer);
+//! - [`tolerance`]: every tolerance, each with why it has its size.
 //!
 //! # Example
 //!
@@ -62,6 +68,7 @@ pub mod align;
 pub mod allowance;
 pub mod catalog;
 pub mod chiral;
+pub mod clearance;
 pub mod colouring;
 pub mod decorated;
 pub mod embed;
@@ -71,9 +78,12 @@ pub mod gallery;
 pub mod geometry;
 pub mod group;
 pub mod mapping;
+pub mod mesh;
 pub mod plane;
 pub mod regular;
+pub mod selection;
 pub mod surface;
 pub mod target;
 pub mod target_mesh;
+pub mod tolerance;
 pub mod verify;

@@ -733,7 +733,7 @@ mod tests {
         for t in &mesh.triangles {
             let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
             assert!(
-                (b - a).cross(c - a).length() > 1e-12,
+                (b - a).cross(c - a).length() > crate::tolerance::ROUNDING,
                 "{label}: degenerate triangle"
             );
         }
@@ -784,12 +784,12 @@ mod tests {
                     "{label}"
                 );
                 assert!(mesh.signed_volume() > 0.0, "{label}: faces point inward");
-                let solid = crate::fabricate::mesh::TriMesh {
+                let solid = crate::mesh::TriMesh {
                     positions: mesh.positions.clone(),
                     triangles: mesh.triangles.clone(),
                 };
                 assert_eq!(
-                    crate::fabricate::inspect::self_intersections(&solid),
+                    crate::mesh::inspect::self_intersections(&solid),
                     0,
                     "{label}"
                 );

@@ -3,8 +3,8 @@
 //! no two triangles crossing (parry3d).
 
 use regmap::catalog::Catalogue;
-use regmap::fabricate::inspect::self_intersections;
-use regmap::fabricate::mesh::TriMesh;
+use regmap::mesh::TriMesh;
+use regmap::mesh::inspect::self_intersections;
 use regmap::target::{TargetLimits, TargetSurface, targets};
 use regmap::target_mesh::{MeshParams, target_faces, target_mesh_of};
 use regmap::verify::topology::Fans;

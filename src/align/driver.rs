@@ -12,10 +12,10 @@
 
 use super::chain::{Chain, Regions, chain, star_vector};
 use super::cut::{CutLimits, cut_chains};
-use super::isomorphism::extend;
 use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
 use crate::allowance::{past, spend};
 use crate::factor::{RegionLimits, regions_where};
+use crate::group::isomorphism::extend;
 use crate::group::{Element, Group, Subgroup};
 use crate::surface::Surface;
 use crate::target::{Target, TargetSurface};

@@ -4,7 +4,6 @@
 pub mod chain;
 pub mod cut;
 pub mod driver;
-pub mod isomorphism;
 pub mod matching;
 pub mod search;
 

@@ -8,10 +8,13 @@
 //! (y_n = (y₁⋯y_{n−1})⁻¹ must be a rotation about a corner). The region is the chain polygon
 //! B₁ B₂ … B_n B′_{n−1} … B′₂ with B′_k = (y₁⋯y_{k−1})(B_k), required convex in the Klein model.
 
-use super::isomorphism::{Isomorphism, extend};
 use crate::allowance::{past, spend};
 use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
+use crate::group::isomorphism::{Isomorphism, extend};
 use crate::group::{Element, Group, Word};
+use crate::tolerance::{
+    CORNER_KEY, DIVISOR_FLOOR, EXACT_ZERO, RADIUS_SLACK, ROUNDING, SAME_ISOMETRY, STRICT_MARGIN,
+};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -156,7 +159,9 @@ impl Alignment {
         let geometry = first.rotation.geometry;
         let identity = Isometry::identity(geometry);
         let add = |t: Isometry, out: &mut Vec<Isometry>| {
-            if !t.approx_eq(&identity, 1e-7) && !out.iter().any(|u| u.approx_eq(&t, 1e-7)) {
+            if !t.approx_eq(&identity, SAME_ISOMETRY)
+                && !out.iter().any(|u| u.approx_eq(&t, SAME_ISOMETRY))
+            {
                 out.push(t);
             }
         };
@@ -222,7 +227,7 @@ fn interior_samples(klein_polygon: &[(f64, f64)], count: usize) -> Vec<Complex> 
     (0..count)
         .map(|_| {
             let weights: Vec<f64> = klein_polygon.iter().map(|_| next().powi(3)).collect();
-            let sum: f64 = weights.iter().sum::<f64>().max(1e-300);
+            let sum: f64 = weights.iter().sum::<f64>().max(DIVISOR_FLOOR);
             let (mut x, mut y) = (0.0, 0.0);
             for (w, p) in weights.iter().zip(klein_polygon) {
                 x += w / sum * p.0;
@@ -241,7 +246,7 @@ fn strictly_inside(polygon: &[(f64, f64)], z: (f64, f64)) -> bool {
     let n = polygon.len();
     (0..n).all(|i| {
         let (p, q) = (polygon[i], polygon[(i + 1) % n]);
-        cross(p, q, z) > 1e-9 * length(p, q).max(1e-12)
+        cross(p, q, z) > STRICT_MARGIN * length(p, q).max(ROUNDING)
     })
 }
 
@@ -332,7 +337,7 @@ pub fn corner_candidates(group: &Group, triangle: &Triangle, radius: f64) -> Vec
         .iter()
         .map(|&c| triangle.geometry.distance(triangle.centre, c))
         .fold(0.0, f64::max);
-    corners_reached(group, triangle, radius, radius + farthest + 1e-9)
+    corners_reached(group, triangle, radius, radius + farthest + RADIUS_SLACK)
 }
 
 /// Corners within `radius`, walking the triangles whose centres lie within `reach`.
@@ -344,7 +349,12 @@ pub(super) fn corners_reached(
 ) -> Vec<CornerPoint> {
     let geometry = triangle.geometry;
     let orders = [triangle.p, triangle.q, 2];
-    let key = |z: Complex| ((z.re * 1e9).round() as i64, (z.im * 1e9).round() as i64);
+    let key = |z: Complex| {
+        (
+            (z.re * CORNER_KEY).round() as i64,
+            (z.im * CORNER_KEY).round() as i64,
+        )
+    };
     let mut seen_triangles = std::collections::HashSet::new();
     let mut corners: HashMap<(i64, i64), CornerPoint> = HashMap::new();
     let mut queue = std::collections::VecDeque::new();
@@ -493,10 +503,10 @@ fn elliptic_fixed_point(y: &Isometry) -> Option<Complex> {
         return None;
     }
     let (a, b) = (y.alpha, y.beta);
-    if a.re.abs() >= 1.0 - 1e-12 {
+    if a.re.abs() >= 1.0 - ROUNDING {
         return None;
     }
-    if b.abs() < 1e-14 {
+    if b.abs() < EXACT_ZERO {
         return Some(Complex::ZERO);
     }
     // β̄z² + (ᾱ − α)z − β = 0 has the roots i(Im α ± √(Im²α − |β|²))/β̄; take the one inside.

@@ -1,6 +1,6 @@
-use super::isomorphism::extend;
 use super::*;
 use crate::catalog::Catalogue;
+use crate::group::isomorphism::extend;
 use crate::group::{Element, EnumerationLimits, Group, Word};
 use crate::regular::RegularMap;
 

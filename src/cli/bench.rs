@@ -301,9 +301,8 @@ fn print_backend_table(reports: &[BuildBenchReport]) -> Result<(), CliError> {
 }
 
 fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
-    use regmap::mapping::model::{
-        ModelOptions, StageTimes, build_on_some_target, build_on_target, targets_of_genus,
-    };
+    use regmap::mapping::model::{ModelOptions, StageTimes, build_on_target, targets_of_genus};
+    use regmap::selection::build_on_some_target;
     let map = Catalogue::shipped().find(&args.name)?;
     super::refuse_chiral(map, "a space model")?;
     let options = ModelOptions::default();

@@ -2,17 +2,11 @@
 
 use super::CliError;
 use regmap::catalog::Catalogue;
-use regmap::decorated::DecoratedSurface;
-use regmap::fabricate::bodies::{fabricate, print_scale};
-use regmap::fabricate::clearance::FrameTouches;
 use regmap::fabricate::drain::{DrainAction, Drainage};
-use regmap::fabricate::package::{BuildReport, Timings, peak_memory_mib, write_print};
+use regmap::fabricate::package::{BuildReport, write_print};
 use regmap::fabricate::profile::{DEFAULT_PROFILE, Profile, Style};
-use regmap::fabricate::report::FabricationReport;
-use regmap::mapping::model::{
-    BuiltModel, LayoutScore, ModelOptions, build_on_some_target, build_ranked, targets_of_genus,
-};
-use regmap::regular::RegularMap;
+use regmap::mapping::model::ModelOptions;
+use regmap::selection::{PrintEvent, PrintRequest, print_map};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -64,10 +58,6 @@ impl ModelChoice {
             ..Default::default()
         }
     }
-}
-
-fn ms(since: Instant) -> f64 {
-    since.elapsed().as_secs_f64() * 1e3
 }
 
 pub fn run(args: BuildArgs) -> Result<(), CliError> {
@@ -169,195 +159,80 @@ fn tell_drainage(d: &Drainage, profile: &Profile) {
     }
 }
 
-/// Builds, checks and writes the print of one map into `out/NAME/`; the report says whether the
-/// checks passed (a failed check is no error here: the files are written for inspection).
+/// Builds, checks and writes the print of one map into `out/NAME/`, telling on standard error
+/// which layouts were tried; the report says whether the checks passed (a failed check is no
+/// error here: the files are written for inspection).
 pub(super) fn build_print(
     name: &str,
     profile: Profile,
-    mut style: Option<Style>,
+    style: Option<Style>,
     out: &Path,
     choice: &ModelChoice,
 ) -> Result<(BuildReport, PathBuf), CliError> {
-    let mut timings = Timings::default();
-    let started = Instant::now();
     let map = Catalogue::shipped().find(name)?;
     super::refuse_chiral(map, "a print")?;
-    let facts = RegularMap::build(map)?.facts();
-    timings.group_ms = ms(started);
-    timings.peak_memory_mib.group = peak_memory_mib();
-
-    let started = Instant::now();
-    // Genus ≥ 2: the space models of the mapping stage, best layout first, and should a print
-    // fail a check, others (the layout score sees clearance and angles, not where tubes pass
-    // through the tiles of a narrow tunnel or bend tighter than their radius).
-    let targets = match map.genus() {
-        genus @ (0 | 1) => {
-            if choice.target.is_some() {
-                return Err(CliError::input(format!(
-                    "--target: {name} has genus {genus}, printed from its own tiling; targets \
-                     are for maps of genus 2 and more"
-                )));
-            }
-            None
-        }
-        genus => {
-            let mut targets = targets_of_genus(genus as i64);
-            if let Some(id) = &choice.target {
-                targets.retain(|(_, t)| &t.id == id);
-                if targets.is_empty() {
-                    return Err(CliError::input(format!(
-                        "--target {id}: no target of genus {genus} has this id; \
-                         `regmap targets --genus {genus}` lists them"
-                    )));
-                }
-            }
-            Some(targets)
-        }
+    let request = PrintRequest {
+        map,
+        profile: &profile,
+        style,
+        options: choice.options(),
+        target: choice.target.as_deref(),
     };
-    let layouts: Vec<BuiltModel> = match &targets {
-        Some(targets) => {
-            super::showing_targets(name, |progress| {
-                build_ranked(map, choice.options(), targets, progress)
-            })
-            .map_err(|no| CliError::input(format!("{name} has no space model: {}", no.error)))?
-            .0
-        }
-        None => Vec::new(),
-    };
-    let surface_of = |built: &BuiltModel| {
-        DecoratedSurface::from_space_model(
-            &facts.name,
-            map.genus(),
-            (facts.p, facts.q),
-            &built.model,
-            profile.colours.limit as usize,
-        )
-    };
-    // Why a layout cannot pass, seen before any boolean: scaled to the whole print size (more
-    // than its surface gets), its edges leave less room than the tubes; or, at the scale it
-    // prints at, its tubes and balls touch where the map's edges and vertices do not (a handle
-    // the frame must not have).
-    let (r_tube, r_ball) = (profile.wire.tube_radius, profile.wire.ball_radius);
-    let hopeless = |built: &BuiltModel, style: Option<Style>| -> Option<String> {
-        if style.unwrap_or(profile.print.style) == Style::Painted {
-            return None;
-        }
-        let room = built
-            .score
-            .unwrap_or_else(|| LayoutScore::of(&built.model, (facts.p, facts.q)))
-            .clearance;
-        if room * profile.print.size < r_tube {
-            return Some(format!(
-                "its edges leave room for tubes of r = {:.2} mm at most",
-                room * profile.print.size
-            ));
-        }
-        let surface = surface_of(built);
-        let scale = print_scale(&surface, &profile, style);
-        FrameTouches::of(&surface, scale, r_tube, r_ball).summary()
-    };
-    let mut verdicts: Vec<Option<String>> = layouts.iter().map(|b| hopeless(b, style)).collect();
-    // No frame fits: a colour print of coloured tiles can still show the map, painted.
-    let tiled = style.is_none() && matches!(profile.print.style, Style::Shell | Style::Solid);
-    if tiled
-        && profile.colours.limit > 1
-        && verdicts.iter().all(Option::is_some)
-        && let Some(why) = verdicts.first().and_then(Option::as_ref)
-    {
-        eprintln!(
-            "no layout of {name} has room for the {} style's tubes at {} mm (the best: {why}); \
-             printing it painted (--style painted) instead",
-            profile.print.style, profile.print.size
-        );
-        style = Some(Style::Painted);
-        verdicts = vec![None; layouts.len()];
-    }
-    // Those that can pass first, each kind in the ranking's order.
-    let mut layouts: Vec<(BuiltModel, Option<String>)> =
-        layouts.into_iter().zip(verdicts).collect();
-    layouts.sort_by_key(|(_, why)| why.is_some());
-    let first = match layouts.first() {
-        Some((built, _)) => surface_of(built),
-        None => DecoratedSurface::for_map(&facts.name, profile.tessellation.face_subdivision)
-            .map_err(|e| CliError::input(e.to_string()))?,
-    };
-    timings.surface_ms = ms(started);
-    timings.peak_memory_mib.surface = peak_memory_mib();
-
-    let mut print = |surface: &DecoratedSurface| -> Result<_, CliError> {
-        let started = Instant::now();
-        let fabrication =
-            fabricate(surface, &profile, style).map_err(|e| CliError::failure(e.to_string()))?;
-        timings.bodies_ms += ms(started);
-        timings.peak_memory_mib.bodies = peak_memory_mib();
-        let started = Instant::now();
-        tell_drainage(&fabrication.drainage, &profile);
-        let checks = FabricationReport::of(&fabrication, &profile);
-        timings.checks_ms += ms(started);
-        timings.peak_memory_mib.checks = peak_memory_mib();
-        Ok((fabrication, checks))
-    };
-    // Each layout tried, on standard error: which target, and what failed.
-    let tell = |k: usize, built: &BuiltModel, checks: &FabricationReport| {
-        let verdict = if checks.passed {
-            "passes".to_string()
-        } else {
-            format!("fails: {}", checks.failures())
-        };
-        eprintln!("layout {k} on {}: {verdict}", built.target.id);
-    };
-    // The first print that passes; the best layout's when none does. After the best, the first
-    // layout found (with one alignment on the first target: often the plainest), then the rest.
-    let mut kept = print(&first)?;
-    let mut layouts = layouts.into_iter();
-    if let Some((built, _)) = layouts.next() {
-        tell(1, &built, &kept.1);
-        let mut rest: Vec<(BuiltModel, Option<String>)> = layouts.collect();
-        if let (false, Some(targets)) = (kept.1.passed, &targets) {
-            let started = Instant::now();
-            let first_found = ModelOptions {
-                alignments: 1,
-                targets: 1,
-                ..choice.options()
-            };
-            let same = |a: &BuiltModel, b: &BuiltModel| {
-                a.target.id == b.target.id && a.alignment.polygon == b.alignment.polygon
-            };
-            if let Ok((found, _)) = build_on_some_target(map, first_found, targets) {
-                rest.retain(|(m, _)| !same(m, &found));
-                if !same(&built, &found) {
-                    let why = hopeless(&found, style);
-                    rest.insert(0, (found, why));
-                }
-            }
-            timings.surface_ms += ms(started);
-        }
-        for (k, (built, why)) in rest.iter().enumerate() {
-            if kept.1.passed {
-                break;
-            }
-            if let Some(why) = why {
-                eprintln!("layout {} on {}: skipped: {why}", k + 2, built.target.id);
-                continue;
-            }
-            let other = print(&surface_of(built))?;
-            tell(k + 2, built, &other.1);
-            if other.1.passed {
-                kept = other;
-            }
-        }
-    }
-    let (fabrication, checks) = kept;
-
+    let spinner = indicatif::ProgressBar::new_spinner().with_style(
+        indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            .expect("constant template"),
+    );
+    spinner.set_message(format!("{name}: matching targets"));
+    spinner.enable_steady_tick(std::time::Duration::from_millis(200));
+    let chosen = print_map(&request, &|event| match event {
+        PrintEvent::Target(at) => spinner.set_message(format!(
+            "{name}: target {}/{} {}",
+            at.place, at.of, at.target
+        )),
+        other => spinner.suspend(|| tell(name, &profile, other)),
+    });
+    spinner.finish_and_clear();
+    let chosen = chosen.map_err(|e| match e.is_input() {
+        true => CliError::input(e.to_string()),
+        false => CliError::failure(e.to_string()),
+    })?;
     let mut report = BuildReport {
-        map: facts,
+        map: chosen.facts,
         profile,
-        checks,
-        timings,
+        checks: chosen.checks,
+        timings: chosen.timings,
         files: Vec::new(),
     };
     let name = report.map.name.clone();
-    let dir = write_print(out, &name, &fabrication, &mut report, Instant::now())
+    let dir = write_print(out, &name, &chosen.fabrication, &mut report, Instant::now())
         .map_err(|e| CliError::failure(format!("cannot write {}: {e}", out.display())))?;
     Ok((report, dir))
+}
+
+/// One event of a print on standard error: the painted fallback, cavities, each layout tried.
+fn tell(name: &str, profile: &Profile, event: PrintEvent) {
+    match event {
+        PrintEvent::Target(_) => {}
+        PrintEvent::Painted { best } => eprintln!(
+            "no layout of {name} has room for the {} style's tubes at {} mm (the best: {best}); \
+             printing it painted (--style painted) instead",
+            profile.print.style, profile.print.size
+        ),
+        PrintEvent::Drainage(d) => tell_drainage(d, profile),
+        PrintEvent::Tried {
+            place,
+            target,
+            checks,
+        } => {
+            let verdict = if checks.passed {
+                "passes".to_string()
+            } else {
+                format!("fails: {}", checks.failures())
+            };
+            eprintln!("layout {place} on {target}: {verdict}");
+        }
+        PrintEvent::Skipped { place, target, why } => {
+            eprintln!("layout {place} on {target}: skipped: {why}")
+        }
+    }
 }

@@ -115,9 +115,6 @@ fn passed_by_default() -> bool {
     true
 }
 
-/// Overlap beyond rounding, as the report judges it: relative 1e-5 of the union's volume.
-const OVERLAP_RELATIVE: f64 = 1e-5;
-
 impl Report {
     /// The failed checks by name, in the order the report lists them.
     fn failed(&self) -> Vec<FailedCheck> {
@@ -143,7 +140,8 @@ impl Report {
                 }
             }
         }
-        if self.overlap_volume.abs() > OVERLAP_RELATIVE * self.union.volume.abs().max(1.0) {
+        // Overlap beyond rounding, judged as the report does.
+        if regmap::fabricate::report::overlapping(self.overlap_volume, self.union.volume) {
             failed.push(FailedCheck::Overlap);
         }
         failed

@@ -9,13 +9,13 @@ use regmap::colouring::face_colouring;
 use regmap::decorated::Colour;
 use regmap::fabricate::bodies::{centre_line, tube};
 use regmap::fabricate::export::{ColouredMesh, Material, glb, hex_channels, mtl_text};
-use regmap::fabricate::mesh::TriMesh;
 use regmap::mapping::model::{
-    Attempt, BuiltModel, ModelOptions, TargetProgress, build_on_target, build_ranked,
-    targets_of_genus,
+    Attempt, BuiltModel, ModelOptions, TargetProgress, build_on_target, targets_of_genus,
 };
+use regmap::mesh::TriMesh;
 use regmap::plane::svg::shades;
 use regmap::regular::RegularMap;
+use regmap::selection::build_ranked;
 use regmap::verify::{ExpectedMap, Verification, obj, verify};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -125,7 +125,7 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
             &targets_of_genus(map.genus() as i64),
             progress,
         )
-        .map(|(mut ranked, tried)| (ranked.swap_remove(0), tried))
+        .map(|mut ranked| (ranked.models.swap_remove(0), ranked.attempts))
         .map_err(|no| {
             let mut lines: Vec<String> = no
                 .attempts

@@ -4,7 +4,7 @@ use super::{CliError, write_atomically};
 use regmap::catalog::Catalogue;
 use regmap::decorated::{Colour, PALETTE};
 use regmap::fabricate::export::{ColouredMesh, Material, glb, mtl_text};
-use regmap::fabricate::mesh::TriMesh;
+use regmap::mesh::TriMesh;
 use regmap::plane::svg::shades;
 use regmap::target::{TargetLimits, target_by_id};
 use regmap::target_mesh::{MeshParams, target_model};

@@ -2,12 +2,13 @@
 //! surface offset both ways along its vertex normals, one closed shell per face) minus the
 //! frame, so that colour bodies never overlap; for the solid style a core; and their union.
 
+use crate::clearance::{Clearance, FrameTouches};
 use crate::decorated::{Colour, DecoratedSurface, EDGE_COLOUR};
-use crate::fabricate::clearance::{Clearance, FrameTouches};
 use crate::fabricate::drain::{self, Cavity, DrainAction, Drainage};
 use crate::fabricate::manifold::{Manifold, ManifoldError};
-use crate::fabricate::mesh::{TriMesh, UnionFind};
 use crate::fabricate::profile::{CavityPolicy, Profile, Style};
+use crate::mesh::{TriMesh, UnionFind};
+use crate::tolerance::{LARGEST_SCALE, ROUNDING};
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -187,188 +188,30 @@ pub fn fabricate(
     }
 }
 
-/// The print as its style builds it, sealed cavities and all.
+/// The print as its style builds it, sealed cavities and all: the surface placed and measured,
+/// the frame, every Manifold input in a fixed order, the booleans, and the bodies on the bed.
 fn fabricate_sealed(
     surface: &DecoratedSurface,
     profile: &Profile,
     style: Option<Style>,
 ) -> Result<Fabrication, FabricateError> {
     let style = style.unwrap_or(profile.print.style);
-    let mut surface = surface.clone();
-    surface
-        .validate()
-        .map_err(|e| FabricateError::Input(e.to_string()))?;
-    surface.colour_faces(profile.colours.limit as usize);
-    let reach = Reach::of(style, profile);
-    let (tubes, r_ball) = (reach.tubes, reach.r_ball);
-    let (scale, shift) = print_fit(&surface, &surface.mesh.vertex_normals(), profile, &reach);
-    surface.mesh.transform(scale, shift);
-    let clearance = Clearance::of(&surface);
-    // Without tubes nothing can touch but balls, which the genus of their body counts.
-    let touches = match tubes {
-        Some(r_tube) => FrameTouches::of(&surface, 1.0, r_tube, r_ball),
-        None => FrameTouches::default(),
-    };
-    // In millimetres now: normals at the scale of the offset they carry.
-    let normals = surface.mesh.normals_at_scale(profile.shell.thickness / 2.0);
+    let placed = Placed::of(surface, profile, style)?;
     let segments = profile.tessellation.circle_segments;
-    let layers = Layers::offset(
-        &surface.mesh,
-        &normals,
-        reach.outward.unwrap_or(0.0),
-        reach.inward,
-    );
-
-    let frame = frame(&surface, &normals, tubes, r_ball, segments)?;
+    let (tubes, r_ball) = (placed.reach.tubes, placed.reach.r_ball);
+    let frame = frame(&placed.surface, &placed.normals, tubes, r_ball, segments)?;
     let frame_mesh = frame.to_mesh().mesh;
-    let genus = surface.genus as i64;
-    let edge_colour = Colour {
-        name: EDGE_COLOUR.0.to_string(),
-        rgb: EDGE_COLOUR.1,
-    };
-    let e = surface.edges.len() as i64;
-    let v = surface.vertices.len() as i64;
     let frame_volume = frame.volume();
-    // The union is built from whole surfaces, not from the bodies (whose cut faces coincide
-    // with the frame's and would leave slivers): the closed shell (or the filled surface) with
-    // one original ID per colour, and the frame with its own. The original IDs of the result
-    // say which body each triangle belongs to.
-    let union_input = match style {
-        Style::Wire => None,
-        Style::Shell => {
-            let mut shell = layers.top_mesh(&surface.mesh);
-            let mut bottom = layers.bottom_mesh(&surface.mesh);
-            for t in &mut bottom.triangles {
-                t.swap(1, 2);
-            }
-            shell.append(&bottom);
-            let mut labels = surface.colour_of_triangle.clone();
-            labels.extend_from_slice(&surface.colour_of_triangle);
-            Some((shell, labels))
-        }
-        Style::Solid | Style::Painted => {
-            Some((surface.mesh.clone(), surface.colour_of_triangle.clone()))
-        }
-    };
-    // Manifold numbers each solid it makes from one counter, and its booleans' output depends on
-    // those numbers (solids made side by side gave a different frame each time), so every input
-    // is made here, in a fixed order; only the booleans run side by side. Each colour gets its
-    // own copy of the frame.
-    let mut colour_inputs: Vec<(usize, usize, Vec<Manifold>, Manifold)> = Vec::new();
-    if style != Style::Wire {
-        for c in 0..surface.palette.len() {
-            let faces: BTreeSet<u32> = (0..surface.mesh.triangles.len())
-                .filter(|&k| surface.colour_of_triangle[k] == c as u32)
-                .map(|k| surface.face_of_triangle[k])
-                .collect();
-            let tiles: Vec<Manifold> = faces
-                .iter()
-                .map(|&f| {
-                    let tile = tile(&surface, &layers, f);
-                    Manifold::from_mesh(&tile)
-                        .map_err(manifold_err(format!("the tile of face {f}")))
-                })
-                .collect::<Result<_, _>>()?;
-            let frame = Manifold::from_mesh(&frame_mesh).map_err(manifold_err("the frame"))?;
-            colour_inputs.push((c, faces.len(), tiles, frame));
-        }
-    }
-    let core_inputs = if matches!(style, Style::Solid | Style::Painted) {
-        let core = Manifold::from_mesh(&layers.bottom_mesh(&surface.mesh))
-            .map_err(manifold_err("the core"))?;
-        let frame = Manifold::from_mesh(&frame_mesh).map_err(manifold_err("the frame"))?;
-        Some((core, frame))
-    } else {
-        None
-    };
-    let frame_original = frame.as_original();
-    let frame_id = frame_original.original_id();
-    let mut body_of_id: HashMap<u32, usize> = HashMap::new();
-    let skin = match union_input {
-        None => None,
-        Some((mesh, labels)) => {
-            let (skin, ids) = Manifold::from_labelled_mesh(&mesh, &labels)
-                .map_err(manifold_err("the thickened surface"))?;
-            body_of_id.extend(ids.into_iter().map(|(id, c)| (id, c as usize)));
-            Some(skin)
-        }
-    };
-    // The colour bodies (and the core) beside the union.
-    let (palette, core_colour, min_piece) = (
-        &surface.palette,
-        edge_colour.clone(),
-        profile.limits.min_feature.powi(3),
-    );
-    let (cut, joined) = rayon::join(
-        move || -> Result<Vec<Body>, FabricateError> {
-            let colour_bodies: Vec<Result<Body, FabricateError>> = colour_inputs
-                .into_par_iter()
-                .map(|(c, faces, tiles, frame)| {
-                    let colour = &palette[c];
-                    // A piece smaller than a cube of the smallest feature cannot be printed.
-                    let (tiles, debris) = Manifold::union_all(&tiles)
-                        .and_then(|u| u.difference(&frame))
-                        .and_then(|t| without_debris(t, min_piece))
-                        .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
-                    Ok(Body {
-                        name: format!("tiles_{}", colour.name),
-                        role: Role::Tiles,
-                        colour: colour.clone(),
-                        mesh: tiles.to_mesh().mesh,
-                        expected_genus: vec![0; faces],
-                        expected_boundaries: faces,
-                        manifold_volume: tiles.volume(),
-                        debris,
-                    })
-                })
-                .collect();
-            let mut bodies = colour_bodies.into_iter().collect::<Result<Vec<_>, _>>()?;
-            if let Some((core, frame)) = core_inputs {
-                let core = core.difference(&frame).map_err(manifold_err("the core"))?;
-                bodies.push(Body {
-                    name: "core".into(),
-                    role: Role::Core,
-                    colour: core_colour,
-                    mesh: core.to_mesh().mesh,
-                    expected_genus: vec![genus],
-                    expected_boundaries: 1,
-                    manifold_volume: core.volume(),
-                    debris: Debris::default(),
-                });
-            }
-            Ok(bodies)
-        },
-        move || -> Result<Manifold, FabricateError> {
-            match skin {
-                None => Ok(frame_original),
-                Some(skin) => skin
-                    .union(&frame_original)
-                    .map_err(manifold_err("the union")),
-            }
-        },
-    );
-    let mut bodies = cut?;
-    let union = joined?;
+    let inputs = BooleanInputs::make(&placed, &frame, &frame_mesh, style)?;
+    let mut body_of_id = inputs.body_of_id.clone();
+    let frame_id = inputs.frame_id;
+    let (mut bodies, union) = inputs.run(&placed.surface, profile)?;
     let frame_body = bodies.len();
     if let Some(id) = frame_id {
         body_of_id.insert(id, frame_body);
     }
-    bodies.push(Body {
-        name: if tubes.is_some() { "frame" } else { "vertices" }.into(),
-        role: Role::Frame,
-        colour: edge_colour.clone(),
-        mesh: frame_mesh,
-        expected_genus: match tubes {
-            Some(_) => vec![e - v + 1],
-            None => vec![0; v as usize],
-        },
-        expected_boundaries: match tubes {
-            Some(_) => 1,
-            None => v as usize,
-        },
-        manifold_volume: frame_volume,
-        debris: Debris::default(),
-    });
+    let counts = FrameCounts::of(&placed.surface, tubes.is_some());
+    bodies.push(counts.frame_body(frame_mesh, frame_volume));
     let out = union.to_mesh();
     let union_body_of_triangle = out
         .original_id
@@ -383,38 +226,15 @@ fn fabricate_sealed(
         .map(|b| b.manifold_volume + b.debris.volume)
         .sum::<f64>()
         - union_volume;
-    let mut union = Body {
-        name: "union".into(),
-        role: Role::Union,
-        colour: edge_colour,
-        mesh: out.mesh,
-        expected_genus: match style {
-            Style::Shell => vec![genus, genus],
-            Style::Solid | Style::Painted => vec![genus],
-            Style::Wire => vec![e - v + 1],
-        },
-        // The shell's inside is a sealed cavity: a boundary component the profile may forbid.
-        expected_boundaries: match style {
-            Style::Shell if !profile.cavities.sealed_ok => 1,
-            Style::Shell => 2,
-            _ => 1,
-        },
-        manifold_volume: union_volume,
-        debris: Debris::default(),
-    };
-    // Exactly on the bed and centred, as the tessellated balls and tubes came out.
-
-    if let Some(bb) = union.mesh.bounding_box() {
-        let shift = DVec3::new(
-            -(bb.min[0] + bb.max[0]) / 2.0,
-            -(bb.min[1] + bb.max[1]) / 2.0,
-            -bb.min[2],
-        );
-        for b in bodies.iter_mut().chain([&mut union]) {
-            b.mesh.transform(1.0, shift);
-        }
-        surface.mesh.transform(1.0, shift);
-    }
+    let mut union = counts.union_body(out.mesh, union_volume, style, profile);
+    let Placed {
+        mut surface,
+        reach,
+        clearance,
+        touches,
+        ..
+    } = placed;
+    centre_on_bed(&mut bodies, &mut union, &mut surface);
     let surface = PrintSurface {
         surface,
         outward: reach.outward.unwrap_or(0.0),
@@ -434,6 +254,347 @@ fn fabricate_sealed(
         surface,
         drainage: Drainage::default(),
     })
+}
+
+/// The surface coloured, scaled and placed for the print, with what is measured on it before
+/// any boolean and the offset layers the tiles are cut from.
+struct Placed {
+    surface: DecoratedSurface,
+    reach: Reach,
+    clearance: Clearance,
+    touches: FrameTouches,
+    /// Vertex normals at the scale of the offset they carry.
+    normals: Vec<DVec3>,
+    layers: Layers,
+}
+
+impl Placed {
+    fn of(
+        surface: &DecoratedSurface,
+        profile: &Profile,
+        style: Style,
+    ) -> Result<Placed, FabricateError> {
+        let mut surface = surface.clone();
+        surface
+            .validate()
+            .map_err(|e| FabricateError::Input(e.to_string()))?;
+        surface.colour_faces(profile.colours.limit as usize);
+        let reach = Reach::of(style, profile);
+        let (scale, shift) = print_fit(&surface, &surface.mesh.vertex_normals(), profile, &reach);
+        surface.mesh.transform(scale, shift);
+        let clearance = Clearance::of(&surface);
+        // Without tubes nothing can touch but balls, which the genus of their body counts.
+        let touches = match reach.tubes {
+            Some(r_tube) => FrameTouches::of(&surface, 1.0, r_tube, reach.r_ball),
+            None => FrameTouches::default(),
+        };
+        // In millimetres now: normals at the scale of the offset they carry.
+        let normals = surface.mesh.normals_at_scale(profile.shell.thickness / 2.0);
+        let layers = Layers::offset(
+            &surface.mesh,
+            &normals,
+            reach.outward.unwrap_or(0.0),
+            reach.inward,
+        );
+        Ok(Placed {
+            surface,
+            reach,
+            clearance,
+            touches,
+            normals,
+            layers,
+        })
+    }
+
+    /// The mesh the union is built from, with one label per colour: whole surfaces, not the
+    /// bodies (whose cut faces coincide with the frame's and would leave slivers) — the closed
+    /// shell or the filled surface; None for wire, whose union is the frame.
+    fn skin_mesh(&self, style: Style) -> Option<(TriMesh, Vec<u32>)> {
+        let surface = &self.surface;
+        match style {
+            Style::Wire => None,
+            Style::Shell => {
+                let mut shell = self.layers.top_mesh(&surface.mesh);
+                let mut bottom = self.layers.bottom_mesh(&surface.mesh);
+                for t in &mut bottom.triangles {
+                    t.swap(1, 2);
+                }
+                shell.append(&bottom);
+                let mut labels = surface.colour_of_triangle.clone();
+                labels.extend_from_slice(&surface.colour_of_triangle);
+                Some((shell, labels))
+            }
+            Style::Solid | Style::Painted => {
+                Some((surface.mesh.clone(), surface.colour_of_triangle.clone()))
+            }
+        }
+    }
+}
+
+/// One colour's tiles and its own copy of the frame, to be cut from them.
+struct ColourInput {
+    colour: usize,
+    faces: usize,
+    tiles: Vec<Manifold>,
+    frame: Manifold,
+}
+
+/// Every Manifold solid of a print, made before any boolean. Manifold numbers each solid it
+/// makes from one counter, and its booleans' output depends on those numbers (solids made side
+/// by side gave a different frame each time), so every input is made in [`BooleanInputs::make`]
+/// in a fixed order; only the booleans run side by side.
+struct BooleanInputs {
+    colours: Vec<ColourInput>,
+    /// The core and its own copy of the frame (solid and painted).
+    core: Option<(Manifold, Manifold)>,
+    /// The frame as an original solid, with its own ID in the union.
+    frame: Manifold,
+    frame_id: Option<u32>,
+    /// The thickened surface, one original ID per colour (None for wire).
+    skin: Option<Manifold>,
+    /// The body (colour index) of each of the skin's original IDs.
+    body_of_id: HashMap<u32, usize>,
+}
+
+impl BooleanInputs {
+    fn make(
+        placed: &Placed,
+        frame: &Manifold,
+        frame_mesh: &TriMesh,
+        style: Style,
+    ) -> Result<BooleanInputs, FabricateError> {
+        let surface = &placed.surface;
+        let skin_mesh = placed.skin_mesh(style);
+        let mut colours = Vec::new();
+        if style != Style::Wire {
+            for c in 0..surface.palette.len() {
+                colours.push(ColourInput::make(placed, c, frame_mesh)?);
+            }
+        }
+        let core = if matches!(style, Style::Solid | Style::Painted) {
+            let core = Manifold::from_mesh(&placed.layers.bottom_mesh(&surface.mesh))
+                .map_err(manifold_err("the core"))?;
+            let frame = Manifold::from_mesh(frame_mesh).map_err(manifold_err("the frame"))?;
+            Some((core, frame))
+        } else {
+            None
+        };
+        let frame = frame.as_original();
+        let frame_id = frame.original_id();
+        let mut body_of_id: HashMap<u32, usize> = HashMap::new();
+        let skin = match skin_mesh {
+            None => None,
+            Some((mesh, labels)) => {
+                let (skin, ids) = Manifold::from_labelled_mesh(&mesh, &labels)
+                    .map_err(manifold_err("the thickened surface"))?;
+                body_of_id.extend(ids.into_iter().map(|(id, c)| (id, c as usize)));
+                Some(skin)
+            }
+        };
+        Ok(BooleanInputs {
+            colours,
+            core,
+            frame,
+            frame_id,
+            skin,
+            body_of_id,
+        })
+    }
+
+    /// The colour bodies (and the core) cut from the frame, beside the union of skin and frame.
+    fn run(
+        self,
+        surface: &DecoratedSurface,
+        profile: &Profile,
+    ) -> Result<(Vec<Body>, Manifold), FabricateError> {
+        let BooleanInputs {
+            colours,
+            core,
+            frame,
+            skin,
+            ..
+        } = self;
+        let genus = surface.genus as i64;
+        let min_piece = profile.limits.min_feature.powi(3);
+        let palette = &surface.palette;
+        let (cut, joined) = rayon::join(
+            move || -> Result<Vec<Body>, FabricateError> {
+                let mut bodies = colours
+                    .into_par_iter()
+                    .map(|input| input.cut(palette, min_piece))
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .collect::<Result<Vec<_>, _>>()?;
+                if let Some((core, frame)) = core {
+                    bodies.push(core_body(core, &frame, genus)?);
+                }
+                Ok(bodies)
+            },
+            move || -> Result<Manifold, FabricateError> {
+                match skin {
+                    None => Ok(frame),
+                    Some(skin) => skin.union(&frame).map_err(manifold_err("the union")),
+                }
+            },
+        );
+        Ok((cut?, joined?))
+    }
+}
+
+impl ColourInput {
+    /// The tiles of colour `c`, one solid per face, and a copy of the frame.
+    fn make(
+        placed: &Placed,
+        c: usize,
+        frame_mesh: &TriMesh,
+    ) -> Result<ColourInput, FabricateError> {
+        let surface = &placed.surface;
+        let faces: BTreeSet<u32> = (0..surface.mesh.triangles.len())
+            .filter(|&k| surface.colour_of_triangle[k] == c as u32)
+            .map(|k| surface.face_of_triangle[k])
+            .collect();
+        let tiles: Vec<Manifold> = faces
+            .iter()
+            .map(|&f| {
+                let tile = tile(surface, &placed.layers, f);
+                Manifold::from_mesh(&tile).map_err(manifold_err(format!("the tile of face {f}")))
+            })
+            .collect::<Result<_, _>>()?;
+        let frame = Manifold::from_mesh(frame_mesh).map_err(manifold_err("the frame"))?;
+        Ok(ColourInput {
+            colour: c,
+            faces: faces.len(),
+            tiles,
+            frame,
+        })
+    }
+
+    /// The colour's body: its tiles minus the frame, without pieces too small to print (smaller
+    /// than a cube of the smallest feature, `min_piece`).
+    fn cut(self, palette: &[Colour], min_piece: f64) -> Result<Body, FabricateError> {
+        let colour = &palette[self.colour];
+        let (tiles, debris) = Manifold::union_all(&self.tiles)
+            .and_then(|u| u.difference(&self.frame))
+            .and_then(|t| without_debris(t, min_piece))
+            .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
+        Ok(Body {
+            name: format!("tiles_{}", colour.name),
+            role: Role::Tiles,
+            colour: colour.clone(),
+            mesh: tiles.to_mesh().mesh,
+            expected_genus: vec![0; self.faces],
+            expected_boundaries: self.faces,
+            manifold_volume: tiles.volume(),
+            debris,
+        })
+    }
+}
+
+/// The colour of the frame, the core and the union.
+fn edge_colour() -> Colour {
+    Colour {
+        name: EDGE_COLOUR.0.to_string(),
+        rgb: EDGE_COLOUR.1,
+    }
+}
+
+/// The core (the filled surface) minus the frame: one handlebody of the surface's genus.
+fn core_body(core: Manifold, frame: &Manifold, genus: i64) -> Result<Body, FabricateError> {
+    let core = core.difference(frame).map_err(manifold_err("the core"))?;
+    Ok(Body {
+        name: "core".into(),
+        role: Role::Core,
+        colour: edge_colour(),
+        mesh: core.to_mesh().mesh,
+        expected_genus: vec![genus],
+        expected_boundaries: 1,
+        manifold_volume: core.volume(),
+        debris: Debris::default(),
+    })
+}
+
+/// What the frame's and the union's expected topology follow from: the map's edges and
+/// vertices, the surface's genus, and whether there are tubes.
+struct FrameCounts {
+    edges: i64,
+    vertices: i64,
+    genus: i64,
+    tubes: bool,
+}
+
+impl FrameCounts {
+    fn of(surface: &DecoratedSurface, tubes: bool) -> FrameCounts {
+        FrameCounts {
+            edges: surface.edges.len() as i64,
+            vertices: surface.vertices.len() as i64,
+            genus: surface.genus as i64,
+            tubes,
+        }
+    }
+
+    /// The frame: with tubes one body of the graph's genus E − V + 1; without, one ball per
+    /// vertex.
+    fn frame_body(&self, mesh: TriMesh, volume: f64) -> Body {
+        let (e, v) = (self.edges, self.vertices);
+        Body {
+            name: if self.tubes { "frame" } else { "vertices" }.into(),
+            role: Role::Frame,
+            colour: edge_colour(),
+            mesh,
+            expected_genus: match self.tubes {
+                true => vec![e - v + 1],
+                false => vec![0; v as usize],
+            },
+            expected_boundaries: match self.tubes {
+                true => 1,
+                false => v as usize,
+            },
+            manifold_volume: volume,
+            debris: Debris::default(),
+        }
+    }
+
+    /// The union of every body, as the style expects it.
+    fn union_body(&self, mesh: TriMesh, volume: f64, style: Style, profile: &Profile) -> Body {
+        let genus = self.genus;
+        Body {
+            name: "union".into(),
+            role: Role::Union,
+            colour: edge_colour(),
+            mesh,
+            expected_genus: match style {
+                Style::Shell => vec![genus, genus],
+                Style::Solid | Style::Painted => vec![genus],
+                Style::Wire => vec![self.edges - self.vertices + 1],
+            },
+            // The shell's inside is a sealed cavity: a boundary component the profile may
+            // forbid.
+            expected_boundaries: match style {
+                Style::Shell if !profile.cavities.sealed_ok => 1,
+                Style::Shell => 2,
+                _ => 1,
+            },
+            manifold_volume: volume,
+            debris: Debris::default(),
+        }
+    }
+}
+
+/// Moves the bodies, the union and the surface together, exactly onto the bed and centred (as
+/// the tessellated balls and tubes came out).
+fn centre_on_bed(bodies: &mut [Body], union: &mut Body, surface: &mut DecoratedSurface) {
+    let Some(bb) = union.mesh.bounding_box() else {
+        return;
+    };
+    let shift = DVec3::new(
+        -(bb.min[0] + bb.max[0]) / 2.0,
+        -(bb.min[1] + bb.max[1]) / 2.0,
+        -bb.min[2],
+    );
+    for b in bodies.iter_mut().chain([union]) {
+        b.mesh.transform(1.0, shift);
+    }
+    surface.mesh.transform(1.0, shift);
 }
 
 /// The scale at which a surface prints with a profile and style (see [`print_fit`]): what
@@ -537,7 +698,7 @@ fn print_fit(
         (hi - lo).max_element()
     };
     let (mut a, mut b) = (0.0, 1.0);
-    while longest(b) < size && b < 1e12 {
+    while longest(b) < size && b < LARGEST_SCALE {
         b *= 2.0;
     }
     for _ in 0..60 {
@@ -693,7 +854,7 @@ pub fn centre_line(points: &[DVec3], ups: &[DVec3], r: f64) -> (Vec<DVec3>, Vec<
         while j + 2 < m && arc[j + 1] < s {
             j += 1;
         }
-        let span = (arc[j + 1] - arc[j]).max(1e-12);
+        let span = (arc[j + 1] - arc[j]).max(ROUNDING);
         let f = ((s - arc[j]) / span).clamp(0.0, 1.0);
         out_p.push(p[j].lerp(p[j + 1], f));
         out_u.push(ups[j].lerp(ups[j + 1], f).normalize_or_zero());
@@ -720,7 +881,7 @@ pub fn tube(points: &[DVec3], ups: &[DVec3], r: f64, segments: u32) -> TriMesh {
         };
         let t = (back + ahead).normalize_or_zero();
         let mut u = ups[i] - t * ups[i].dot(t);
-        if u.length_squared() < 1e-12 {
+        if u.length_squared() < ROUNDING {
             u = t.any_orthonormal_vector();
         }
         let u = u.normalize();
@@ -1008,7 +1169,7 @@ mod tests {
             let (points, ups) = centre_line(&points, &ups, r);
             for (from, to, _) in sweeps(&points, 0.0) {
                 let mesh = tube(&points[from..=to], &ups[from..=to], r, 16);
-                let crossings = crate::fabricate::inspect::self_intersections(&mesh);
+                let crossings = crate::mesh::inspect::self_intersections(&mesh);
                 assert_eq!(crossings, 0, "line {line}, samples {from}..={to}");
             }
         }

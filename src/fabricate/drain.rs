@@ -8,8 +8,8 @@ use crate::fabricate::bodies::{
     Body, FabricateError, Fabrication, PrintSurface, Role, frame_reach, without_debris,
 };
 use crate::fabricate::manifold::Manifold;
-use crate::fabricate::mesh::{TriMesh, UnionFind};
 use crate::fabricate::profile::{Profile, Style};
+use crate::mesh::{TriMesh, UnionFind};
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -228,39 +228,9 @@ fn countersunk(hole: &Hole, sunk: f64, segments: u32) -> TriMesh {
     revolved(centre, DVec3::from_array(hole.axis), &rings, segments)
 }
 
-/// Closest distance between segments pq and rs (Ericson, Real-Time Collision Detection 5.1.9).
+/// Closest distance between segments pq and rs.
 pub fn segment_distance(p: DVec3, q: DVec3, r: DVec3, s: DVec3) -> f64 {
-    let (d1, d2, w) = (q - p, s - r, p - r);
-    let (a, e, f) = (d1.length_squared(), d2.length_squared(), d2.dot(w));
-    let tiny = 1e-30;
-    let (sc, tc) = if a <= tiny && e <= tiny {
-        (0.0, 0.0)
-    } else if a <= tiny {
-        (0.0, (f / e).clamp(0.0, 1.0))
-    } else {
-        let c = d1.dot(w);
-        if e <= tiny {
-            ((-c / a).clamp(0.0, 1.0), 0.0)
-        } else {
-            let b = d1.dot(d2);
-            let denom = a * e - b * b;
-            let mut sc = if denom > tiny {
-                ((b * f - c * e) / denom).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let mut tc = (b * sc + f) / e;
-            if tc < 0.0 {
-                tc = 0.0;
-                sc = (-c / a).clamp(0.0, 1.0);
-            } else if tc > 1.0 {
-                tc = 1.0;
-                sc = ((b - c) / a).clamp(0.0, 1.0);
-            }
-            (sc, tc)
-        }
-    };
-    ((p + d1 * sc) - (r + d2 * tc)).length()
+    crate::clearance::segment_distance(p, q, r, s).0
 }
 
 /// Closest distance from a point to a triangle (Ericson 5.1.5).

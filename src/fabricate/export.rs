@@ -3,7 +3,7 @@
 //! `slic3rpe:mmu_segmentation` for PrusaSlicer) and for viewers (`m:colorgroup` with `p1`).
 
 use crate::decorated::Colour;
-use crate::fabricate::mesh::TriMesh;
+use crate::mesh::TriMesh;
 use std::fmt::Write as _;
 use std::io::{self, Write};
 use zip::write::SimpleFileOptions;

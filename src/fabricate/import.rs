@@ -2,7 +2,7 @@
 //! object as a [`TriMesh`] with coincident vertices welded. Malformed input is an error naming
 //! the file, never a panic.
 
-use crate::fabricate::mesh::TriMesh;
+use crate::mesh::TriMesh;
 use glam::DVec3;
 use quick_xml::events::Event;
 use std::collections::HashMap;

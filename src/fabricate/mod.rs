@@ -6,22 +6,18 @@
 //!   API, the crate's only `unsafe` code;
 //! - [`bodies`]: frame (tubes and balls), face tiles minus the frame, core, and their union
 //!   with each triangle's body through Manifold's original IDs;
-//! - [`clearance`]: how close non-incident edges and a face's boundary come at print scale;
 //! - [`drain`]: escape holes into sealed cavities, for processes that cannot print those;
-//! - [`mesh`], [`inspect`], [`report`]: watertight / 2-manifold / oriented / genus checks,
-//!   self-intersections and wall thickness (parry3d), as numbers per body;
+//! - [`report`]: the checks of [`crate::mesh`] and [`crate::clearance`] (watertight,
+//!   2-manifold, oriented, genus, self-intersections, wall thickness) as numbers per body;
 //! - [`export`], [`render`], [`package`]: STL, OBJ + MTL, 3MF, GLB, preview.png and the
 //!   reports, written into `DIR/NAME/` through a temporary folder;
 //! - [`import`]: reading STL, OBJ, 3MF and GLB back, for `regmap check` and the tests.
 
 pub mod bodies;
-pub mod clearance;
 pub mod drain;
 pub mod export;
 pub mod import;
-pub mod inspect;
 pub mod manifold;
-pub mod mesh;
 pub mod package;
 pub mod profile;
 pub mod render;

@@ -2,7 +2,8 @@
 //! z-buffered triangles, Lambert shading with a key and a fill light, each triangle in its
 //! colour, on a light background.
 
-use crate::fabricate::mesh::TriMesh;
+use crate::mesh::TriMesh;
+use crate::tolerance::{ROUNDING, SMALLEST_VIEW};
 use glam::{DVec2, DVec3};
 use std::io::{self, Write};
 
@@ -35,7 +36,7 @@ pub fn render(
     let lo = DVec3::from_array(bb.min);
     let hi = DVec3::from_array(bb.max);
     let centre = (lo + hi) / 2.0;
-    let radius = ((hi - lo).length() / 2.0).max(1e-9);
+    let radius = ((hi - lo).length() / 2.0).max(SMALLEST_VIEW);
     // Camera: from the front-right, above (z is up), looking at the centre.
     let forward = DVec3::new(-0.55, 0.75, -0.62).normalize();
     let eye = centre - forward * radius * 3.2;
@@ -74,7 +75,7 @@ pub fn render(
             .ceil()
             .min(DVec2::new(width as f64 - 1.0, height as f64 - 1.0));
         let area = (pb - pa).perp_dot(pc - pa);
-        if area.abs() < 1e-12 || min.x > max.x || min.y > max.y {
+        if area.abs() < ROUNDING || min.x > max.x || min.y > max.y {
             continue;
         }
         for y in min.y as usize..=max.y as usize {

@@ -1,13 +1,14 @@
 //! The checks of every body as numbers: Manifold status, watertight, 2-manifold, oriented,
 //! genus of each component against the expected one, volume, area, bounding box.
 
+use crate::clearance::{Clearance, FrameTouches};
 use crate::fabricate::bodies::{Body, Fabrication, Role};
-use crate::fabricate::clearance::{Clearance, FrameTouches};
 use crate::fabricate::drain::Drainage;
-use crate::fabricate::inspect::{WallThickness, self_intersections, wall_thickness};
 use crate::fabricate::manifold::Manifold;
-use crate::fabricate::mesh::{BoundingBox, MeshCheck};
 use crate::fabricate::profile::{Profile, Style};
+use crate::mesh::inspect::{WallThickness, self_intersections, wall_thickness};
+use crate::mesh::{BoundingBox, MeshCheck};
+use crate::tolerance::OVERLAP;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -158,10 +159,10 @@ impl BodyReport {
     }
 }
 
-/// Whether the colour bodies overlap: Σ body volumes − union volume beyond rounding (relative
-/// 1e-5 of the union's volume).
-fn overlapping(overlap_volume: f64, union_volume: f64) -> bool {
-    overlap_volume.abs() > 1e-5 * union_volume.abs().max(1.0)
+/// Whether the colour bodies overlap: Σ body volumes − union volume beyond rounding
+/// ([`OVERLAP`] of the union's volume).
+pub fn overlapping(overlap_volume: f64, union_volume: f64) -> bool {
+    overlap_volume.abs() > OVERLAP * union_volume.abs().max(1.0)
 }
 
 /// A list of genera as runs of equal values, sorted: "0×53, 1×5".
@@ -470,7 +471,7 @@ impl ObjectReport {
     pub fn of(
         file: &str,
         object: &str,
-        mesh: &crate::fabricate::mesh::TriMesh,
+        mesh: &crate::mesh::TriMesh,
         min_wall: f64,
     ) -> ObjectReport {
         let check = MeshCheck::of(mesh);

@@ -4,6 +4,7 @@
 
 use super::{Complex, Isometry, Triangle};
 use crate::group::{Element, Group, Word};
+use crate::tolerance::MIRROR_SIDE;
 
 /// Where a point lies in the tiling.
 #[derive(Clone, Debug)]
@@ -34,7 +35,7 @@ pub fn locate(triangle: &Triangle, z: Complex) -> Option<Location> {
     let mut transform = Isometry::identity(triangle.geometry);
     'outer: while letters.len() < MAX_REFLECTIONS {
         for (s, mirror) in triangle.mirrors.iter().enumerate() {
-            if mirror.side(w) < -1e-13 {
+            if mirror.side(w) < -MIRROR_SIDE {
                 w = mirror.reflection.apply(w);
                 transform = transform.compose(&mirror.reflection);
                 letters.push(s as u8);

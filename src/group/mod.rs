@@ -7,9 +7,13 @@
 //! multiplication is a symmetry of the flag graph. Subgroups, cosets and double cosets are sets of
 //! element numbers, so every later stage (signatures, fundamental regions, alignment) works on
 //! plain integer arrays.
+//!
+//! [`isomorphism`] extends generator images to an isomorphism of subgroups, checked on every
+//! edge of a Cayley graph: the proof an alignment rests on, and the chirality test of a map.
 
 pub mod enumerate;
 pub mod fingerprint;
+pub mod isomorphism;
 pub mod word;
 
 pub use enumerate::{

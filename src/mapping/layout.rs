@@ -4,6 +4,7 @@
 //! boundary).
 
 use crate::geometry::{Complex, Geometry, Isometry};
+use crate::tolerance::{ROUNDING, SMOOTHING_CONVERGED, TUTTE_CONVERGED};
 use std::collections::HashMap;
 
 /// Disk point → Klein point.
@@ -49,8 +50,8 @@ pub fn mean_value_weights(
                 ((ea[0] * eb[0] + ea[1] * eb[1] + ea[2] * eb[2]) / (la * lb)).clamp(-1.0, 1.0);
             let half = (cos.acos() / 2.0).tan();
             let w = weights.entry(v).or_default();
-            *w.entry(a).or_default() += half / la.max(1e-12);
-            *w.entry(b).or_default() += half / lb.max(1e-12);
+            *w.entry(a).or_default() += half / la.max(ROUNDING);
+            *w.entry(b).or_default() += half / lb.max(ROUNDING);
         }
     }
     // Each star in vertex order: the sweeps sum it in this order, and a hash map's order changes
@@ -105,7 +106,7 @@ pub fn tutte(
             change = change.max((mean - klein[*i]).norm_sqr());
             klein[*i] = mean;
         }
-        if change < 1e-26 {
+        if change < TUTTE_CONVERGED {
             break;
         }
     }
@@ -197,7 +198,7 @@ pub fn smooth_periodic(
                 at[v] = pairing.apply(at[i]);
             }
         }
-        if change < 1e-10 {
+        if change < SMOOTHING_CONVERGED {
             break;
         }
     }

@@ -14,6 +14,7 @@ use crate::geometry::{Complex, Geometry, Isometry};
 use crate::group::{Element, Group};
 use crate::target::TargetSurface;
 use crate::target_mesh::TargetMesh;
+use crate::tolerance::{EDGE_PARAMETER_KEY, PIECE_POINT_KEY};
 use crate::verify::SurfaceCells;
 use glam::DVec3;
 use layout::{Partner, along, mean_value_weights, smooth_periodic, to_klein, tutte};
@@ -480,14 +481,20 @@ fn assemble(
                                     pos,
                                 )
                             }
-                            _ => ((1, lo as u64, hi as u64, (tt * 1e7).round() as i64), pos),
+                            _ => {
+                                let t = (tt * EDGE_PARAMETER_KEY).round() as i64;
+                                ((1, lo as u64, hi as u64, t), pos)
+                            }
                         }
                     }
                     PiecePoint::Inside(z) => {
                         let w = piece.weights[k];
                         let pos = corners3[0] * w[0] + corners3[1] * w[1] + corners3[2] * w[2];
-                        let kx = ((z.re * 1e8).round() as i64) as u64;
-                        ((2, h as u64, kx, (z.im * 1e8).round() as i64), pos)
+                        let kx = ((z.re * PIECE_POINT_KEY).round() as i64) as u64;
+                        (
+                            (2, h as u64, kx, (z.im * PIECE_POINT_KEY).round() as i64),
+                            pos,
+                        )
                     }
                 };
                 let id = *ids.entry(key).or_insert_with(|| {

@@ -10,12 +10,12 @@ use crate::align::search::{Corner, align_many};
 use crate::align::{Alignment, FailureReason, SearchLimits, Tiling};
 use crate::allowance::{past, spend};
 use crate::catalog::{Catalogue, MapRef};
-use crate::fabricate::clearance::Clearance;
-use crate::group::Subgroup;
+use crate::group::{Element, Subgroup};
 use crate::regular::RegularMap;
 use crate::surface::Surface;
 use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
-use crate::target_mesh::{MeshParams, TargetMesher};
+use crate::target_mesh::{MeshParams, TargetMesh, TargetMesher};
+use crate::tolerance::{LENGTH_KEY, RADIUS_SLACK, SAME_SCORE};
 use crate::verify::{ExpectedMap, verify};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -84,7 +84,7 @@ pub struct BuiltModel {
     pub times: StageTimes,
     /// The target mesh's grid resolution the model was built at.
     pub resolution: usize,
-    /// The layout's score, when it was ranked against others (see [`build_ranked`]).
+    /// The layout's score, when it was ranked against others (see [`crate::selection::build_ranked`]).
     pub score: Option<LayoutScore>,
     /// Some alignment search stopped at its node limit: more nodes might give more alignments.
     pub node_limited: bool,
@@ -110,7 +110,7 @@ pub struct ModelOptions {
     pub targets: usize,
     /// Farthest search radius tried when the cone points do not close or map within
     /// `search.radius` (see [`build_with`]); among many targets, beyond [`NEAR_RADIUS`] only
-    /// once every target failed nearer (see [`build_ranked`]).
+    /// once every target failed nearer (see [`build_candidates`]).
     pub max_radius: f64,
 }
 
@@ -162,7 +162,7 @@ pub fn build_with(
         let outcome = build_at_radius(&prepared, at);
         let farther = outcome.as_ref().err().is_some_and(farther_may_help);
         if !farther
-            || radius + WIDER_RADIUS > options.max_radius + 1e-9
+            || radius + WIDER_RADIUS > options.max_radius + RADIUS_SLACK
             || past(options.search.deadline)
         {
             return outcome;
@@ -187,7 +187,7 @@ const MAPPING_WORK_PER_TRIANGLE: u64 = 150;
 /// How much farther each retry of [`build_with`] searches.
 const WIDER_RADIUS: f64 = 1.0;
 
-/// Farthest radius [`build_ranked`] retries a target at before it has tried every target:
+/// Farthest radius [`build_candidates`] retries a target at before it has tried every target:
 /// the tiling grows about e-fold with each retry, and going to 6.5 next to each target spent
 /// the budget of five maps (R5.15, R17.2, R37.3, R49.3, R49.3′) before their target came.
 pub const NEAR_RADIUS: f64 = 5.5;
@@ -196,9 +196,12 @@ pub const NEAR_RADIUS: f64 = 5.5;
 /// `near`, or None when `options.max_radius` stops before it.
 fn first_radius_beyond(options: &ModelOptions, near: f64) -> Option<f64> {
     let start = options.search.radius;
-    let steps = ((near - start) / WIDER_RADIUS + 1e-9).floor().max(0.0) + 1.0;
+    let steps = ((near - start) / WIDER_RADIUS + RADIUS_SLACK)
+        .floor()
+        .max(0.0)
+        + 1.0;
     let radius = start + steps * WIDER_RADIUS;
-    (radius <= options.max_radius + 1e-9).then_some(radius)
+    (radius <= options.max_radius + RADIUS_SLACK).then_some(radius)
 }
 
 /// What a target's searches at every radius share, found once: the map's groups and the
@@ -273,27 +276,83 @@ impl<'a> Prepared<'a> {
     }
 }
 
+/// One try at one search radius: every region aligned on one tiling, then the distinct
+/// alignments mapped and proved, on a finer grid where a cut broke; the best layout by angles.
 fn build_at_radius(prepared: &Prepared, options: ModelOptions) -> Result<BuiltModel, ModelError> {
-    let Prepared {
-        map,
-        surface,
-        target,
-        ref regular,
-        ref expected,
-        ref regions,
-        ..
-    } = *prepared;
-    let limits = options.search;
-    let target_id = target.id.as_str();
     let mut times = prepared.times.clone();
     let clock = Instant::now();
-    let (p, q) = map.pq();
+    let (p, q) = prepared.map.pq();
     // One tiling for every region's search: building it is most of a failed search's time.
-    let tiling = Tiling::new(&regular.group, p, q, limits.radius);
+    let tiling = Tiling::new(&prepared.regular.group, p, q, options.search.radius);
+    let aligned = align_regions(prepared, &tiling, options)?;
+    times.align = clock.elapsed().as_secs_f64();
+    let mut found = aligned.found;
+    // A map edge can run so close along mesh edges that the cut breaks its curve; a finer grid
+    // moves the mesh off it. Retried only when the resolution was not asked for.
+    let attempts = if options.resolution.is_some() { 1 } else { 3 };
+    let mut asked = mesh_resolution(prepared, options, &found[0]);
+    let mesher = TargetMesher::new(prepared.surface)?;
+    let mut last_error = None;
+    for _ in 0..attempts {
+        let clock = Instant::now();
+        let mesh = mesher.mesh(&MeshParams {
+            resolution: asked,
+            ..Default::default()
+        });
+        asked = mesh.resolution + 1;
+        times.target_mesh += clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        let (models, error) = map_alignments(prepared, &tiling, &found, &mesh, options);
+        last_error = error.or(last_error);
+        let best = best_layout(models, |m| LayoutScore::angles(m, q));
+        times.mapping += clock.elapsed().as_secs_f64();
+        if let Some((k, model)) = best {
+            let FoundAlignment {
+                chain, alignment, ..
+            } = found.swap_remove(k);
+            return Ok(BuiltModel {
+                model,
+                target: prepared.target.clone(),
+                alignment,
+                chain,
+                times,
+                resolution: mesh.resolution,
+                score: None,
+                node_limited: aligned.node_limited,
+            });
+        }
+    }
+    Err(last_error.expect("a mapping was tried").into())
+}
+
+/// An alignment of one of the target's chain regions.
+struct FoundAlignment {
+    /// The region's tiles.
+    region: Vec<Element>,
+    /// The region read as a chain.
+    chain: Chain,
+    alignment: Alignment,
+}
+
+/// The alignments of a target's regions at one radius (never empty), and whether a search
+/// stopped at its node limit.
+struct Aligned {
+    found: Vec<FoundAlignment>,
+    node_limited: bool,
+}
+
+/// Each region's alignments, region by region until `options.candidates` regions aligned.
+fn align_regions(
+    prepared: &Prepared,
+    tiling: &Tiling,
+    options: ModelOptions,
+) -> Result<Aligned, ModelError> {
+    let (surface, target, group) = (prepared.surface, prepared.target, &prepared.regular.group);
+    let limits = options.search;
     let mut last_reason = None;
     let mut node_limited = false;
     let mut found = Vec::new();
-    for region in regions {
+    for region in &prepared.regions {
         if found.len() >= options.candidates.max(1) {
             break;
         }
@@ -304,18 +363,15 @@ fn build_at_radius(prepared: &Prepared, options: ModelOptions) -> Result<BuiltMo
         let Ok(ch) = chain(&surface.surface, &target.subgroup, region) else {
             continue;
         };
-        match align_many(
-            &tiling,
-            &regular.group,
-            &ch.cone_vector(&surface.surface),
-            limits,
-            options.alignments,
-        ) {
+        let vector = ch.cone_vector(&surface.surface);
+        match align_many(tiling, group, &vector, limits, options.alignments) {
             Ok(all) => {
                 node_limited |= all.iter().any(|a| a.stats.node_limited);
-                for a in all {
-                    found.push((region.clone(), ch.clone(), a));
-                }
+                found.extend(all.into_iter().map(|alignment| FoundAlignment {
+                    region: region.clone(),
+                    chain: ch.clone(),
+                    alignment,
+                }));
             }
             Err(f) => {
                 node_limited |= f.reason == FailureReason::NodeLimit;
@@ -323,116 +379,92 @@ fn build_at_radius(prepared: &Prepared, options: ModelOptions) -> Result<BuiltMo
             }
         }
     }
-    times.align = clock.elapsed().as_secs_f64();
-    if found.is_empty() {
-        return Err(match last_reason {
-            None => ModelError::NoChain(target_id.to_string()),
-            Some(reason) => ModelError::NotAligned {
-                map: map.name(),
-                target: target_id.to_string(),
-                reason,
-            },
+    if !found.is_empty() {
+        return Ok(Aligned {
+            found,
+            node_limited,
         });
     }
-    let clock = Instant::now();
-    // Enough mesh cells per map face that faces come out as smooth patches (every region holds
-    // |G_T : H| tiles, so one grid serves them all).
-    let faces_per_region = regular.facts().faces as f64 / target.h_order as f64;
+    Err(match last_reason {
+        None => ModelError::NoChain(target.id.clone()),
+        Some(reason) => ModelError::NotAligned {
+            map: prepared.map.name(),
+            target: target.id.clone(),
+            reason,
+        },
+    })
+}
+
+/// Mesh cells along a tile side: as asked, or enough that faces come out as smooth patches
+/// (about 60 cells per map face; every region holds |G_T : H| tiles, so one grid serves all).
+fn mesh_resolution(prepared: &Prepared, options: ModelOptions, first: &FoundAlignment) -> usize {
+    let faces_per_region = prepared.regular.facts().faces as f64 / prepared.target.h_order as f64;
     let cells_per_tile = 2.0 * 4.0;
-    let resolution = options.resolution.unwrap_or(
-        ((faces_per_region * 60.0 / (found[0].0.len() as f64 * cells_per_tile))
+    options.resolution.unwrap_or(
+        ((faces_per_region * 60.0 / (first.region.len() as f64 * cells_per_tile))
             .sqrt()
             .ceil() as usize)
             .clamp(3, 12),
-    );
-    times.target_mesh = clock.elapsed().as_secs_f64();
-    // A map edge can run so close along mesh edges that the cut breaks its curve; a finer grid
-    // moves the mesh off it. Retried only when the resolution was not asked for.
-    let attempts = if options.resolution.is_some() { 1 } else { 3 };
-    let mut best: Option<(SpaceModel, usize, usize)> = None;
+    )
+}
+
+/// Every distinct alignment mapped onto one target mesh and proved from its cells, in
+/// parallel: the models by alignment index, and the last failure. Alignments (of one region or
+/// several) whose vectors differ by braids identify the target with the map up to different
+/// mapping classes: some shear the faces along closed curves until edges leave their vertices
+/// a few degrees apart, so each distinct one is mapped and the best layout kept.
+fn map_alignments(
+    prepared: &Prepared,
+    tiling: &Tiling,
+    found: &[FoundAlignment],
+    mesh: &TargetMesh,
+    options: ModelOptions,
+) -> (Vec<(usize, SpaceModel)>, Option<MappingError>) {
+    let (p, q) = prepared.map.pq();
+    let tried: Vec<(usize, Result<SpaceModel, MappingError>)> = distinct(found, tiling)
+        .into_par_iter()
+        .map(|k| {
+            let f = &found[k];
+            let input = MappingInput {
+                map_group: &prepared.regular.group,
+                p,
+                q,
+                target: prepared.surface,
+                mesh,
+                // Small tori need a finer grid than asked; the layout uses the grid as built.
+                resolution: mesh.resolution,
+                region: &f.region,
+                h: &prepared.target.subgroup.elements,
+                chain: &f.chain,
+                alignment: &f.alignment,
+                smoothing_steps: options.smoothing_steps,
+            };
+            // Only a model the file-level proof accepts counts: a cut that went wrong
+            // somewhere is a failure like a broken edge, and a finer grid is tried.
+            let proved = map_onto_target(&input).and_then(|model| {
+                let v = verify(&model.cells, &prepared.expected);
+                if v.is_proof() {
+                    Ok(model)
+                } else {
+                    Err(MappingError::NotProved(v.problems.join("; ")))
+                }
+            });
+            (k, proved)
+        })
+        .collect();
+    // Mapping is work too: without it a work allowance would let a map whose alignments keep
+    // failing the proof try target after target (charged on this thread, where the allowance
+    // is, whichever workers mapped).
+    spend((tried.len() * mesh.triangles.len()) as u64 * MAPPING_WORK_PER_TRIANGLE);
+    let mut models = Vec::new();
     let mut last_error = None;
-    let mut mapping_time = 0.0;
-    let mut asked = resolution;
-    let mesher = TargetMesher::new(surface)?;
-    for _ in 0..attempts {
-        let clock = Instant::now();
-        let params = MeshParams {
-            resolution: asked,
-            ..Default::default()
-        };
-        let mesh = mesher.mesh(&params);
-        asked = mesh.resolution + 1;
-        times.target_mesh += clock.elapsed().as_secs_f64();
-        let clock = Instant::now();
-        // Alignments (of one region or several) whose vectors differ by braids identify the
-        // target with the map up to different mapping classes: some shear the faces along
-        // closed curves until edges leave their vertices a few degrees apart. Map each distinct
-        // one and keep the best layout.
-        let tried: Vec<(usize, Result<SpaceModel, MappingError>)> = distinct(&found, &tiling)
-            .into_par_iter()
-            .map(|k| {
-                let (region, ch, alignment) = &found[k];
-                let input = MappingInput {
-                    map_group: &regular.group,
-                    p,
-                    q,
-                    target: surface,
-                    mesh: &mesh,
-                    // Small tori need a finer grid than asked; the layout uses the grid as built.
-                    resolution: mesh.resolution,
-                    region,
-                    h: &target.subgroup.elements,
-                    chain: ch,
-                    alignment,
-                    smoothing_steps: options.smoothing_steps,
-                };
-                // Only a model the file-level proof accepts counts: a cut that went wrong
-                // somewhere is a failure like a broken edge, and a finer grid is tried.
-                let proved = map_onto_target(&input).and_then(|model| {
-                    let v = verify(&model.cells, expected);
-                    if v.is_proof() {
-                        Ok(model)
-                    } else {
-                        Err(MappingError::NotProved(v.problems.join("; ")))
-                    }
-                });
-                (k, proved)
-            })
-            .collect();
-        // Mapping is work too: without it a work allowance would let a map whose alignments
-        // keep failing the proof try target after target (charged on this thread, where the
-        // allowance is, whichever workers mapped).
-        spend((tried.len() * mesh.triangles.len()) as u64 * MAPPING_WORK_PER_TRIANGLE);
-        let mut models = Vec::new();
-        for (k, outcome) in tried {
-            match outcome {
-                Ok(model) => models.push((k, model)),
-                Err(e) => last_error = Some(e),
-            }
-        }
-        if let Some((k, model)) = best_layout(models, |m| LayoutScore::angles(m, q)) {
-            best = Some((model, k, mesh.resolution));
-        }
-        mapping_time += clock.elapsed().as_secs_f64();
-        if best.is_some() {
-            break;
+    for (k, outcome) in tried {
+        match outcome {
+            Ok(model) => models.push((k, model)),
+            Err(e) => last_error = Some(e),
         }
     }
-    times.mapping = mapping_time;
-    let Some((model, k, resolution)) = best else {
-        return Err(last_error.expect("a mapping was tried").into());
-    };
-    let (_, ch, alignment) = found.swap_remove(k);
-    Ok(BuiltModel {
-        model,
-        target: target.clone(),
-        alignment,
-        chain: ch,
-        times,
-        resolution,
-        score: None,
-        node_limited,
-    })
+    (models, last_error)
 }
 
 /// How well a space model's layout will print, whatever its size: the widest tube the map's
@@ -469,21 +501,6 @@ impl LayoutScore {
         }
     }
 
-    /// With the clearance measured too (most of a second for a model of 30k triangles).
-    pub fn of(model: &SpaceModel, (p, q): (u32, u32)) -> LayoutScore {
-        let decorated =
-            crate::decorated::DecoratedSurface::from_space_model("", 0, (p, q), model, 1);
-        let longest = decorated
-            .mesh
-            .bounding_box()
-            .map_or(0.0, |b| b.longest_side())
-            .max(1e-300);
-        LayoutScore {
-            clearance: Clearance::of(&decorated).max_tube_radius() / longest,
-            ..Self::angles(model, q)
-        }
-    }
-
     /// The clearance, cut down where edges leave a vertex at less than [`ANGLE_FLOOR`]; the
     /// angle alone when the clearance was not measured.
     pub fn value(&self) -> f64 {
@@ -497,7 +514,7 @@ impl LayoutScore {
     /// The larger value wins; between equal values the more even faces; equal means within
     /// rounding (symmetric images of one layout differ in the last digits).
     pub fn better_than(&self, other: &LayoutScore) -> bool {
-        let differ = |a: f64, b: f64| (a - b).abs() > 1e-6 * a.abs().max(b.abs());
+        let differ = |a: f64, b: f64| (a - b).abs() > SAME_SCORE * a.abs().max(b.abs());
         let (a, b) = (self.value(), other.value());
         if differ(a, b) {
             a > b
@@ -519,7 +536,7 @@ fn best_layout<T: Sync>(
 
 /// Models by `score`, best first, each with its score; among equals the earlier stays first. A
 /// single model is not scored.
-fn ranked_layouts<T: Sync>(
+pub fn ranked_layouts<T: Sync>(
     models: Vec<(T, SpaceModel)>,
     score: impl Fn(&SpaceModel) -> LayoutScore + Sync,
 ) -> Vec<(T, SpaceModel, Option<LayoutScore>)> {
@@ -551,16 +568,15 @@ fn ranked_layouts<T: Sync>(
 /// has the same side lengths in the same order and the same face centres and vertices at the
 /// same places in it, and those give the same layout moved; a polygon of that shape elsewhere on
 /// the tiling gives another.
-fn distinct(
-    found: &[(Vec<crate::group::Element>, Chain, Alignment)],
-    tiling: &Tiling,
-) -> Vec<usize> {
+fn distinct(found: &[FoundAlignment], tiling: &Tiling) -> Vec<usize> {
     let g = crate::geometry::Geometry::Hyperbolic;
-    let rounded = |d: f64| (d * 1e6).round() as i64;
+    let rounded = |d: f64| (d * LENGTH_KEY).round() as i64;
     let mut seen = std::collections::HashSet::new();
     (0..found.len())
         .filter(|&k| {
-            let (region, _, alignment) = &found[k];
+            let FoundAlignment {
+                region, alignment, ..
+            } = &found[k];
             let polygon = alignment.polygon_points();
             let n = polygon.len();
             let sides: Vec<i64> = (0..n)
@@ -603,7 +619,7 @@ pub fn face_area_spread(model: &SpaceModel) -> f64 {
     if lo > 0.0 { hi / lo } else { f64::INFINITY }
 }
 
-/// A target [`build_ranked`] tried, and why it gave no model.
+/// A target [`build_candidates`] tried, and why it gave no model.
 #[derive(Debug)]
 pub struct Attempt {
     /// The target's id.
@@ -743,21 +759,24 @@ pub fn targets_of_genus(genus: i64) -> Vec<(TargetSurface, Target)> {
         .collect()
 }
 
-/// Tries the given targets (those of the map's genus), largest H first, until one aligns and
-/// maps. Returns the failures met on the way with the model.
-pub fn build_on_some_target(
-    map: MapRef,
-    options: ModelOptions,
-    candidates: &[(TargetSurface, Target)],
-) -> Result<(BuiltModel, Vec<Attempt>), NoModel> {
-    let (mut ranked, failures) = build_ranked(map, options, candidates, &|_| {})?;
-    Ok((ranked.swap_remove(0), failures))
+/// The models the targets gave a map, in the order their targets were tried (never empty), and
+/// the targets that gave none.
+pub struct Candidates {
+    /// Each model with the number of [`Candidates::attempts`] that failed before its target.
+    pub models: Vec<Candidate>,
+    /// Each target tried that gave no model, in the order tried.
+    pub attempts: Vec<Attempt>,
 }
 
-/// Models best layout first (never empty), with the failures met before the best one's target.
-pub type RankedModels = (Vec<BuiltModel>, Vec<Attempt>);
+/// One model of [`Candidates`].
+pub struct Candidate {
+    /// The verified model, with its target and alignment.
+    pub built: BuiltModel,
+    /// How many of the attempts failed before its target was tried.
+    pub failed_before: usize,
+}
 
-/// Where [`build_ranked`] has got to: the target about to be tried, its place among the
+/// Where [`build_candidates`] has got to: the target about to be tried, its place among the
 /// targets that fit the map, and their number.
 #[derive(Clone, Copy, Debug)]
 pub struct TargetProgress<'a> {
@@ -769,169 +788,187 @@ pub struct TargetProgress<'a> {
     pub of: usize,
 }
 
-/// The models of up to `options.targets` targets, best layout first, with the failures met
-/// before the best one's target. `progress` hears of each target before it is tried.
-pub fn build_ranked(
+/// The models of up to `options.targets` targets (each the best of its target's layouts by
+/// [`LayoutScore::angles`]), unranked: ranking them needs the print-scale clearance, which
+/// [`crate::selection::build_ranked`] measures. `progress` hears of each target before it is
+/// tried.
+pub fn build_candidates(
     map: MapRef,
     options: ModelOptions,
     candidates: &[(TargetSurface, Target)],
     progress: &dyn Fn(TargetProgress),
-) -> Result<RankedModels, NoModel> {
+) -> Result<Candidates, NoModel> {
+    let fitting = fitting_targets(map, candidates);
+    let surface = Surface::regular(map).map_err(|e| NoModel {
+        error: e.into(),
+        attempts: Vec::new(),
+    })?;
+    // Only targets with a matching H_S, and only where the braid orbits leave the actions of H
+    // possibly equal: the others cannot align, whatever region is tried.
+    let index = TargetIndex::new(fitting.iter().map(|(_, t)| t.clone()).collect());
+    let screen = Screen {
+        found: matches(&surface, &index),
+        proofs: MapProofs::new(&surface),
+        // The budget bounds the braid walks and region enumerations of the proofs too.
+        driver: DriverLimits {
+            search: SearchLimits {
+                deadline: options.search.deadline,
+                ..DriverLimits::default().search
+            },
+            ..Default::default()
+        },
+    };
+    let sweep = Sweep {
+        map,
+        of: fitting.len(),
+        progress,
+    };
+    let mut tally = Tally::default();
+    let retries = sweep.first(&fitting, screen, &SweepOptions::of(options), &mut tally);
+    if let (true, Some(farther)) = (tally.built.is_empty(), retries.farther) {
+        sweep.retry(retries.beyond, farther, &mut tally);
+    }
+    if tally.built.is_empty() {
+        sweep.retry(retries.out_of_nodes, options, &mut tally);
+    }
+    if tally.built.is_empty() {
+        return Err(NoModel {
+            error: ModelError::NoTarget(map.name()),
+            attempts: tally.failures,
+        });
+    }
+    Ok(Candidates {
+        models: tally.built,
+        attempts: tally.failures,
+    })
+}
+
+/// The targets of the map's genus whose |H| divides |G⁺|, largest H first (then by id).
+fn fitting_targets<'t>(
+    map: MapRef,
+    candidates: &'t [(TargetSurface, Target)],
+) -> Vec<&'t (TargetSurface, Target)> {
     let order = map.entry.rotation_order as usize;
-    let mut failures: Vec<Attempt> = Vec::new();
     let mut fitting: Vec<&(TargetSurface, Target)> = candidates
         .iter()
         .filter(|(_, t)| t.genus == map.genus() as i64 && order.is_multiple_of(t.h_order))
         .collect();
     fitting.sort_by(|a, b| b.1.h_order.cmp(&a.1.h_order).then(a.1.id.cmp(&b.1.id)));
-    let surface = match Surface::regular(map) {
-        Ok(s) => s,
-        Err(e) => {
-            return Err(NoModel {
-                error: e.into(),
-                attempts: failures,
-            });
-        }
-    };
-    // Only targets with a matching H_S, and only where the braid orbits leave the actions of H
-    // possibly equal: the others cannot align, whatever region is tried.
-    let index = TargetIndex::new(fitting.iter().map(|(_, t)| t.clone()).collect());
-    let found = matches(&surface, &index);
-    // The budget bounds the braid walks and region enumerations of the proofs too.
-    let mut driver = DriverLimits::default();
-    driver.search.deadline = options.search.deadline;
-    let mut proofs = MapProofs::new(&surface);
-    // Models built, each with the number of failures met before it.
-    let mut built: Vec<(BuiltModel, usize)> = Vec::new();
-    // A first sweep gives every target the shorter search: one that will not align can take
-    // half a minute at the full node count (R3.10's eight dihedron-2 targets, before its
-    // tetrahedron target aligns in a second). Only if no target gave a model do those that ran
-    // out of nodes get the full search, in order, until one does.
-    let shorter = ModelOptions {
-        search: SearchLimits {
-            max_nodes: options.search.max_nodes.min(FIRST_SWEEP_NODES),
-            ..options.search
-        },
-        max_radius: options
-            .max_radius
-            .min(NEAR_RADIUS.max(options.search.radius)),
-        ..options
-    };
-    // Where the first sweep stopped short of the radius asked for, a farther sweep retries the
-    // targets that might close or map farther out.
-    let farther = first_radius_beyond(&options, shorter.max_radius).map(|radius| ModelOptions {
-        search: SearchLimits {
-            radius,
-            ..shorter.search
-        },
-        max_radius: options.max_radius,
-        ..shorter
-    });
-    // Targets that might align farther out, and those that ran out of nodes.
-    let mut beyond: Vec<Retry> = Vec::new();
-    let more_nodes = shorter.search.max_nodes < options.search.max_nodes;
-    let mut out_of_nodes: Vec<Retry> = Vec::new();
-    let of = fitting.len();
-    for (i, (ts, t)) in fitting.into_iter().enumerate() {
-        if past(options.search.deadline) {
-            failures.push(Attempt {
-                target: t.id.clone(),
-                error: AttemptError::NotReached,
-            });
-            continue;
-        }
-        progress(TargetProgress {
-            target: &t.id,
-            place: i + 1,
-            of,
-        });
-        let subgroups: Vec<Subgroup> = found
+    fitting
+}
+
+/// What rules a target out before any search: the matching subgroup classes of G⁺, and the
+/// braid-orbit proofs that H acts differently.
+struct Screen<'s> {
+    found: Vec<crate::align::matching::Match>,
+    proofs: MapProofs<'s>,
+    driver: DriverLimits,
+}
+
+impl Screen<'_> {
+    /// Why target `i` (of the fitting ones) cannot align, if the screen can tell.
+    fn rules_out(&mut self, i: usize, ts: &TargetSurface, t: &Target) -> Option<AttemptError> {
+        let subgroups: Vec<Subgroup> = self
+            .found
             .iter()
             .filter(|m| m.target_index == i)
             .map(|m| m.subgroup.clone())
             .collect();
         if subgroups.is_empty() {
-            failures.push(Attempt {
-                target: t.id.clone(),
-                error: AttemptError::NoSubgroup,
-            });
-            continue;
+            return Some(AttemptError::NoSubgroup);
         }
-        if let Some(why) = actions_differ(&mut proofs, &subgroups, ts, t, &driver) {
-            failures.push(Attempt {
-                target: t.id.clone(),
-                error: AttemptError::ActionsDiffer(why),
-            });
-            continue;
-        }
-        match build_with(map, ts, t, shorter) {
-            Ok(model) => {
-                // The first target to give a model gets the full search where the shorter one
-                // stopped at its limit: more alignments to choose its layout from.
-                let model = if built.is_empty() && more_nodes && model.node_limited {
-                    build_with(map, ts, t, options).unwrap_or(model)
-                } else {
-                    model
-                };
-                built.push((model, failures.len()));
-                if built.len() >= options.targets.max(1) {
-                    break;
-                }
-            }
-            Err(e) => {
-                if more_nodes && ran_out_of_nodes(&e) {
-                    out_of_nodes.push((ts, t, failures.len(), i));
-                }
-                // build_with stopped at the sweep's farthest radius, or at the deadline, which
-                // ends the farther sweep too.
-                if farther_may_help(&e) {
-                    beyond.push((ts, t, failures.len(), i));
-                }
-                failures.push(Attempt {
-                    target: t.id.clone(),
-                    error: AttemptError::Model(e),
-                });
-            }
-        }
+        actions_differ(&mut self.proofs, &subgroups, ts, t, &self.driver)
+            .map(AttemptError::ActionsDiffer)
     }
-    let sweep = Sweep { map, of, progress };
-    if let (true, Some(farther)) = (built.is_empty(), farther) {
-        sweep.retry(beyond, farther, &mut failures, &mut built);
-    }
-    if built.is_empty() {
-        sweep.retry(out_of_nodes, options, &mut failures, &mut built);
-    }
-    let models: Vec<((BuiltModel, usize), SpaceModel)> = built
-        .into_iter()
-        .map(|(mut b, tried)| {
-            let model = std::mem::take(&mut b.model);
-            ((b, tried), model)
-        })
-        .collect();
-    let ranked: Vec<(BuiltModel, usize)> = ranked_layouts(models, |m| LayoutScore::of(m, map.pq()))
-        .into_iter()
-        .map(|((mut built, tried), model, score)| {
-            built.model = model;
-            built.score = score;
-            (built, tried)
-        })
-        .collect();
-    let Some(&(_, tried)) = ranked.first() else {
-        return Err(NoModel {
-            error: ModelError::NoTarget(map.name()),
-            attempts: failures,
-        });
-    };
-    // The failures met before the kept model's target, as when it was the first.
-    failures.truncate(tried);
-    Ok((ranked.into_iter().map(|(b, _)| b).collect(), failures))
 }
 
-/// A target [`build_ranked`] tries again after its first sweep: the place of its failure in the
-/// failures, and its own place among the fitting targets.
-type Retry<'t> = (&'t TargetSurface, &'t Target, usize, usize);
+/// The options of the first sweep and of the farther one.
+struct SweepOptions {
+    /// As asked.
+    full: ModelOptions,
+    /// The first sweep's: at most [`FIRST_SWEEP_NODES`] nodes, and no farther than
+    /// [`NEAR_RADIUS`] (or the search radius asked, if larger).
+    shorter: ModelOptions,
+    /// The farther sweep's, where the first stopped short of the radius asked for.
+    farther: Option<ModelOptions>,
+}
 
-/// A later sweep of [`build_ranked`] over targets that failed the first.
+impl SweepOptions {
+    /// A first sweep gives every target the shorter search: one that will not align can take
+    /// half a minute at the full node count (R3.10's eight dihedron-2 targets, before its
+    /// tetrahedron target aligns in a second). Only if no target gave a model do those that ran
+    /// out of nodes get the full search, in order, until one does.
+    fn of(options: ModelOptions) -> SweepOptions {
+        let shorter = ModelOptions {
+            search: SearchLimits {
+                max_nodes: options.search.max_nodes.min(FIRST_SWEEP_NODES),
+                ..options.search
+            },
+            max_radius: options
+                .max_radius
+                .min(NEAR_RADIUS.max(options.search.radius)),
+            ..options
+        };
+        // Where the first sweep stopped short of the radius asked for, a farther sweep retries
+        // the targets that might close or map farther out.
+        let farther =
+            first_radius_beyond(&options, shorter.max_radius).map(|radius| ModelOptions {
+                search: SearchLimits {
+                    radius,
+                    ..shorter.search
+                },
+                max_radius: options.max_radius,
+                ..shorter
+            });
+        SweepOptions {
+            full: options,
+            shorter,
+            farther,
+        }
+    }
+
+    fn more_nodes(&self) -> bool {
+        self.shorter.search.max_nodes < self.full.search.max_nodes
+    }
+}
+
+/// The models built so far, each with the number of failures met before it, and the failures.
+#[derive(Default)]
+struct Tally {
+    built: Vec<Candidate>,
+    failures: Vec<Attempt>,
+}
+
+impl Tally {
+    fn fail(&mut self, t: &Target, error: AttemptError) {
+        self.failures.push(Attempt {
+            target: t.id.clone(),
+            error,
+        });
+    }
+}
+
+/// The targets a first sweep leaves for later sweeps.
+struct Retries<'t> {
+    /// Those that might align farther out, with the farther sweep's options.
+    beyond: Vec<Retry<'t>>,
+    farther: Option<ModelOptions>,
+    /// Those that ran out of nodes.
+    out_of_nodes: Vec<Retry<'t>>,
+}
+
+/// A target [`build_candidates`] tries again after its first sweep.
+#[derive(Clone, Copy)]
+struct Retry<'t> {
+    surface: &'t TargetSurface,
+    target: &'t Target,
+    /// Where its failure is in the tally's failures.
+    failure_at: usize,
+    /// Its place among the fitting targets, from 0.
+    place: usize,
+}
+
+/// The sweeps of [`build_candidates`] over the fitting targets.
 struct Sweep<'a, 'p> {
     map: MapRef<'a>,
     /// The number of fitting targets, for the progress.
@@ -940,38 +977,110 @@ struct Sweep<'a, 'p> {
 }
 
 impl Sweep<'_, '_> {
+    fn announce(&self, t: &Target, i: usize) {
+        (self.progress)(TargetProgress {
+            target: &t.id,
+            place: i + 1,
+            of: self.of,
+        });
+    }
+
+    /// Every fitting target with the shorter search, until `options.targets` gave a model;
+    /// returns those worth a later sweep.
+    fn first<'t>(
+        &self,
+        fitting: &[&'t (TargetSurface, Target)],
+        mut screen: Screen,
+        sweeps: &SweepOptions,
+        tally: &mut Tally,
+    ) -> Retries<'t> {
+        let (options, shorter) = (sweeps.full, sweeps.shorter);
+        let more_nodes = sweeps.more_nodes();
+        let mut retries = Retries {
+            beyond: Vec::new(),
+            farther: sweeps.farther,
+            out_of_nodes: Vec::new(),
+        };
+        for (i, &(ts, t)) in fitting.iter().enumerate() {
+            if past(options.search.deadline) {
+                tally.fail(t, AttemptError::NotReached);
+                continue;
+            }
+            self.announce(t, i);
+            if let Some(why) = screen.rules_out(i, ts, t) {
+                tally.fail(t, why);
+                continue;
+            }
+            match build_with(self.map, ts, t, shorter) {
+                Ok(model) => {
+                    // The first target to give a model gets the full search where the shorter
+                    // one stopped at its limit: more alignments to choose its layout from.
+                    let model = if tally.built.is_empty() && more_nodes && model.node_limited {
+                        build_with(self.map, ts, t, options).unwrap_or(model)
+                    } else {
+                        model
+                    };
+                    tally.built.push(Candidate {
+                        built: model,
+                        failed_before: tally.failures.len(),
+                    });
+                    if tally.built.len() >= options.targets.max(1) {
+                        break;
+                    }
+                }
+                Err(e) => {
+                    let retry = Retry {
+                        surface: ts,
+                        target: t,
+                        failure_at: tally.failures.len(),
+                        place: i,
+                    };
+                    if more_nodes && ran_out_of_nodes(&e) {
+                        retries.out_of_nodes.push(retry);
+                    }
+                    // build_with stopped at the sweep's farthest radius, or at the deadline,
+                    // which ends the farther sweep too.
+                    if farther_may_help(&e) {
+                        retries.beyond.push(retry);
+                    }
+                    tally.fail(t, AttemptError::Model(e));
+                }
+            }
+        }
+        retries
+    }
+
     /// Tries each target again with `options`, in order, until one gives a model; the model
     /// keeps the failures met before the target's own first one, and a target failing again
     /// has its failure replaced.
-    fn retry(
-        &self,
-        retries: Vec<Retry>,
-        options: ModelOptions,
-        failures: &mut Vec<Attempt>,
-        built: &mut Vec<(BuiltModel, usize)>,
-    ) {
-        for (ts, t, at, i) in retries {
+    fn retry(&self, retries: Vec<Retry>, options: ModelOptions, tally: &mut Tally) {
+        for Retry {
+            surface: ts,
+            target: t,
+            failure_at: at,
+            place: i,
+        } in retries
+        {
             if past(options.search.deadline) {
                 break;
             }
-            (self.progress)(TargetProgress {
-                target: &t.id,
-                place: i + 1,
-                of: self.of,
-            });
+            self.announce(t, i);
             match build_with(self.map, ts, t, options) {
                 Ok(model) => {
-                    failures.remove(at);
-                    built.push((model, at));
+                    tally.failures.remove(at);
+                    tally.built.push(Candidate {
+                        built: model,
+                        failed_before: at,
+                    });
                     return;
                 }
-                Err(e) => failures[at].error = AttemptError::Model(e),
+                Err(e) => tally.failures[at].error = AttemptError::Model(e),
             }
         }
     }
 }
 
-/// Search nodes for each target in the first sweep of [`build_ranked`].
+/// Search nodes for each target in the first sweep of [`build_candidates`].
 const FIRST_SWEEP_NODES: u64 = 200_000;
 
 /// Whether a target's alignment stopped at the node limit (more nodes might align it).
@@ -990,6 +1099,16 @@ mod tests {
     use super::*;
     use crate::verify::{ExpectedMap, verify};
 
+    /// The model of the first target that gives one (as with `targets: 1`, nothing to rank).
+    fn first_model(
+        map: MapRef,
+        options: ModelOptions,
+        targets: &[(TargetSurface, Target)],
+    ) -> Option<BuiltModel> {
+        let mut found = build_candidates(map, options, targets, &|_| {}).ok()?;
+        Some(found.models.swap_remove(0).built)
+    }
+
     /// The model of `name` on `target`, asserted to be its map.
     fn proved(name: &str, target: &str) -> BuiltModel {
         let map = Catalogue::shipped().find(name).unwrap();
@@ -1000,6 +1119,14 @@ mod tests {
         let v = verify(&built.model.cells, &expected);
         assert!(v.is_proof(), "{name} on {target}: {:?}", v.problems);
         built
+    }
+
+    /// The layout's angle score, once the model is proved to be its map.
+    fn proved_angles(map: MapRef, built: &BuiltModel) -> LayoutScore {
+        let expected = ExpectedMap::of(&RegularMap::build(map).unwrap());
+        let v = verify(&built.model.cells, &expected);
+        assert!(v.is_proof(), "{}: {:?}", map.name(), v.problems);
+        LayoutScore::angles(&built.model, map.pq().1)
     }
 
     /// Proved, and with the periodic smoothing kept.
@@ -1070,57 +1197,6 @@ mod tests {
         proves("R5.6", "hosohedron-4+d/MN/16a");
     }
 
-    fn score(map: MapRef, built: &BuiltModel) -> LayoutScore {
-        let expected = ExpectedMap::of(&RegularMap::build(map).unwrap());
-        assert!(
-            verify(&built.model.cells, &expected).is_proof(),
-            "{}",
-            map.name()
-        );
-        LayoutScore::of(&built.model, map.pq())
-    }
-
-    /// More alignments (on one target) and more targets never give a layout that prints worse
-    /// than the first, the layouts of several targets come best first, and every model is still
-    /// its map: every map and dual of genus 2.
-    #[test]
-    fn more_alignments_and_targets_never_give_a_worse_layout() {
-        let targets = targets_of_genus(2);
-        let options = |alignments, targets| ModelOptions {
-            alignments,
-            targets,
-            ..Default::default()
-        };
-        let mut compared = 0;
-        for map in Catalogue::shipped().maps_with_duals(2, 2) {
-            let Ok((one, _)) = build_on_some_target(map, options(1, 1), &targets) else {
-                continue;
-            };
-            let (ts, t) = targets.iter().find(|(_, t)| t.id == one.target.id).unwrap();
-            let more = build_with(map, ts, t, options(8, 1)).unwrap();
-            let q = map.pq().1;
-            let (a, b) = (
-                LayoutScore::angles(&one.model, q),
-                LayoutScore::angles(&more.model, q),
-            );
-            assert!(!a.better_than(&b), "{}: {b:?} kept over {a:?}", map.name());
-            let (ranked, _) = build_ranked(map, options(1, 4), &targets, &|_| {}).unwrap();
-            let scores: Vec<LayoutScore> = ranked.iter().map(|b| score(map, b)).collect();
-            let (a, b) = (score(map, &one), scores[0]);
-            assert!(!a.better_than(&b), "{}: {b:?} kept over {a:?}", map.name());
-            // Best first: no later layout scores better than an earlier one.
-            for (k, w) in scores.windows(2).enumerate() {
-                assert!(
-                    !w[1].better_than(&w[0]),
-                    "{}: layout {k} ranked",
-                    map.name()
-                );
-            }
-            compared += 1;
-        }
-        assert!(compared >= 6, "{compared} maps of genus 2 have a model");
-    }
-
     /// Edges leave R3.1's vertices spread out on the tetrus: its first alignment is sheared
     /// (polygon corners of 11° where the tetrus has 90°) and put two edges 4° apart at every
     /// vertex (a ratio of 0.08), and its tubes grew 48 extra handles.
@@ -1128,7 +1204,7 @@ mod tests {
     fn kleins_quartic_keeps_an_unsheared_alignment() {
         let map = Catalogue::shipped().find("R3.1").unwrap();
         let built = build_on_target(map, "tetrahedron+d/M/24a", ModelOptions::default()).unwrap();
-        let s = score(map, &built);
+        let s = proved_angles(map, &built);
         assert!(s.min_angle_ratio > 0.3, "{s:?}");
     }
 
@@ -1146,7 +1222,7 @@ mod tests {
             let usual = SearchLimits::default().radius;
             assert!(build_on_target(map, "dodecahedron+d/O/120a", options(usual)).is_err());
             let built = build_on_target(map, "dodecahedron+d/O/120a", options(5.5)).unwrap();
-            score(map, &built);
+            proved_angles(map, &built);
         }
     }
 
@@ -1230,12 +1306,11 @@ mod tests {
             ..Default::default()
         };
         let targets = targets_of_genus(map.genus() as i64);
-        let first = || build_on_some_target(map, options, &targets).ok();
+        let first = || first_model(map, options, &targets);
         match work {
             Some(units) => crate::allowance::with_work(units, first),
             None => first(),
         }
-        .map(|(built, _)| built)
     }
 
     /// The farther sweep only adds: every map and dual of genus 2–4 with a model when no target
@@ -1310,7 +1385,7 @@ mod tests {
         let mut built: Vec<(MapRef, BuiltModel)> = Catalogue::shipped()
             .maps_with_duals(2, 2)
             .into_iter()
-            .filter_map(|map| Some((map, build_on_some_target(map, options, &targets).ok()?.0)))
+            .filter_map(|map| Some((map, first_model(map, options, &targets)?)))
             .collect();
         for (name, target) in [("R6.10", "wheel-3x2/6a"), ("R10.3", "wheel-5x2/10a")] {
             let map = Catalogue::shipped().find(name).unwrap();

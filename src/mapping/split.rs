@@ -7,9 +7,13 @@
 use super::layout::{from_klein, to_klein};
 use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
 use crate::group::{Element, Group};
+use crate::tolerance::{
+    BOUND_SLACK, COVERED, EXACT_ZERO, NEIGHBOUR_REACH, ON_SEGMENT, PIECE_POINT_KEY,
+    SAME_FACE_CENTRE, SEGMENT_END, SIDE_GAP, SPLIT_EPS,
+};
 use std::collections::HashMap;
 
-const EPS: f64 = 1e-9;
+const EPS: f64 = SPLIT_EPS;
 
 /// A face polygon of the map's tiling (Poincaré disk, cached; clipped in a local Klein frame),
 /// counter-clockwise: its corners alternate
@@ -65,7 +69,7 @@ impl Bound {
 
     /// Whether the disks may meet; the relative slack covers rounding.
     fn may_meet(&self, other: &Bound) -> bool {
-        let reach = (self.radius + other.radius) * (1.0 + 1e-6);
+        let reach = (self.radius + other.radius) * (1.0 + BOUND_SLACK);
         (self.centre - other.centre).abs() <= reach
     }
 }
@@ -115,7 +119,10 @@ pub struct Tiling<'a> {
 type FaceKey = (i64, i64);
 
 fn key(z: Complex) -> FaceKey {
-    ((z.re * 1e8).round() as i64, (z.im * 1e8).round() as i64)
+    (
+        (z.re * PIECE_POINT_KEY).round() as i64,
+        (z.im * PIECE_POINT_KEY).round() as i64,
+    )
 }
 
 fn cross(o: Complex, a: Complex, b: Complex) -> f64 {
@@ -151,7 +158,7 @@ impl<'a> Tiling<'a> {
         let tri = &self.triangle;
         let g = Geometry::Hyperbolic;
         // Triangles whose centre lies within a triangle's diameter of `near` are its neighbours.
-        let reach = g.distance(tri.m, tri.n).max(g.distance(tri.m, tri.o)) + 1e-3;
+        let reach = g.distance(tri.m, tri.n).max(g.distance(tri.m, tri.o)) + NEIGHBOUR_REACH;
         let mut frontier = vec![(start.flag(self.group), start.transform)];
         let mut seen = std::collections::HashSet::from([frontier[0].0]);
         while let Some((f, t)) = frontier.pop() {
@@ -205,7 +212,7 @@ impl<'a> Tiling<'a> {
                 if self
                     .faces
                     .get(&k)
-                    .is_some_and(|f| (f.centre - m).abs() < 2e-8)
+                    .is_some_and(|f| (f.centre - m).abs() < SAME_FACE_CENTRE)
                 {
                     return k;
                 }
@@ -380,7 +387,7 @@ impl<'a> Tiling<'a> {
                 }
                 let cut = poly;
                 let poly: Vec<Complex> = cut.iter().map(|c| c.z).collect();
-                if poly.len() < 3 || polygon_area(&poly) < 1e-14 {
+                if poly.len() < 3 || polygon_area(&poly) < EXACT_ZERO {
                     continue;
                 }
                 let to_disk = |k: Complex| from_face.apply(from_klein(k));
@@ -406,7 +413,7 @@ impl<'a> Tiling<'a> {
                 piece.reversed = orientation < 0.0;
                 pieces.push(piece);
             }
-            if covered >= whole * (1.0 - 1e-9) && sides_covered(&pieces, ids) {
+            if covered >= whole * (1.0 - COVERED) && sides_covered(&pieces, ids) {
                 break;
             }
             for z in met {
@@ -455,9 +462,6 @@ fn sides_covered(pieces: &[Piece], ids: [u32; 3]) -> bool {
         reach >= 1.0 - SIDE_GAP
     })
 }
-
-/// Two pieces' readings of one crossing of a triangle side differ by far less than this.
-const SIDE_GAP: f64 = 1e-7;
 
 /// A point of a piece being cut, with the sides of the mesh triangle it lies on (bit c: the side
 /// opposite corner c). The sides are known from how the point was made, not measured: in a
@@ -524,7 +528,7 @@ fn on_segment(z: Complex, a: Complex, b: Complex) -> bool {
         return false;
     }
     let t = ((z - a).re * ab.re + (z - a).im * ab.im) / (len * len);
-    t > -1e-7 && t < 1.0 + 1e-7 && cross(a, b, z).abs() / len < 1e-8
+    t > -SEGMENT_END && t < 1.0 + SEGMENT_END && cross(a, b, z).abs() / len < ON_SEGMENT
 }
 
 /// A face's clipping frame: the mesh triangle and the face corners in it, and the way back to
@@ -585,7 +589,7 @@ fn describe(
         let is_n = corners
             .iter()
             .zip(&face.is_vertex)
-            .any(|(&c, &v)| v && (c - z).abs() < 1e-8);
+            .any(|(&c, &v)| v && (c - z).abs() < ON_SEGMENT);
         points.push(point);
         weights.push(barycentric(klein, l));
         map_vertex.push(is_n);

@@ -132,7 +132,7 @@ pub struct PlaneModel {
 
 /// Tiles whose neighbour across a side agrees with the model's within this tolerance share
 /// that side (relative to the size of the isometry's matrix).
-const SAME_TILE: f64 = 1e-7;
+const SAME_TILE: f64 = crate::tolerance::SAME_ISOMETRY;
 
 impl PlaneModel {
     /// The plane model of a map's flags (a flag group with generators a, b, c, or a chiral map's

@@ -9,6 +9,7 @@ use super::PlaneModel;
 use crate::colouring::FaceColouring;
 use crate::geometry::{Complex, Geometry, Isometry};
 use crate::group::Gen;
+use crate::tolerance::{COLLINEAR, SAME_PAIRING, STRAIGHT_ARC};
 use std::fmt::Write;
 
 /// How an SVG picture of a plane model is drawn.
@@ -96,7 +97,7 @@ impl View {
         let length2 = chord.0 * chord.0 + chord.1 * chord.1;
         // A straight segment when the three points are (nearly) collinear.
         let circle = circumcircle(p1, pm, p2)
-            .filter(|&(_, r)| turn.abs() > 1e-9 * length2 && r < 1e5 * self.half);
+            .filter(|&(_, r)| turn.abs() > COLLINEAR * length2 && r < STRAIGHT_ARC * self.half);
         if let Some((c, r)) = circle {
             // Large when the arc's middle lies on the same side of the chord as the centre.
             let large = cross(chord, (pm.0 - p1.0, pm.1 - p1.1)).signum()
@@ -410,7 +411,7 @@ fn draw_pairings(out: &mut String, model: &PlaneModel, view: &View) {
     for (i, pairing) in model.pairings.iter().enumerate() {
         match groups
             .iter_mut()
-            .find(|(iso, _)| iso.approx_eq(&pairing.isometry, 1e-6))
+            .find(|(iso, _)| iso.approx_eq(&pairing.isometry, SAME_PAIRING))
         {
             Some((_, members)) => members.push(i),
             None => groups.push((pairing.isometry, vec![i])),
@@ -426,7 +427,7 @@ fn draw_pairings(out: &mut String, model: &PlaneModel, view: &View) {
         let inverse = groups[g].0.inverse();
         if let Some(h) = groups
             .iter()
-            .position(|(iso, _)| iso.approx_eq(&inverse, 1e-6))
+            .position(|(iso, _)| iso.approx_eq(&inverse, SAME_PAIRING))
         {
             done[h] = true;
         }

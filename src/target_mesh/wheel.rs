@@ -14,6 +14,7 @@ use super::{GridPoint, MeshParams, TargetMesh, TileGrid, grid_triangles, smooth}
 use crate::group::Element;
 use crate::regular::{A, B, C};
 use crate::target::{D, TargetSurface};
+use crate::tolerance::{DIVISOR_FLOOR, ROUNDING};
 use glam::{DVec2, DVec3};
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -33,7 +34,7 @@ const HOLE: f64 = 0.1;
 /// Smallest hub radius (for few spokes the holes would reach the axis).
 const HUB: f64 = 0.3;
 /// Below this, a strip coordinate or an inset is rounding.
-const EXACT: f64 = 1e-12;
+const EXACT: f64 = ROUNDING;
 /// Samples of the hole's rim for spacing its points by length.
 const RIM_SAMPLES: usize = 400;
 
@@ -140,7 +141,8 @@ impl Wheel {
                 while k + 1 < RIM_SAMPLES && length[k + 1] < s {
                     k += 1;
                 }
-                let f = ((s - length[k]) / (length[k + 1] - length[k]).max(1e-300)).clamp(0.0, 1.0);
+                let f = ((s - length[k]) / (length[k + 1] - length[k]).max(DIVISOR_FLOOR))
+                    .clamp(0.0, 1.0);
                 points[k].0 + f * (points[k + 1].0 - points[k].0)
             })
             .collect()

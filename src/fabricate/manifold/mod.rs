@@ -17,7 +17,7 @@
 mod c;
 mod rust;
 
-use crate::fabricate::mesh::TriMesh;
+use crate::mesh::TriMesh;
 use glam::DVec3;
 use std::fmt;
 use std::str::FromStr;

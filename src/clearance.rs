@@ -6,6 +6,7 @@
 //! the ball of a vertex it does not end at.
 
 use crate::decorated::DecoratedSurface;
+use crate::tolerance::DEGENERATE_SEGMENT;
 use glam::DVec3;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -73,7 +74,7 @@ impl Clearance {
 pub fn segment_distance(p0: DVec3, p1: DVec3, q0: DVec3, q1: DVec3) -> (f64, DVec3, DVec3) {
     let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
     let (a, e, f) = (d1.length_squared(), d2.length_squared(), d2.dot(r));
-    let eps = 1e-18;
+    let eps = DEGENERATE_SEGMENT;
     let (s, t) = if a <= eps && e <= eps {
         (0.0, 0.0)
     } else if a <= eps {
@@ -458,7 +459,7 @@ pub struct BallTouch {
 }
 
 /// Length of the shortest path from vertex u to vertex v along the mesh's edges (Dijkstra).
-fn path_length(mesh: &crate::fabricate::mesh::TriMesh, u: u32, v: u32) -> f64 {
+fn path_length(mesh: &crate::mesh::TriMesh, u: u32, v: u32) -> f64 {
     use std::cmp::Reverse;
     use std::collections::BinaryHeap;
     let mut next: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
@@ -595,7 +596,7 @@ mod tests {
             genus: 0,
             p: 3,
             q: 3,
-            mesh: crate::fabricate::mesh::TriMesh {
+            mesh: crate::mesh::TriMesh {
                 positions,
                 triangles: Vec::new(),
             },

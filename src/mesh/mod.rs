@@ -1,5 +1,9 @@
 //! Indexed triangle meshes and their combinatorial checks: watertight, 2-manifold, consistently
-//! oriented, connected components with their genus, volume, area and bounding box.
+//! oriented, connected components with their genus, volume, area and bounding box; and (in
+//! [`inspect`]) the geometric ones. At the root because every stage that makes a mesh — the
+//! target meshes, the decorated surface, the solids — shares it.
+
+pub mod inspect;
 
 use glam::DVec3;
 use serde::Serialize;

@@ -2,7 +2,8 @@
 //! crossing test on orientation predicates, pairs sharing a vertex skipped) and the minimum wall thickness by
 //! casting a ray inward from every triangle.
 
-use crate::fabricate::mesh::TriMesh;
+use crate::mesh::TriMesh;
+use crate::tolerance::{COPLANAR, RAY_START, THIN_WALL};
 use glam::DVec3;
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::Vector;
@@ -53,7 +54,7 @@ pub fn intersecting_pairs(mesh: &TriMesh) -> Vec<(u32, u32)> {
 /// the edge lengths' product), where a sign would be noise.
 fn orient(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
     let v = (b - a).cross(c - a).dot(d - a);
-    if v.abs() <= 1e-10 * (b - a).length() * (c - a).length() * (d - a).length() {
+    if v.abs() <= COPLANAR * (b - a).length() * (c - a).length() * (d - a).length() {
         0.0
     } else {
         v.signum()
@@ -115,7 +116,7 @@ pub fn wall_thickness(mesh: &TriMesh, limit: f64) -> WallThickness {
         return out;
     };
     let reach = mesh.bounding_box().map_or(1.0, |b| b.longest_side()) * 2.0;
-    let eps = 1e-7 * reach;
+    let eps = RAY_START * reach;
     // Per triangle: its area and the wall its inward ray meets, rays cast side by side.
     let walls: Vec<(f64, Option<f64>)> = (0..mesh.triangles.len())
         .into_par_iter()
@@ -142,7 +143,7 @@ pub fn wall_thickness(mesh: &TriMesh, limit: f64) -> WallThickness {
         area += tri_area;
         if let Some(d) = wall {
             out.min = Some(out.min.map_or(d, |m: f64| m.min(d)));
-            if d < limit * (1.0 - 1e-6) {
+            if d < limit * (1.0 - THIN_WALL) {
                 out.thin_triangles += 1;
                 thin_area += tri_area;
             }
