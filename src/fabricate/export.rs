@@ -4,6 +4,7 @@
 
 use crate::decorated::Colour;
 use crate::mesh::TriMesh;
+use crate::mesh::obj::ObjWriter;
 use std::fmt::Write as _;
 use std::io::{self, Write};
 use zip::write::SimpleFileOptions;
@@ -84,17 +85,20 @@ pub fn mtl_text(materials: &[Material]) -> String {
     mtl
 }
 
+/// Digits after the point of a print's coordinates in millimetres: a micrometre, finer than
+/// any printer places a nozzle.
+const PRINT_DECIMALS: usize = 6;
+
 /// OBJ text (referring to `mtl_name`) and MTL text, one material and group per colour used.
 pub fn obj_and_mtl(m: &ColouredMesh, mtl_name: &str) -> (String, String) {
-    let mut obj = String::new();
-    let _ = writeln!(
-        obj,
-        "# regmap: {} triangles, units mm",
+    let mut obj = ObjWriter::new();
+    obj.comment(&format!(
+        "regmap: {} triangles, units mm",
         m.mesh.triangles.len()
-    );
-    let _ = writeln!(obj, "mtllib {mtl_name}");
+    ));
+    obj.mtllib(mtl_name);
     for p in &m.mesh.positions {
-        let _ = writeln!(obj, "v {:.6} {:.6} {:.6}", p.x, p.y, p.z);
+        obj.vertex(p.to_array(), PRINT_DECIMALS);
     }
     let mut materials = Vec::new();
     for (c, colour) in m.colours.iter().enumerate() {
@@ -110,16 +114,16 @@ pub fn obj_and_mtl(m: &ColouredMesh, mtl_name: &str) -> (String, String) {
             continue;
         }
         let name = material_name(colour);
-        let _ = writeln!(obj, "g {name}\nusemtl {name}");
-        for t in tris {
-            let _ = writeln!(obj, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
+        obj.group(&name, Some(&name));
+        for &t in tris {
+            obj.triangle(t);
         }
         materials.push(Material {
             name,
             diffuse: colour.linear(),
         });
     }
-    (obj, mtl_text(&materials))
+    (obj.finish(), mtl_text(&materials))
 }
 
 /// The per-triangle paint code of PrusaSlicer, Bambu Studio and OrcaSlicer for a whole

@@ -4,6 +4,7 @@
 //! target meshes, the decorated surface, the solids — shares it.
 
 pub mod inspect;
+pub mod obj;
 
 use glam::DVec3;
 use serde::Serialize;

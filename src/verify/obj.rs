@@ -3,7 +3,7 @@
 //! keeps the format in one place.
 
 use super::SurfaceCells;
-use std::fmt::Write as _;
+use crate::mesh::obj::ObjWriter;
 use thiserror::Error;
 
 /// A line of an OBJ file that could not be read.
@@ -111,6 +111,10 @@ fn vertex_index(word: &str, count: usize) -> Result<u32, String> {
     Ok(index as u32)
 }
 
+/// Digits after the point of a model's coordinates: a model is about two units across, so
+/// nine keep it exact to well below the verifier's tolerances when read back.
+const MODEL_DECIMALS: usize = 9;
+
 /// Writes the file. `material` names the material of a face (its colour), `mtllib` the MTL file.
 pub fn write(
     positions: &[[f64; 3]],
@@ -118,12 +122,12 @@ pub fn write(
     material: &dyn Fn(u32) -> String,
     mtllib: Option<&str>,
 ) -> String {
-    let mut out = String::new();
+    let mut out = ObjWriter::new();
     if let Some(lib) = mtllib {
-        let _ = writeln!(out, "mtllib {lib}");
+        out.mtllib(lib);
     }
-    for p in positions {
-        let _ = writeln!(out, "v {:.9} {:.9} {:.9}", p[0], p[1], p[2]);
+    for &p in positions {
+        out.vertex(p, MODEL_DECIMALS);
     }
     let mut by_face: Vec<(u32, usize)> = cells
         .triangle_face
@@ -136,18 +140,15 @@ pub fn write(
     for (f, t) in by_face {
         if current != Some(f) {
             current = Some(f);
-            let _ = writeln!(out, "g face_{f}");
-            let _ = writeln!(out, "usemtl {}", material(f));
+            out.group(&format!("face_{f}"), Some(&material(f)));
         }
-        let [a, b, c] = cells.triangles[t];
-        let _ = writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1);
+        out.triangle(cells.triangles[t]);
     }
     for (j, polyline) in cells.edges.iter().enumerate() {
-        let _ = writeln!(out, "g edge_{j}");
-        let ids: Vec<String> = polyline.iter().map(|v| (v + 1).to_string()).collect();
-        let _ = writeln!(out, "l {}", ids.join(" "));
+        out.group(&format!("edge_{j}"), None);
+        out.polyline(polyline);
     }
-    out
+    out.finish()
 }
 
 #[cfg(test)]
