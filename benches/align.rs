@@ -20,11 +20,7 @@ fn bench_case(c: &mut Criterion, map: &str, target: &str) {
     let (p, q) = m.pq();
     let index = TargetIndex::of_genus(cat, m.genus() as i64);
     let found = matches(&surface, &index);
-    let side = MapSide {
-        surface: &surface,
-        p,
-        q,
-    };
+    let side = MapSide::flags(&surface, p, q);
     let limits = DriverLimits::default();
     let aligned = align_on_matches(cat, &side, &index, &found, Some(target), &limits)
         .found

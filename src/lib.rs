@@ -85,5 +85,6 @@ pub mod selection;
 pub mod surface;
 pub mod target;
 pub mod target_mesh;
+pub mod tiles;
 pub mod tolerance;
 pub mod verify;

@@ -247,11 +247,8 @@ fn chiral_maps_are_listed_and_shown_from_their_rotation_groups() {
 
 #[test]
 fn commands_that_need_reflections_refuse_chiral_maps_by_name() {
-    for cmd in [
-        vec!["model", "C7.1"],
-        vec!["verify", "no-such-file.obj", "--map", "C7.1"],
-        vec!["align", "C7.1~"],
-    ] {
+    // Prints read the flag group; models, alignments and proofs run on darts.
+    for cmd in [vec!["build", "C7.1"], vec!["build", "C7.1~"]] {
         let out = regmap(&cmd);
         assert_eq!(out.status.code(), Some(2), "{cmd:?}");
         let err = String::from_utf8(out.stderr).unwrap();

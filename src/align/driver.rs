@@ -12,13 +12,14 @@
 
 use super::chain::{Chain, Regions, chain, star_vector};
 use super::cut::{CutLimits, cut_chains};
-use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align};
+use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align_on};
 use crate::allowance::{past, spend};
 use crate::factor::{RegionLimits, regions_where};
 use crate::group::isomorphism::extend;
 use crate::group::{Element, Group, Subgroup};
 use crate::surface::Surface;
 use crate::target::{Target, TargetSurface};
+use crate::tiles::MapTiles;
 use serde::Serialize;
 use std::collections::{HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
@@ -673,12 +674,28 @@ impl Hasher for VectorHasher {
 
 /// The map side of an alignment: its surface and the genus-0 subgroups that match the target.
 pub struct MapSide<'a> {
-    /// The map's surface: its flag group on the fundamental triangle.
-    pub surface: &'a Surface,
+    /// The map's surface, its flag group on the fundamental triangle, whose own vectors of H_S
+    /// the braid walk aims at; None for a chiral map, whose targets' vectors are searched as
+    /// they are.
+    pub surface: Option<&'a Surface>,
+    /// The map's triangles and rotations, where the cone points are sought.
+    pub tiles: MapTiles<'a>,
     /// The map's p: the number of sides of a face.
     pub p: u32,
     /// The map's q: the number of faces at a vertex.
     pub q: u32,
+}
+
+impl<'a> MapSide<'a> {
+    /// A reflexible map's side: its flags are its surface's tiles.
+    pub fn flags(surface: &'a Surface, p: u32, q: u32) -> MapSide<'a> {
+        MapSide {
+            surface: Some(surface),
+            tiles: MapTiles::flags(&surface.group),
+            p,
+            q,
+        }
+    }
 }
 
 /// Aligns a map on one target: braided target vectors matched to the map's own chain vectors of
@@ -692,7 +709,7 @@ pub fn align_on_target(
 ) -> Result<TargetAlignment, Box<TargetFailure>> {
     let start = Instant::now();
     let tg = &ts.surface.group;
-    let sg = &map.surface.group;
+    let sg = map.tiles.rotations();
     let target_vectors = target_vectors(ts, target, limits);
     let mut failure = TargetFailure {
         target: target.id.clone(),
@@ -746,8 +763,18 @@ pub fn align_on_target(
     // vector (realised convexly around the map's own region) when there is one.
     let h0 = &target_vectors[0];
     let mut inequivalent_classes = 0;
-    for h_s in subgroups {
-        let map_vectors = map_vectors(map.surface, h_s, limits);
+    // A chiral map has no Coxeter surface to read its own vectors from (docs/design.md §15).
+    let braided = if map.surface.is_some() {
+        subgroups
+    } else {
+        &[]
+    };
+    for h_s in braided {
+        let map_vectors = map_vectors(
+            map.surface.expect("braided only with a surface"),
+            h_s,
+            limits,
+        );
         for mv in &map_vectors {
             let walk = braid_to(
                 tg,
@@ -772,13 +799,13 @@ pub fn align_on_target(
                 rotations: w.clone(),
                 orders: orders.clone(),
             };
-            match align(sg, map.p, map.q, &cone, limits.search) {
+            match align_on(&map.tiles, map.p, map.q, &cone, limits.search) {
                 Ok(a) => return Ok(success(h0, w, orders, braid, Method::Braid, a)),
                 Err(f) => record(&f, &mut failure),
             }
         }
     }
-    if inequivalent_classes == subgroups.len() {
+    if map.surface.is_some() && inequivalent_classes == subgroups.len() {
         failure.reason = FailureReason::NoIsomorphism;
         failure.proven_inequivalent = true;
         failure.detail = inequivalence_detail(subgroups.len());
@@ -791,7 +818,7 @@ pub fn align_on_target(
             rotations: v.rotations.clone(),
             orders: v.orders.clone(),
         };
-        match align(sg, map.p, map.q, &cone, limits.search) {
+        match align_on(&map.tiles, map.p, map.q, &cone, limits.search) {
             Ok(a) => {
                 return Ok(success(
                     v,

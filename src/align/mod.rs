@@ -9,6 +9,7 @@ pub mod search;
 
 pub use search::{
     AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, Tiling, align, align_in,
+    align_on,
 };
 
 #[cfg(test)]

@@ -15,6 +15,7 @@ use crate::group::{Element, Group, Word};
 use crate::tolerance::{
     CORNER_KEY, DIVISOR_FLOOR, EXACT_ZERO, RADIUS_SLACK, ROUNDING, SAME_ISOMETRY, STRICT_MARGIN,
 };
+use crate::tiles::MapTiles;
 use serde::Serialize;
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -62,7 +63,8 @@ pub struct CornerPoint {
     pub kind: Corner,
     /// Order of the corner's rotation (p, q or 2).
     pub order: u32,
-    /// A flag whose triangle has this corner, and that triangle's transform.
+    /// A flag (a map triangle, see [`MapTiles`]) whose triangle has this corner, and that
+    /// triangle's transform.
     pub flag: Element,
     /// The isometry carrying the base triangle onto `flag`'s triangle.
     pub transform: Isometry,
@@ -81,7 +83,7 @@ pub struct PlacedCone {
     pub order: u32,
     /// The corner kind it sits on: M, N or O.
     pub corner: char,
-    /// π(y_k) in the map's group, as a word over a, b, c.
+    /// π(y_k) in the map's group, as a word over a, b, c (over x, y, Y = y⁻¹ for a chiral map).
     pub image: String,
     /// π(y_k) as an element of the map's group.
     #[serde(skip)]
@@ -329,6 +331,15 @@ impl Corner {
 
 /// Corners of the tiling within `radius` of the origin, nearest first.
 pub fn corner_candidates(group: &Group, triangle: &Triangle, radius: f64) -> Vec<CornerPoint> {
+    corner_candidates_of(&MapTiles::flags(group), triangle, radius)
+}
+
+/// [`corner_candidates`] on any map's triangles (a chiral map's darts too).
+pub fn corner_candidates_of(
+    tiles: &MapTiles,
+    triangle: &Triangle,
+    radius: f64,
+) -> Vec<CornerPoint> {
     // A triangle with a corner within the radius has its centre within the radius plus the
     // centre's distance to its farthest corner; those triangles are connected, so the walk
     // reaches every corner within the radius and no more of the (exponentially growing) rest.
@@ -337,12 +348,12 @@ pub fn corner_candidates(group: &Group, triangle: &Triangle, radius: f64) -> Vec
         .iter()
         .map(|&c| triangle.geometry.distance(triangle.centre, c))
         .fold(0.0, f64::max);
-    corners_reached(group, triangle, radius, radius + farthest + RADIUS_SLACK)
+    corners_reached(tiles, triangle, radius, radius + farthest + RADIUS_SLACK)
 }
 
 /// Corners within `radius`, walking the triangles whose centres lie within `reach`.
 pub(super) fn corners_reached(
-    group: &Group,
+    tiles: &MapTiles,
     triangle: &Triangle,
     radius: f64,
     reach: f64,
@@ -382,7 +393,7 @@ pub(super) fn corners_reached(
             if geometry.distance(Complex::ZERO, centre) <= reach
                 && seen_triangles.insert(key(centre))
             {
-                queue.push_back((next, group.right(g, s)));
+                queue.push_back((next, tiles.neighbour(g, s)));
             }
         }
     }
@@ -401,7 +412,7 @@ pub(super) fn corners_reached(
 
 /// The counter-clockwise rotation by 2π/m about a corner, as an isometry and as π of it.
 fn corner_rotation(
-    group: &Group,
+    tiles: &MapTiles,
     geometry: Geometry,
     c: &CornerPoint,
     m: u32,
@@ -419,8 +430,8 @@ fn corner_rotation(
     } else {
         Word::dihedral(u, v, j)
     };
-    let g = group.word(c.flag);
-    let element = group.eval(&g.then(&turn).then(&g.inverse()));
+    // The rotation turning the corner's triangle by `turn`: h·f = f·turn.
+    let element = tiles.carrying(c.flag, tiles.walk(c.flag, &turn.0));
     (rotation, element)
 }
 
@@ -444,7 +455,12 @@ struct RotationsOfOrder {
 }
 
 impl ImageIndex {
-    fn new(group: &Group, geometry: Geometry, candidates: &[CornerPoint], orders: &[u32]) -> Self {
+    fn new(
+        tiles: &MapTiles,
+        geometry: Geometry,
+        candidates: &[CornerPoint],
+        orders: &[u32],
+    ) -> Self {
         let mut distinct: Vec<u32> = orders.to_vec();
         distinct.sort_unstable();
         distinct.dedup();
@@ -456,7 +472,7 @@ impl ImageIndex {
                     .map(|c| {
                         c.order
                             .is_multiple_of(m)
-                            .then(|| corner_rotation(group, geometry, c, m))
+                            .then(|| corner_rotation(tiles, geometry, c, m))
                     })
                     .collect();
                 let mut by_image: HashMap<Element, Vec<usize>> = HashMap::new();
@@ -630,6 +646,9 @@ fn is_convex(polygon: &[Complex]) -> bool {
 
 struct Search<'a> {
     target: &'a ConeVector<'a>,
+    /// The map's triangles, where the corners lie and rotations act.
+    tiles: &'a MapTiles<'a>,
+    /// The group of the map's rotations, where H_T's images lie.
     group: &'a Group,
     triangle: &'a Triangle,
     candidates: &'a [CornerPoint],
@@ -666,14 +685,32 @@ impl Tiling {
     /// The tiling of the (p, q) map `group` out to distance `radius` (no corners unless the map
     /// is hyperbolic).
     pub fn new(group: &Group, p: u32, q: u32, radius: f64) -> Tiling {
+        Tiling::of(&MapTiles::flags(group), p, q, radius)
+    }
+
+    /// [`Tiling::new`] on any map's triangles (a chiral map's darts too).
+    pub fn of(tiles: &MapTiles, p: u32, q: u32, radius: f64) -> Tiling {
         let triangle = Triangle::new(p, q);
         let corners = if triangle.geometry == Geometry::Hyperbolic {
-            corner_candidates(group, &triangle, radius)
+            corner_candidates_of(tiles, &triangle, radius)
         } else {
             Vec::new()
         };
         Tiling { triangle, corners }
     }
+}
+
+/// [`align`] on any map's triangles (a chiral map's darts too).
+pub fn align_on(
+    tiles: &MapTiles,
+    p: u32,
+    q: u32,
+    target: &ConeVector,
+    limits: SearchLimits,
+) -> Result<Alignment, AlignFailure> {
+    let tiling = Tiling::of(tiles, p, q, limits.radius);
+    let mut found = align_many(&tiling, tiles, target, limits, 1)?;
+    Ok(found.swap_remove(0))
 }
 
 /// Searches for an alignment of the target's cone vector in a hyperbolic map's tiling.
@@ -699,7 +736,7 @@ pub fn align_in(
     target: &ConeVector,
     limits: SearchLimits,
 ) -> Result<Alignment, AlignFailure> {
-    let mut found = align_many(tiling, group, target, limits, 1)?;
+    let mut found = align_many(tiling, &MapTiles::flags(group), target, limits, 1)?;
     Ok(found.swap_remove(0))
 }
 
@@ -712,7 +749,7 @@ pub const MORE_ALIGNMENTS_NODES: u64 = 20_000;
 /// for as many nodes again as it took (at least [`MORE_ALIGNMENTS_NODES`]).
 pub fn align_many(
     tiling: &Tiling,
-    group: &Group,
+    tiles: &MapTiles,
     target: &ConeVector,
     limits: SearchLimits,
     wanted: usize,
@@ -727,9 +764,11 @@ pub fn align_many(
         return Err(fail(FailureReason::NotHyperbolic, SearchStats::default()));
     }
     let candidates = &tiling.corners[..];
-    let by_image = ImageIndex::new(group, triangle.geometry, candidates, &target.orders);
+    let group = tiles.rotations();
+    let by_image = ImageIndex::new(tiles, triangle.geometry, candidates, &target.orders);
     let mut search = Search {
         target,
+        tiles,
         group,
         triangle,
         stats: SearchStats {
@@ -939,7 +978,7 @@ impl Search<'_> {
             return;
         }
         self.stats.closed += 1;
-        let (_, element) = corner_rotation(self.group, geometry, &corner, m);
+        let (_, element) = corner_rotation(self.tiles, geometry, &corner, m);
         // The chain polygon B₁ … B_n B′_{n−1} … B′₂.
         let points: Vec<Complex> = self
             .chosen
@@ -1002,7 +1041,11 @@ impl Search<'_> {
             distance: self.triangle.geometry.distance(Complex::ZERO, z),
             order: m,
             corner: kind.letter(),
-            image: self.group.word(e).to_string(),
+            image: if self.tiles.is_chiral() {
+                crate::chiral::column_word(&self.group.word(e))
+            } else {
+                self.group.word(e).to_string()
+            },
             element: e,
             rotation,
         }
@@ -1021,7 +1064,7 @@ impl Search<'_> {
             point: z,
             kind,
             order: orders[kind.index()],
-            flag: location.flag(self.group),
+            flag: self.tiles.walk(0, &location.word.0),
             transform: location.transform,
             distance: geometry.distance(Complex::ZERO, z),
         })
@@ -1091,7 +1134,8 @@ mod tests {
             let tiling = Tiling::new(&group, p, q, 2.5);
             let mut orders = vec![2, p, q];
             orders.extend((2..p.max(q)).filter(|d| p % d == 0 || q % d == 0));
-            let index = ImageIndex::new(&group, tiling.triangle.geometry, &tiling.corners, &orders);
+            let tiles = MapTiles::flags(&group);
+            let index = ImageIndex::new(&tiles, tiling.triangle.geometry, &tiling.corners, &orders);
             for &m in &orders {
                 let of = index.of(m);
                 let mut listed = vec![0; tiling.corners.len()];

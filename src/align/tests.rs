@@ -212,11 +212,7 @@ fn drive(map: &str, only: Option<&str>) -> crate::align::driver::TargetAlignment
     let (p, q) = m.pq();
     let index = TargetIndex::of_genus(cat, m.genus() as i64);
     let found = matches(&surface, &index);
-    let side = MapSide {
-        surface: &surface,
-        p,
-        q,
-    };
+    let side = MapSide::flags(&surface, p, q);
     let attempts = align_on_matches(cat, &side, &index, &found, only, &DriverLimits::default());
     let aligned = attempts
         .found
@@ -284,11 +280,7 @@ fn hurwitz_map_aligns_on_the_wheel_and_the_s3_torus_target_but_not_on_the_c2_cub
     let surface = Surface::regular(m).unwrap();
     let index = TargetIndex::of_genus(cat, 7);
     let found = matches(&surface, &index);
-    let side = MapSide {
-        surface: &surface,
-        p: 3,
-        q: 7,
-    };
+    let side = MapSide::flags(&surface, 3, 7);
     let id = "hosohedron-8+d/M/8a";
     let target = index.targets.iter().find(|t| t.id == id).unwrap();
     let ts = target_surface("hosohedron-8", "M");
@@ -489,7 +481,12 @@ fn the_tight_corner_walk_finds_every_corner_a_generous_walk_finds() {
             .map(|&c| triangle.geometry.distance(triangle.centre, c))
             .fold(0.0, f64::max);
         let reach = radius + 2.0 * farthest + 0.5;
-        let generous = points(corners_reached(&r.group, &triangle, radius, reach));
+        let generous = points(corners_reached(
+            &crate::tiles::MapTiles::flags(&r.group),
+            &triangle,
+            radius,
+            reach,
+        ));
         assert!(!tight.is_empty());
         assert_eq!(tight, generous, "{{{p},{q}}}");
     }

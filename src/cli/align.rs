@@ -4,14 +4,15 @@
 use super::write_atomically;
 use super::{CliError, print_json, print_text};
 use regmap::align::driver::{DriverLimits, MapSide, TargetAlignment, align_on_matches};
-use regmap::align::matching::{TargetIndex, matches};
+use regmap::align::matching::{TargetIndex, dart_matches, matches};
 use regmap::catalog::Catalogue;
+use regmap::chiral::column_word;
 use regmap::colouring::face_colourings;
 use regmap::geometry::{Complex, Geometry};
 use regmap::plane::PlaneModel;
 use regmap::plane::svg::{Overlay, OverlayPolygon, SvgOptions, plane_svg_with};
-use regmap::regular::RegularMap;
 use regmap::surface::Surface;
+use regmap::tiles::MapGroups;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -22,7 +23,7 @@ use std::path::{Path, PathBuf};
 /// Without --target every matched target is tried (fewest cone points first) until one aligns.
 #[derive(clap::Args)]
 pub struct AlignArgs {
-    /// Map name, e.g. R7.1, R5.6, R4.2' (dual).
+    /// Map name, e.g. R7.1, R5.6, R4.2' (dual), C7.1 (chiral).
     name: String,
     /// Only this target (an id from `regmap match NAME`).
     #[arg(long)]
@@ -74,12 +75,20 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
     }
     let catalogue = Catalogue::shipped();
     let map = catalogue.find(&args.name)?;
-    super::refuse_chiral(map, "alignment")?;
-    let regular = RegularMap::build(map)?;
-    let surface = Surface::regular(map)?;
+    let groups = MapGroups::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+    // The braid walk reads the map's own vectors off its Coxeter surface, which a chiral map
+    // lacks: its targets' vectors are searched as they are.
+    let surface = match &groups {
+        MapGroups::Flags(_) => Some(Surface::regular(map)?),
+        MapGroups::Darts(..) => None,
+    };
     let (p, q) = map.pq();
     let index = TargetIndex::of_genus(catalogue, map.genus() as i64);
-    let found = matches(&surface, &index);
+    let found = match (&groups, &surface) {
+        (MapGroups::Darts(chiral, _), _) => dart_matches(chiral, &index),
+        (_, Some(surface)) => matches(surface, &index),
+        (MapGroups::Flags(_), None) => unreachable!("a reflexible map has its surface"),
+    };
     if let Some(id) = &args.target {
         if !index.targets.iter().any(|t| &t.id == id) {
             return Err(CliError::input(format!(
@@ -109,10 +118,14 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
     limits.search.radius = args.radius;
     limits.search.max_nodes = args.max_nodes;
     limits.region_steps = args.region_steps;
-    let side = MapSide {
-        surface: &surface,
-        p,
-        q,
+    let side = match &surface {
+        Some(surface) => MapSide::flags(surface, p, q),
+        None => MapSide {
+            surface: None,
+            tiles: groups.tiles(),
+            p,
+            q,
+        },
     };
     let attempts = align_on_matches(
         catalogue,
@@ -162,8 +175,7 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
             .join(map.name().replace('\'', "-dual"))
             .join("align.svg")
     });
-    let model = PlaneModel::build(&regular.group)?;
-    let svg = picture(&model, &regular, &aligned, map.name());
+    let svg = picture(&groups, &aligned, map.name())?;
     write_atomically(&svg_path, svg.as_bytes())?;
     if let Some(png_path) = &args.png {
         let png = regmap::plane::png::render_png(&svg, 1000).map_err(CliError::failure)?;
@@ -180,12 +192,15 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
             order: c.order,
         })
         .collect();
-    let group = &regular.group;
+    let group = groups.tiles().rotations();
     let mut prefix = 0;
     let mut pairings = Vec::new();
     for c in &aligned.alignment.cones[..aligned.alignment.cones.len().saturating_sub(1)] {
         prefix = group.mul(prefix, c.element);
-        pairings.push(group.word(prefix).to_string());
+        pairings.push(match &groups {
+            MapGroups::Flags(_) => group.word(prefix).to_string(),
+            MapGroups::Darts(..) => column_word(&group.word(prefix)),
+        });
     }
     let report = Report {
         map: map.name(),
@@ -287,12 +302,20 @@ fn report_text(report: &Report, failures: &[regmap::align::driver::TargetFailure
 
 /// The map's plane model with the region polygon on top and its neighbouring copies lighter.
 fn picture(
-    model: &PlaneModel,
-    regular: &RegularMap,
+    groups: &MapGroups,
     aligned: &TargetAlignment,
     name: String,
-) -> String {
-    let colouring = &face_colourings(&regular.group)[0];
+) -> Result<String, CliError> {
+    let (model, colouring) = match groups {
+        MapGroups::Flags(regular) => (
+            PlaneModel::build(&regular.group)?,
+            face_colourings(&regular.group).swap_remove(0),
+        ),
+        MapGroups::Darts(chiral, triangles) => (
+            PlaneModel::build(triangles)?,
+            chiral.face_colourings().swap_remove(0),
+        ),
+    };
     let polygon = aligned.alignment.polygon_points();
     let mut overlay = Overlay::default();
     for t in aligned.alignment.neighbour_transforms() {
@@ -324,5 +347,12 @@ fn picture(
         pairings: false,
         title: format!("{name} aligned on {}", aligned.target),
     };
-    plane_svg_with(model, colouring, &regular.group, &options, &overlay)
+    Ok(match groups {
+        MapGroups::Flags(regular) => {
+            plane_svg_with(&model, &colouring, &regular.group, &options, &overlay)
+        }
+        MapGroups::Darts(_, triangles) => {
+            plane_svg_with(&model, &colouring, triangles, &options, &overlay)
+        }
+    })
 }

@@ -304,15 +304,21 @@ fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
     use regmap::mapping::model::{ModelOptions, StageTimes, build_on_target, targets_of_genus};
     use regmap::selection::build_on_some_target;
     let map = Catalogue::shipped().find(&args.name)?;
-    super::refuse_chiral(map, "a space model")?;
     let options = ModelOptions::default();
     let target = match &args.target {
         Some(id) => id.clone(),
         None => {
-            let (built, _) =
-                build_on_some_target(map, options, &targets_of_genus(map.genus() as i64))
+            let targets = targets_of_genus(map.genus() as i64);
+            if map.is_chiral() {
+                let (model, _) =
+                    regmap::mapping::chiral::build_chiral(map, options, &targets, &|_| {})
+                        .map_err(|no| CliError::failure(no.error.to_string()))?;
+                model.built.target.id
+            } else {
+                let (built, _) = build_on_some_target(map, options, &targets)
                     .map_err(|no| CliError::failure(no.error.to_string()))?;
-            built.target.id
+                built.target.id
+            }
         }
     };
     let mut times: Vec<StageTimes> = Vec::new();

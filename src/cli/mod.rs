@@ -108,14 +108,14 @@ impl From<regmap::group::EnumerationError> for CliError {
     }
 }
 
-/// Matching, alignment, space models and their proofs are built for reflexible maps only: the
-/// Coxeter-polygon model they stand on needs the reflections a chiral map lacks
-/// (docs/design.md §15). A chiral name gets this clear error rather than a collapsed group.
+/// Prints are built for reflexible maps only: the print path reads the map's flag group, which
+/// collapses for a chiral map (docs/design.md §15). A chiral name gets this clear error rather
+/// than a collapsed group. (Matching, alignment, space models and their proofs run on darts.)
 pub fn refuse_chiral(map: regmap::catalog::MapRef<'_>, what: &str) -> Result<(), CliError> {
     if map.is_chiral() {
         return Err(CliError::input(format!(
             "{} is chiral: {what} is built for reflexible maps only (`regmap info`, `list`, \
-             `plane` and `match` cover chiral maps)",
+             `plane`, `match`, `align`, `model` and `verify` cover chiral maps)",
             map.name()
         )));
     }

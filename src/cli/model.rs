@@ -4,19 +4,20 @@
 use super::{CliError, print_json, write_atomically};
 use glam::DVec3;
 use regmap::align::{FailureReason, SearchLimits};
-use regmap::catalog::Catalogue;
+use regmap::catalog::{Catalogue, MapRef};
 use regmap::colouring::face_colouring;
 use regmap::decorated::Colour;
 use regmap::fabricate::bodies::{centre_line, tube};
 use regmap::fabricate::export::{ColouredMesh, Material, glb, hex_channels, mtl_text};
+use regmap::mapping::chiral::{ChiralModel, build_chiral, build_chiral_on_target, in_hand};
 use regmap::mapping::model::{
-    Attempt, BuiltModel, ModelOptions, TargetProgress, build_on_target, targets_of_genus,
+    Attempt, BuiltModel, ModelOptions, NoModel, TargetProgress, build_on_target, targets_of_genus,
 };
 use regmap::mesh::TriMesh;
 use regmap::plane::svg::shades;
-use regmap::regular::RegularMap;
 use regmap::selection::build_ranked;
-use regmap::verify::{ExpectedMap, Verification, obj, verify};
+use regmap::tiles::MapGroups;
+use regmap::verify::{Verification, obj, verify};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -25,9 +26,13 @@ use std::path::PathBuf;
 /// `usemtl` of the face colour, map edges as `l` polylines grouped `g edge_<j>`), surface.mtl,
 /// surface.glb (faces in their colours, edges as thin dark tubes) and model.json. The model is
 /// verified before it is written.
+///
+/// A chiral map (Cg.i) is aligned and mapped on its darts, on the targets its rotation group
+/// matches; its OBJ begins with `# hand NAME`, the one of the mirror pair it carries with the
+/// surface's outward normal (a layout that came out as the mirror image is reflected in space).
 #[derive(clap::Args)]
 pub struct ModelArgs {
-    /// Map name, e.g. R3.1, R5.6, R7.1'.
+    /// Map name, e.g. R3.1, R5.6, R7.1', C7.1 (chiral), C7.1~ (its mirror image).
     name: String,
     /// Target id (see `regmap targets`); by default every target of the map's genus is tried.
     #[arg(long)]
@@ -74,6 +79,9 @@ struct ModelReport<'a> {
     p: u32,
     q: u32,
     target: &'a str,
+    /// A chiral map aligned in its mirror image's tiling (the model reflected back): that name.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    aligned_as: Option<String>,
     h_order: usize,
     signature: &'a str,
     alignment: &'a regmap::align::Alignment,
@@ -92,7 +100,6 @@ struct ModelReport<'a> {
 
 pub fn run(args: ModelArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.name)?;
-    super::refuse_chiral(map, "a space model")?;
     let options = ModelOptions {
         search: SearchLimits {
             radius: args.radius,
@@ -108,47 +115,22 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         targets: args.targets as usize,
         max_radius: ModelOptions::default().max_radius.max(args.radius),
     };
-    let outcome = super::showing_targets(&map.name(), |progress| match &args.target {
-        Some(id) => {
-            progress(TargetProgress {
-                target: id,
-                place: 1,
-                of: 1,
-            });
-            build_on_target(map, id, options)
-                .map(|built| (built, Vec::new()))
-                .map_err(|e| CliError::failure(e.to_string()))
-        }
-        None => build_ranked(
-            map,
-            options,
-            &targets_of_genus(map.genus() as i64),
-            progress,
-        )
-        .map(|mut ranked| (ranked.models.swap_remove(0), ranked.attempts))
-        .map_err(|no| {
-            let mut lines: Vec<String> = no
-                .attempts
-                .iter()
-                .filter(|a| !a.error.out_of_time())
-                .map(|a| format!("  {}: {}", a.target, a.error))
-                .collect();
-            let late = no.attempts.len() - lines.len();
-            if late > 0 {
-                lines.push(format!(
-                    "  {late} target(s): {} after {} s; pass a larger --budget, or 0 for no limit",
-                    FailureReason::OutOfTime,
-                    args.budget
-                ));
-            }
-            CliError::failure(format!("{}\n{}", no.error, lines.join("\n")))
-        }),
-    });
-    let (built, tried): (BuiltModel, Vec<Attempt>) = outcome?;
-    let regular = RegularMap::build(map)?;
-    let facts = regular.facts();
-    let expected = ExpectedMap::of(&regular);
-    let verification = verify(&built.model.cells, &expected);
+    let ((mut built, aligned_as), tried) = super::showing_targets(&map.name(), |progress| {
+        build(map, args.target.as_deref(), options, args.budget, progress)
+    })?;
+    let groups = MapGroups::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+    let expected = groups
+        .expected()
+        .map_err(|e| CliError::failure(e.to_string()))?;
+    let (p, q) = map.pq();
+    let verification = if map.is_chiral() {
+        // The layout may have drawn the mirror image: reflected in space, it is the map.
+        let (model, v) = in_hand(std::mem::take(&mut built.model), &expected);
+        built.model = model;
+        v
+    } else {
+        verify(&built.model.cells, &expected)
+    };
     if !verification.is_proof() {
         return Err(CliError::failure(format!(
             "the model of {} on {} failed its own verification: {}",
@@ -157,20 +139,26 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
             verification.problems.join("; ")
         )));
     }
-    let colouring = face_colouring(&regular.group);
-    let faces = regular.group.generator_cosets(&[0, 1]);
+    let colouring = match &groups {
+        MapGroups::Flags(regular) => face_colouring(&regular.group),
+        MapGroups::Darts(chiral, _) => chiral.face_colourings().swap_remove(0),
+    };
+    let faces = groups.tiles().cells(&[0, 1]);
     // Face numbers in the model are face cosets; the colouring is indexed the same way.
     let colour_of_face = |f: u32| {
         let flag = faces.class_of.iter().position(|&c| c == f).unwrap_or(0);
         colouring.colour_of_flag[flag]
     };
     let dir = args.out.join(map.name());
-    let text = obj::write(
+    let mut text = obj::write(
         &built.model.positions,
         &built.model.cells,
         &|f| format!("colour_{}", colour_of_face(f)),
         Some("surface.mtl"),
     );
+    if let Some(proof) = &verification.chiral {
+        text.insert_str(0, &obj::hand_line(&proof.carries));
+    }
     write_atomically(&dir.join("surface.obj"), text.as_bytes())?;
     let materials: Vec<Material> = (0..colouring.colours)
         .map(|k| Material::of_hex(format!("colour_{k}"), &shades(k, colouring.colours).1))
@@ -183,9 +171,10 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
     let report = ModelReport {
         map: map.name(),
         genus: map.genus(),
-        p: facts.p,
-        q: facts.q,
+        p,
+        q,
         target: &built.target.id,
+        aligned_as,
         h_order: built.target.h_order,
         signature: &built.target.signature,
         alignment: &built.alignment,
@@ -223,6 +212,68 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         )?;
     }
     Ok(())
+}
+
+/// The model on the target asked for, or on the best (for a chiral map: the first) of the
+/// map's genus, with the name it was aligned as when that is a chiral map's mirror image.
+fn build(
+    map: MapRef,
+    target: Option<&str>,
+    options: ModelOptions,
+    budget: f64,
+    progress: &dyn Fn(TargetProgress),
+) -> Result<((BuiltModel, Option<String>), Vec<Attempt>), CliError> {
+    if let Some(id) = target {
+        progress(TargetProgress {
+            target: id,
+            place: 1,
+            of: 1,
+        });
+    }
+    let targets = || targets_of_genus(map.genus() as i64);
+    match (target, map.is_chiral()) {
+        (Some(id), true) => build_chiral_on_target(map, id, options)
+            .map(|model| (chiral_model(map, model), Vec::new()))
+            .map_err(|errors| {
+                let lines: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+                CliError::failure(lines.join("\n"))
+            }),
+        (Some(id), false) => build_on_target(map, id, options)
+            .map(|built| ((built, None), Vec::new()))
+            .map_err(|e| CliError::failure(e.to_string())),
+        // The ranking reads a reflexible map's flag group; a chiral map takes its first
+        // matched target that aligns and maps.
+        (None, true) => build_chiral(map, options, &targets(), progress)
+            .map(|(model, tried)| (chiral_model(map, model), tried))
+            .map_err(|no| no_model(no, budget)),
+        (None, false) => build_ranked(map, options, &targets(), progress)
+            .map(|mut ranked| ((ranked.models.swap_remove(0), None), ranked.attempts))
+            .map_err(|no| no_model(no, budget)),
+    }
+}
+
+/// Why no target gave a model, target by target, those the budget cut short counted together.
+fn no_model(no: NoModel, budget: f64) -> CliError {
+    let mut lines: Vec<String> = no
+        .attempts
+        .iter()
+        .filter(|a| !a.error.out_of_time())
+        .map(|a| format!("  {}: {}", a.target, a.error))
+        .collect();
+    let late = no.attempts.len() - lines.len();
+    if late > 0 {
+        lines.push(format!(
+            "  {late} target(s): {} after {budget} s; pass a larger --budget, or 0 for no limit",
+            FailureReason::OutOfTime,
+        ));
+    }
+    CliError::failure(format!("{}\n{}", no.error, lines.join("\n")))
+}
+
+/// A chiral map's model, and the mirror image's name if it was aligned as that.
+fn chiral_model(map: MapRef, model: ChiralModel) -> (BuiltModel, Option<String>) {
+    let mirrored = model.aligned_as != map.name();
+    (model.built, mirrored.then_some(model.aligned_as))
 }
 
 /// The surface as binary glTF, faces in their colours and the map's edges as thin dark tubes

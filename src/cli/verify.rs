@@ -2,8 +2,8 @@
 
 use super::{CliError, print_json};
 use regmap::catalog::Catalogue;
-use regmap::regular::RegularMap;
-use regmap::verify::{ExpectedMap, obj, verify};
+use regmap::tiles::MapGroups;
+use regmap::verify::{obj, verify_in_space};
 use std::path::PathBuf;
 
 /// Prove from the file alone that a space model carries the named map.
@@ -13,6 +13,11 @@ use std::path::PathBuf;
 /// flags with the involutions a (other end), b (next edge around the vertex in the same face
 /// corner) and c (other side), and checks every relator of the map, the flag count (2 × order),
 /// a single orbit, disk faces and the counts V, E, F. Exit status 0 only if all hold.
+///
+/// For a chiral map (Cg.i) the relators are its rotations' (x = ca, y = ab) at the flags of one
+/// orientation class, the surface oriented by its outward normal: the file must carry the map
+/// as named, not its mirror image (Cg.i~), agree with the hand its `# hand` line states, and
+/// have no orientation-reversing automorphism.
 #[derive(clap::Args)]
 pub struct VerifyArgs {
     /// The space model, e.g. output/R7.1/surface.obj.
@@ -27,14 +32,20 @@ pub struct VerifyArgs {
 
 pub fn run(args: VerifyArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.map)?;
-    super::refuse_chiral(map, "verification")?;
     let shown = args.file.display().to_string();
     let text = std::fs::read_to_string(&args.file)
         .map_err(|e| CliError::input(format!("cannot read {shown}: {e}")))?;
     let surface = obj::parse(&text, &shown).map_err(|e| CliError::input(e.to_string()))?;
-    let regular = RegularMap::build(map)?;
-    let expected = ExpectedMap::of(&regular);
-    let v = verify(&surface.cells, &expected);
+    let groups = MapGroups::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+    let expected = groups
+        .expected()
+        .map_err(|e| CliError::failure(e.to_string()))?;
+    let v = verify_in_space(
+        &surface.positions,
+        &surface.cells,
+        surface.hand.as_deref(),
+        &expected,
+    );
     if args.json {
         print_json(&v)?;
     } else {
@@ -48,6 +59,14 @@ pub fn run(args: VerifyArgs) -> Result<(), CliError> {
             v.relators_hold,
             v.one_orbit
         )?;
+        if let Some(proof) = &v.chiral {
+            say!(
+                "{shown}: darts {}; carries {} (outward orientation); chiral: {}",
+                v.flags / 2,
+                proof.carries,
+                proof.chiral
+            )?;
+        }
     }
     if v.is_proof() {
         if !args.json {

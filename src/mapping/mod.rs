@@ -3,6 +3,7 @@
 //! map's faces, and copied to every face h·A_T of the target with the labels moved by the
 //! isomorphism. The result is a decorated surface that `verify` can prove from its file alone.
 
+pub mod chiral;
 pub mod layout;
 pub mod model;
 pub mod quality;
@@ -14,6 +15,7 @@ use crate::geometry::{Complex, Geometry, Isometry};
 use crate::group::{Element, Group};
 use crate::target::TargetSurface;
 use crate::target_mesh::TargetMesh;
+use crate::tiles::MapTiles;
 use crate::tolerance::{EDGE_PARAMETER_KEY, PIECE_POINT_KEY};
 use crate::verify::SurfaceCells;
 use glam::DVec3;
@@ -116,8 +118,8 @@ fn side_lengths(input: &MappingInput, tile_index: &dyn Fn(Element) -> usize) -> 
 
 /// Everything the mapping needs, gathered by the caller.
 pub struct MappingInput<'a> {
-    /// The map's flag group G_S.
-    pub map_group: &'a Group,
+    /// The map's triangles (flags, or a chiral map's darts) and its rotations acting on them.
+    pub map: MapTiles<'a>,
     /// Sides of each map face.
     pub p: u32,
     /// Faces at each map vertex.
@@ -142,8 +144,8 @@ pub struct MappingInput<'a> {
 
 /// Builds the space model.
 pub fn map_onto_target(input: &MappingInput) -> Result<SpaceModel, MappingError> {
-    let mut tiling = Tiling::new(input.map_group, input.p, input.q);
-    let (alignment, shift) = recentred(input.alignment, input.map_group, &tiling);
+    let mut tiling = Tiling::on(input.map, input.p, input.q);
+    let (alignment, shift) = recentred(input.alignment, input.map.rotations(), &tiling);
     let input = &MappingInput {
         alignment: &alignment,
         ..*input
@@ -387,7 +389,7 @@ fn carry_partners_exactly(
         return;
     };
     // P_k = y₁⋯y_(k+1), as `Alignment::pairings` composes it.
-    let group = input.map_group;
+    let group = input.map.rotations();
     let mut elements: Vec<Element> = Vec::new();
     for cone in &input.alignment.cones {
         let e = elements
@@ -412,10 +414,11 @@ fn assemble(
     tile_index: &dyn Fn(Element) -> usize,
 ) -> Result<SpaceModel, MappingError> {
     let target_group = &input.target.surface.group;
-    let map_group = input.map_group;
+    let map = input.map;
+    let map_group = map.rotations();
     let iso = &input.alignment.isomorphism;
-    let faces = map_group.generator_cosets(&[0, 1]);
-    let edges = map_group.generator_cosets(&[2, 0]);
+    let faces = map.cells(&[0, 1]);
+    let edges = map.cells(&[2, 0]);
     let mut positions: Vec<[f64; 3]> = Vec::new();
     let mut ids: HashMap<(u8, u64, u64, i64), u32> = HashMap::new();
     let mut cells = SurfaceCells::default();
@@ -453,7 +456,7 @@ fn assemble(
                             + input.mesh.positions[hi as usize] * tt;
                         let m = piece.points.len();
                         let crossed = [piece.on_map_edge[(k + m - 1) % m], piece.on_map_edge[k]]
-                            .map(|g| g.map(|g| edges.class_of[map_group.mul(phi, g) as usize]));
+                            .map(|g| g.map(|g| edges.class_of[map.act(phi, g) as usize]));
                         let crossing = match crossed {
                             [Some(e), None] | [None, Some(e)] => Some(e),
                             [Some(e), Some(f)] if e == f => Some(e),
@@ -507,7 +510,7 @@ fn assemble(
                 }
                 piece_ids.push(id);
             }
-            let flag = map_group.mul(phi, piece.flag);
+            let flag = map.act(phi, piece.flag);
             let face = faces.class_of[flag as usize];
             // Fan triangulation, turned to run the way the mesh triangle runs.
             let reversed = piece.reversed;
@@ -523,7 +526,7 @@ fn assemble(
             }
             for (k, side) in piece.on_map_edge.iter().enumerate() {
                 if let Some(g) = side {
-                    let moved = map_group.mul(phi, *g);
+                    let moved = map.act(phi, *g);
                     let e = edges.class_of[moved as usize];
                     let (a, b) = (piece_ids[k], piece_ids[(k + 1) % piece_ids.len()]);
                     if a != b {

@@ -11,10 +11,10 @@ use crate::align::{Alignment, FailureReason, SearchLimits, Tiling};
 use crate::allowance::{past, spend};
 use crate::catalog::{Catalogue, MapRef};
 use crate::group::{Element, Subgroup};
-use crate::regular::RegularMap;
 use crate::surface::Surface;
 use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
 use crate::target_mesh::{MeshParams, TargetMesh, TargetMesher};
+use crate::tiles::MapGroups;
 use crate::tolerance::{LENGTH_KEY, RADIUS_SLACK, SAME_SCORE};
 use crate::verify::{ExpectedMap, verify};
 use rayon::prelude::*;
@@ -34,6 +34,12 @@ pub enum ModelError {
     /// The map's name is not in the catalogue.
     #[error(transparent)]
     Catalogue(#[from] crate::catalog::CatalogueError),
+    /// A map's groups (a chiral map's rotation group among them) could not be built.
+    #[error(transparent)]
+    Groups(#[from] crate::tiles::MapGroupsError),
+    /// A chiral map's relators could not be read.
+    #[error(transparent)]
+    Chiral(#[from] crate::chiral::ChiralError),
     /// No region of the target (`.0`) reads as a chain polygon, so no cone vector was searched.
     #[error("target {0} has no region that reads as a chain polygon")]
     NoChain(String),
@@ -211,7 +217,7 @@ struct Prepared<'a> {
     map: MapRef<'a>,
     surface: &'a TargetSurface,
     target: &'a Target,
-    regular: RegularMap<'a>,
+    groups: MapGroups<'a>,
     expected: ExpectedMap,
     regions: Vec<Vec<u32>>,
     times: StageTimes,
@@ -226,8 +232,8 @@ impl<'a> Prepared<'a> {
     ) -> Result<Prepared<'a>, ModelError> {
         let mut times = StageTimes::default();
         let clock = Instant::now();
-        let regular = RegularMap::build(map)?;
-        let expected = ExpectedMap::of(&regular);
+        let groups = MapGroups::build(map)?;
+        let expected = groups.expected()?;
         times.groups = clock.elapsed().as_secs_f64();
         let clock = Instant::now();
         let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
@@ -268,7 +274,7 @@ impl<'a> Prepared<'a> {
             map,
             surface,
             target,
-            regular,
+            groups,
             expected,
             regions,
             times,
@@ -283,7 +289,7 @@ fn build_at_radius(prepared: &Prepared, options: ModelOptions) -> Result<BuiltMo
     let clock = Instant::now();
     let (p, q) = prepared.map.pq();
     // One tiling for every region's search: building it is most of a failed search's time.
-    let tiling = Tiling::new(&prepared.regular.group, p, q, options.search.radius);
+    let tiling = Tiling::of(&prepared.groups.tiles(), p, q, options.search.radius);
     let aligned = align_regions(prepared, &tiling, options)?;
     times.align = clock.elapsed().as_secs_f64();
     let mut found = aligned.found;
@@ -347,7 +353,7 @@ fn align_regions(
     tiling: &Tiling,
     options: ModelOptions,
 ) -> Result<Aligned, ModelError> {
-    let (surface, target, group) = (prepared.surface, prepared.target, &prepared.regular.group);
+    let (surface, target, tiles) = (prepared.surface, prepared.target, prepared.groups.tiles());
     let limits = options.search;
     let mut last_reason = None;
     let mut node_limited = false;
@@ -364,7 +370,7 @@ fn align_regions(
             continue;
         };
         let vector = ch.cone_vector(&surface.surface);
-        match align_many(tiling, group, &vector, limits, options.alignments) {
+        match align_many(tiling, &tiles, &vector, limits, options.alignments) {
             Ok(all) => {
                 node_limited |= all.iter().any(|a| a.stats.node_limited);
                 found.extend(all.into_iter().map(|alignment| FoundAlignment {
@@ -398,7 +404,7 @@ fn align_regions(
 /// Mesh cells along a tile side: as asked, or enough that faces come out as smooth patches
 /// (about 60 cells per map face; every region holds |G_T : H| tiles, so one grid serves all).
 fn mesh_resolution(prepared: &Prepared, options: ModelOptions, first: &FoundAlignment) -> usize {
-    let faces_per_region = prepared.regular.facts().faces as f64 / prepared.target.h_order as f64;
+    let faces_per_region = prepared.groups.faces() as f64 / prepared.target.h_order as f64;
     let cells_per_tile = 2.0 * 4.0;
     options.resolution.unwrap_or(
         ((faces_per_region * 60.0 / (first.region.len() as f64 * cells_per_tile))
@@ -426,7 +432,7 @@ fn map_alignments(
         .map(|k| {
             let f = &found[k];
             let input = MappingInput {
-                map_group: &prepared.regular.group,
+                map: prepared.groups.tiles(),
                 p,
                 q,
                 target: prepared.surface,
@@ -1097,6 +1103,7 @@ fn ran_out_of_nodes(e: &ModelError) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::regular::RegularMap;
     use crate::verify::{ExpectedMap, verify};
 
     /// The model of the first target that gives one (as with `targets: 1`, nothing to rank).

@@ -7,6 +7,7 @@
 use super::layout::{from_klein, to_klein};
 use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
 use crate::group::{Element, Group};
+use crate::tiles::MapTiles;
 use crate::tolerance::{
     BOUND_SLACK, COVERED, EXACT_ZERO, NEIGHBOUR_REACH, ON_SEGMENT, PIECE_POINT_KEY,
     SAME_FACE_CENTRE, SEGMENT_END, SIDE_GAP, SPLIT_EPS,
@@ -107,7 +108,7 @@ pub struct Piece {
 
 /// The map's tiling near the laid-out region, with face polygons cached by face centre.
 pub struct Tiling<'a> {
-    group: &'a Group,
+    tiles: MapTiles<'a>,
     triangle: Triangle,
     faces: HashMap<FaceKey, FacePolygon>,
     /// The faces sharing a corner with each face, once found: a face of {38,38} has about 1400
@@ -132,8 +133,13 @@ fn cross(o: Complex, a: Complex, b: Complex) -> f64 {
 impl<'a> Tiling<'a> {
     /// An empty tiling of the (p, q) map `group`, whose faces are found and cached as needed.
     pub fn new(group: &'a Group, p: u32, q: u32) -> Self {
+        Tiling::on(MapTiles::flags(group), p, q)
+    }
+
+    /// An empty tiling of any (p, q) map's triangles (a chiral map's darts too).
+    pub fn on(tiles: MapTiles<'a>, p: u32, q: u32) -> Self {
         Tiling {
-            group,
+            tiles,
             triangle: Triangle::new(p, q),
             faces: HashMap::new(),
             neighbourhoods: HashMap::new(),
@@ -143,7 +149,7 @@ impl<'a> Tiling<'a> {
     /// The flag whose triangle holds a disk point, and that triangle's transform.
     pub fn locate(&self, z: Complex) -> Option<(Element, Isometry)> {
         let l = locate(&self.triangle, z)?;
-        Some((l.flag(self.group), l.transform))
+        Some((self.tiles.walk(0, &l.word.0), l.transform))
     }
 
     /// The image of `z` under the symmetry of the tiling whose element is `element`, given
@@ -153,20 +159,20 @@ impl<'a> Tiling<'a> {
     /// that flag lies next to `near`.
     pub fn carry(&self, element: Element, z: Complex, near: Complex) -> Option<Complex> {
         let from = locate(&self.triangle, z)?;
-        let wanted = self.group.mul(element, from.flag(self.group));
+        let wanted = self.tiles.act(element, self.tiles.walk(0, &from.word.0));
         let start = locate(&self.triangle, near)?;
         let tri = &self.triangle;
         let g = Geometry::Hyperbolic;
         // Triangles whose centre lies within a triangle's diameter of `near` are its neighbours.
         let reach = g.distance(tri.m, tri.n).max(g.distance(tri.m, tri.o)) + NEIGHBOUR_REACH;
-        let mut frontier = vec![(start.flag(self.group), start.transform)];
+        let mut frontier = vec![(self.tiles.walk(0, &start.word.0), start.transform)];
         let mut seen = std::collections::HashSet::from([frontier[0].0]);
         while let Some((f, t)) = frontier.pop() {
             if f == wanted {
                 return Some(t.apply(from.base_point));
             }
             for s in 0..3 {
-                let next = (self.group.right(f, s), t.compose(&tri.reflection(s)));
+                let next = (self.tiles.neighbour(f, s), t.compose(&tri.reflection(s)));
                 if g.distance(next.1.apply(tri.centre), near) < reach && seen.insert(next.0) {
                     frontier.push(next);
                 }
@@ -179,15 +185,16 @@ impl<'a> Tiling<'a> {
     /// with its element g: it takes the triangle of flag f to that of g·f.
     pub fn rotation_near(&self, z: Complex) -> Option<(Element, Isometry)> {
         let (flag, transform) = self.locate(z)?;
-        Some(if transform.is_reflection() {
+        let (flag, transform) = if transform.is_reflection() {
             // One reflection more: the neighbouring triangle across side a.
             (
-                self.group.right(flag, 0),
+                self.tiles.neighbour(flag, 0),
                 transform.compose(&self.triangle.reflection(0)),
             )
         } else {
             (flag, transform)
-        })
+        };
+        Some((self.tiles.carrying(0, flag), transform))
     }
 
     /// The corner (M, N or O) of the tiling nearest a point: where a cone point of the
@@ -247,7 +254,7 @@ impl<'a> Tiling<'a> {
             }
             sides.push(g);
             let s = if i % 2 == 0 { 1 } else { 0 };
-            g = self.group.right(g, s);
+            g = self.tiles.neighbour(g, s);
             tr = tr.compose(&tri.reflection(s));
         }
         let area: f64 = (0..corners.len())
@@ -299,11 +306,11 @@ impl<'a> Tiling<'a> {
                     near.push((k, self.faces[&k].bound));
                 }
                 let s = if j % 2 == 0 { 2 } else { 1 };
-                h = self.group.right(h, s);
+                h = self.tiles.neighbour(h, s);
                 th = th.compose(&tri.reflection(s));
             }
             let s = if i % 2 == 0 { 1 } else { 0 };
-            g = self.group.right(g, s);
+            g = self.tiles.neighbour(g, s);
             tr = tr.compose(&tri.reflection(s));
         }
         self.neighbourhoods.insert(home, near);

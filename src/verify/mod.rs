@@ -6,6 +6,7 @@
 //! the same face corner, c: other side — must satisfy every relator of the map, in one orbit of
 //! 2 × order flags. Face labels in the file are not trusted; they are only compared at the end.
 
+pub mod chiral;
 pub mod obj;
 pub mod reference;
 pub mod topology;
@@ -27,11 +28,11 @@ pub struct SurfaceCells {
     pub edges: Vec<Vec<u32>>,
 }
 
-/// What the map should be: its relators over a, b, c and its counts.
+/// What the map should be: its relators and its counts.
 #[derive(Clone, Debug)]
 pub struct ExpectedMap {
-    /// The map's relators over a, b, c, each to act trivially on the rebuilt flags.
-    pub relators: Vec<Word>,
+    /// The map's relators: over a, b, c for a reflexible map, over its rotations for a chiral one.
+    pub relators: Relators,
     /// |G|, the number of flags.
     pub flags: usize,
     /// V, the number of map vertices.
@@ -42,12 +43,53 @@ pub struct ExpectedMap {
     pub faces: usize,
 }
 
+/// The relators a rebuilt map must satisfy.
+#[derive(Clone, Debug)]
+pub enum Relators {
+    /// A reflexible map's relators over a, b, c, each to act trivially on every rebuilt flag.
+    Flags(Vec<Word>),
+    /// A chiral map's relators over its rotations x = ca, y = ab and y⁻¹ = ba (the columns of
+    /// [`crate::chiral`]), each to act trivially at every flag of one orientation class: the
+    /// flags whose triangle N, O, M turns counter-clockwise for the named map, the others for its
+    /// mirror image.
+    Rotations {
+        /// The relators over the columns x, y, y⁻¹.
+        relators: Vec<Word>,
+        /// The map's name.
+        name: String,
+        /// Its mirror image's name.
+        mirror: String,
+    },
+}
+
 impl ExpectedMap {
+    /// What a chiral map's rotation group says it is.
+    pub fn of_chiral(
+        map: &crate::chiral::ChiralMap,
+    ) -> Result<ExpectedMap, crate::chiral::ChiralError> {
+        let [faces, vertices, edges] = map.cells().map(|c| c.classes);
+        let mirror = crate::catalog::MapRef {
+            mirror: !map.map.mirror,
+            ..map.map
+        };
+        Ok(ExpectedMap {
+            relators: Relators::Rotations {
+                relators: crate::chiral::rotation_relators(map.map)?,
+                name: map.map.name(),
+                mirror: mirror.name(),
+            },
+            flags: 2 * map.darts(),
+            vertices,
+            edges,
+            faces,
+        })
+    }
+
     /// What a map's own group says it is.
     pub fn of(map: &crate::regular::RegularMap) -> ExpectedMap {
         let f = map.facts();
         ExpectedMap {
-            relators: map.map.relators(),
+            relators: Relators::Flags(map.map.relators()),
             flags: f.flags,
             vertices: f.vertices,
             edges: f.edges,
@@ -75,6 +117,9 @@ pub struct Verification {
     pub one_orbit: bool,
     /// Whether the file's face labels agree with the faces cut out (`None`: the file has none).
     pub labels_agree: Option<bool>,
+    /// For a chiral map: which hand the file carries, and whether it is chiral.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chiral: Option<chiral::ChiralProof>,
     /// Every check that failed, in words; empty for a proof.
     pub problems: Vec<String>,
 }
@@ -132,11 +177,34 @@ pub fn verify(cells: &SurfaceCells, expected: &ExpectedMap) -> Verification {
         ));
     }
     let flags = 4 * cells.edges.len();
-    let relators_hold = expected
-        .relators
-        .iter()
-        .all(|r| (0..flags).all(|f| r.0.iter().fold(f, |x, &s| involutions[s as usize][x]) == f));
-    if !relators_hold {
+    let (relators_hold, chiral) = match &expected.relators {
+        Relators::Flags(relators) => {
+            let hold = relators.iter().all(|r| {
+                (0..flags).all(|f| r.0.iter().fold(f, |x, &s| involutions[s as usize][x]) == f)
+            });
+            (hold, None)
+        }
+        Relators::Rotations {
+            relators,
+            name,
+            mirror,
+        } => match chiral::prove(&involutions, relators, name, mirror) {
+            Ok(proof) => {
+                if !proof.chiral {
+                    problems.push(format!(
+                        "the rebuilt map has an orientation-reversing automorphism: it is not \
+                         the chiral map {name}"
+                    ));
+                }
+                (true, Some(proof))
+            }
+            Err(e) => {
+                problems.push(e.to_string());
+                (false, None)
+            }
+        },
+    };
+    if !relators_hold && chiral.is_none() && matches!(expected.relators, Relators::Flags(_)) {
         problems.push("a relator of the map does not act trivially on the flags".to_string());
     }
     let one_orbit = orbit_size(&involutions) == flags;
@@ -166,8 +234,45 @@ pub fn verify(cells: &SurfaceCells, expected: &ExpectedMap) -> Verification {
         relators_hold,
         one_orbit,
         labels_agree,
+        chiral,
         problems,
     }
+}
+
+/// [`verify`] for a surface in space: a chiral map's hand is read with the outward normal (the
+/// winding turned if the mesh encloses negative volume), and must be the named map's. `declared`
+/// is the hand the file names (see [`obj::HAND`]), which must be the one proved.
+pub fn verify_in_space(
+    positions: &[[f64; 3]],
+    cells: &SurfaceCells,
+    declared: Option<&str>,
+    expected: &ExpectedMap,
+) -> Verification {
+    let mut v = verify(cells, expected);
+    let Relators::Rotations { name, mirror, .. } = &expected.relators else {
+        return v;
+    };
+    let Some(proof) = &mut v.chiral else {
+        return v;
+    };
+    if chiral::enclosed_volume(positions, &cells.triangles) < 0.0 {
+        proof.as_named = !proof.as_named;
+    }
+    proof.carries = if proof.as_named { name } else { mirror }.clone();
+    if !proof.as_named {
+        v.problems.push(format!(
+            "the file carries {mirror}, the mirror image of {name}"
+        ));
+    }
+    if let Some(hand) = declared
+        && hand != proof.carries
+    {
+        v.problems.push(format!(
+            "the file says it carries {hand}, but it carries {}",
+            proof.carries
+        ));
+    }
+    v
 }
 
 fn fan_problem(e: FanError) -> String {
@@ -184,6 +289,7 @@ fn failed(cells: &SurfaceCells, problem: String) -> Verification {
         relators_hold: false,
         one_orbit: false,
         labels_agree: None,
+        chiral: None,
         problems: vec![problem],
     }
 }

@@ -25,6 +25,17 @@ pub struct ObjSurface {
     pub positions: Vec<[f64; 3]>,
     /// The triangles, their face labels and the edge polylines.
     pub cells: SurfaceCells,
+    /// The chiral map the file says it carries (its [`HAND`] line), if it says one.
+    pub hand: Option<String>,
+}
+
+/// The comment that names the hand of a chiral map's model, `# hand C7.1` (or `C7.1~` for the
+/// mirror image): the map it carries with the surface oriented by its outward normal.
+pub const HAND: &str = "# hand ";
+
+/// The line stating which hand of a chiral map a file carries.
+pub fn hand_line(name: &str) -> String {
+    format!("{HAND}{name}\n")
 }
 
 /// Reads the OBJ text; `file` names it in errors.
@@ -37,6 +48,10 @@ pub fn parse(text: &str, file: &str) -> Result<ObjSurface, ObjError> {
             line: index + 1,
             message,
         };
+        if let Some(hand) = raw.strip_prefix(HAND) {
+            out.hand = Some(hand.trim().to_string());
+            continue;
+        }
         let line = raw.split('#').next().unwrap_or("").trim();
         let mut words = line.split_whitespace();
         let Some(keyword) = words.next() else {
