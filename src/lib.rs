@@ -16,9 +16,12 @@
 //! - [`embed`]: genus-0 and genus-1 maps on the sphere and a torus of revolution;
 //! - [`target_mesh`]: doubled, chopped base maps as closed 3D meshes (the target surfaces);
 //! - [`allowance`]: the deadline or work units a long search may still spend;
+//! - [`tiles`]: a map's triangles (flags, or a chiral map's darts) and its rotations acting on
+//!   them, as alignment and mapping see every map;
 //! - [`align`]: target regions placed in a map's hyperbolic plane, proven by an isomorphism;
 //! - [`mapping`]: the aligned target mesh cut along the map and copied to every face;
-//! - [`verify`]: proof from a space-model file alone that it carries the named map;
+//! - [`verify`]: proof from a space-model file alone that it carries the named map (a chiral
+//!   map: in its hand, and chiral);
 //! - [`mesh`]: indexed triangle meshes and their checks (closed, oriented, genus,
 //!   self-intersections), shared by the target meshes, the decorated surface and the solids;
 //! - [`decorated`]: a closed mesh carrying a map (faces, colours, edge polylines, vertices);

@@ -6,8 +6,13 @@
 //! decorated surface at print scale), judged before any boolean (a layout whose edges crowd
 //! closer than the profile's tubes cannot pass), printed best first until one passes, and,
 //! when no layout leaves room for a tiled style's tubes, printed painted instead.
+//!
+//! A chiral map's models come from its matched targets, in both hands' tilings
+//! ([`crate::mapping::chiral::chiral_candidates`]), each turned into the hand its name says; from
+//! there they are ranked and printed like any other map's.
 
 use crate::catalog::MapRef;
+use crate::chiral::{ChiralError, ChiralMap};
 use crate::clearance::{Clearance, FrameTouches};
 use crate::decorated::{DecoratedError, DecoratedSurface};
 use crate::fabricate::bodies::{FabricateError, Fabrication, fabricate, print_scale};
@@ -15,14 +20,16 @@ use crate::fabricate::drain::Drainage;
 use crate::fabricate::package::{Timings, peak_memory_mib};
 use crate::fabricate::profile::{Profile, Style};
 use crate::fabricate::report::FabricationReport;
-use crate::mapping::SpaceModel;
+use crate::mapping::chiral::{chiral_candidates, in_hand};
 use crate::mapping::model::{
-    Attempt, BuiltModel, LayoutScore, ModelOptions, NoModel, TargetProgress, build_candidates,
-    ranked_layouts, targets_of_genus,
+    Attempt, AttemptError, BuiltModel, LayoutScore, ModelError, ModelOptions, NoModel,
+    TargetProgress, build_candidates, ranked_layouts, targets_of_genus,
 };
-use crate::regular::{MapFacts, RegularMap};
+use crate::mapping::{MappingError, SpaceModel};
+use crate::regular::MapFacts;
 use crate::target::{Target, TargetSurface};
 use crate::tolerance::DIVISOR_FLOOR;
+use crate::verify::ExpectedMap;
 use std::time::Instant;
 use thiserror::Error;
 
@@ -51,14 +58,17 @@ pub struct Ranked {
 }
 
 /// The models of up to `options.targets` targets ranked by [`clearance_score`], best first, with
-/// the failures met before the best one's target. `progress` hears of each target before it is
-/// tried.
+/// the failures met before the best one's target (a chiral map's: see [`chiral_in_hand`]).
+/// `progress` hears of each target before it is tried.
 pub fn build_ranked(
     map: MapRef,
     options: ModelOptions,
     targets: &[(TargetSurface, Target)],
     progress: &dyn Fn(TargetProgress),
 ) -> Result<Ranked, NoModel> {
+    if map.is_chiral() {
+        return chiral_in_hand(map, options, targets, progress);
+    }
     let found = build_candidates(map, options, targets, progress)?;
     let tagged = found
         .models
@@ -81,6 +91,54 @@ pub fn build_ranked(
     // The failures met before the kept model's target, as when it was the first.
     let mut attempts = found.attempts;
     attempts.truncate(failed_before);
+    Ok(Ranked { models, attempts })
+}
+
+/// A chiral map's models (up to `options.targets`, from both hands' tilings, see
+/// [`chiral_candidates`]), each reflected in space where the layout drew the mirror image and
+/// proved in the hand its name says (outward normal), ranked by [`clearance_score`]: a print
+/// must carry the map its name says, not its mirror image.
+fn chiral_in_hand(
+    map: MapRef,
+    options: ModelOptions,
+    targets: &[(TargetSurface, Target)],
+    progress: &dyn Fn(TargetProgress),
+) -> Result<Ranked, NoModel> {
+    let found = chiral_candidates(map, options, targets, progress)?;
+    let expected = ChiralMap::build(map)
+        .and_then(|c| ExpectedMap::of_chiral(&c))
+        .map_err(|e| NoModel {
+            error: e.into(),
+            attempts: Vec::new(),
+        })?;
+    let mut attempts = found.attempts;
+    let mut tagged = Vec::new();
+    for mut candidate in found.models {
+        let (model, proof) = in_hand(std::mem::take(&mut candidate.built.model), &expected);
+        if proof.is_proof() {
+            tagged.push((candidate.built, model));
+        } else {
+            let why = MappingError::NotProved(proof.problems.join("; "));
+            attempts.push(Attempt {
+                target: candidate.built.target.id.clone(),
+                error: AttemptError::Model(ModelError::Mapping(why)),
+            });
+        }
+    }
+    if tagged.is_empty() {
+        return Err(NoModel {
+            error: ModelError::NoTarget(map.name()),
+            attempts,
+        });
+    }
+    let models = ranked_layouts(tagged, |m| clearance_score(m, map.pq()))
+        .into_iter()
+        .map(|(built, model, score)| BuiltModel {
+            model,
+            score,
+            ..built
+        })
+        .collect();
     Ok(Ranked { models, attempts })
 }
 
@@ -157,9 +215,9 @@ pub struct ChosenPrint {
 /// returned for inspection).
 #[derive(Debug, Error)]
 pub enum SelectionError {
-    /// The map's group could not be enumerated.
+    /// The map's group (flags, or a chiral map's darts) could not be enumerated.
     #[error(transparent)]
-    Group(#[from] crate::group::EnumerationError),
+    Group(#[from] ChiralError),
     /// A target was named for a map of genus 0 or 1, which prints from its own tiling.
     #[error(
         "--target: {map} has genus {genus}, printed from its own tiling; targets are for maps \
@@ -223,7 +281,7 @@ pub fn print_map(
 ) -> Result<ChosenPrint, SelectionError> {
     let mut timings = Timings::default();
     let started = Instant::now();
-    let facts = RegularMap::build(request.map)?.facts();
+    let facts = MapFacts::of(request.map)?;
     timings.group_ms = ms(started);
     timings.peak_memory_mib.group = peak_memory_mib();
 
@@ -486,7 +544,8 @@ mod tests {
     use super::*;
     use crate::catalog::Catalogue;
     use crate::mapping::model::build_with;
-    use crate::verify::{ExpectedMap, verify};
+    use crate::regular::RegularMap;
+    use crate::verify::verify;
 
     fn score(map: MapRef, built: &BuiltModel) -> LayoutScore {
         let expected = ExpectedMap::of(&RegularMap::build(map).unwrap());

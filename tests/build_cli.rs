@@ -244,6 +244,26 @@ fn r5_6_prints_with_the_default_profile() {
     assert_eq!(report["union"]["genus_measured"], serde_json::json!([5, 5]));
 }
 
+/// The chiral map C7.1 prints through the same policy as every map: its layouts (both hands'
+/// tilings on the tori its rotation group matches, each model turned into the hand C7.1) have no
+/// room for tubes at 100 mm, so it prints painted, and a print passes every check: a tile
+/// component per face, a ball per vertex, and the union of genus 7, with the counts of its
+/// darts (V 6, E 27, F 9), not of a collapsed flag group.
+#[test]
+fn the_chiral_map_c7_1_prints_and_passes_its_checks() {
+    let report = passes_with_the_default_profile("C7.1");
+    assert_eq!(report["style"], "painted");
+    let map = &report["map"];
+    assert_eq!(map["reflexible"], false);
+    let counts = ["vertices", "edges", "faces"].map(|k| map[k].as_u64().unwrap());
+    assert_eq!(counts, [6, 27, 9]);
+    assert_eq!(tile_components(&report), 9, "one tile per face of C7.1");
+    let bodies = report["bodies"].as_array().unwrap();
+    let vertices = bodies.iter().find(|b| b["role"] == "frame").unwrap();
+    assert_eq!(vertices["genus_measured"], serde_json::json!(vec![0; 6]));
+    assert_eq!(report["union"]["genus_measured"], serde_json::json!([7]));
+}
+
 /// Two builds of a map of genus ≥ 2, in two processes, write the same files byte for byte (the
 /// layout's sums once ran in hash-map order, which changes from run to run).
 #[test]

@@ -2,24 +2,27 @@
 //! alone — darts, rotation relators, one orbit, V/E/F, the hand, and chirality — a reflexible
 //! map's model is not taken for a chiral one, and a reflected file is the other hand.
 
+use regmap::allowance::with_work;
 use regmap::catalog::{Catalogue, MapRef};
 use regmap::chiral::ChiralMap;
 use regmap::mapping::SpaceModel;
 use regmap::mapping::chiral::{build_chiral, in_hand, mirrored};
 use regmap::mapping::model::{ModelOptions, build_on_target, targets_of_genus};
+use regmap::selection::build_ranked;
 use regmap::verify::{ExpectedMap, Verification, obj, verify, verify_in_space};
 use std::sync::OnceLock;
-use std::time::{Duration, Instant};
 
-/// Options for a quick model: one alignment, a deadline per map.
-fn quick(seconds: u64) -> ModelOptions {
-    let mut options = ModelOptions {
+/// Options for a quick model: one alignment.
+fn quick() -> ModelOptions {
+    ModelOptions {
         alignments: 1,
         ..ModelOptions::default()
-    };
-    options.search.deadline = Some(Instant::now() + Duration::from_secs(seconds));
-    options
+    }
 }
+
+/// Work units each map of the sweep may spend: what the catalogue run's `--work 2700000` gives,
+/// about 2 s a map, counted in units so the same maps build on every machine.
+const SWEEP_WORK: u64 = 2_700_000;
 
 fn expected_of(map: MapRef<'_>) -> ExpectedMap {
     ExpectedMap::of_chiral(&ChiralMap::build(map).unwrap()).unwrap()
@@ -66,7 +69,8 @@ fn every_chiral_model_built_of_small_genus_is_proved_chiral_in_its_hand_from_its
     let mut built = Vec::new();
     for map in maps {
         let targets = targets_of_genus(map.genus() as i64);
-        let Ok((model, _)) = build_chiral(map, quick(3), &targets, &|_| {}) else {
+        let found = with_work(SWEEP_WORK, || build_chiral(map, quick(), &targets, &|_| {}));
+        let Ok((model, _)) = found else {
             continue;
         };
         let expected = expected_of(map);
@@ -84,11 +88,7 @@ fn every_chiral_model_built_of_small_genus_is_proved_chiral_in_its_hand_from_its
         assert_eq!(proof.carries, map.name());
         assert_eq!(v.flags, 2 * ChiralMap::build(map).unwrap().darts());
         // The same file does not carry the mirror image.
-        let mirror = MapRef {
-            mirror: !map.mirror,
-            ..map
-        };
-        assert!(!through_file(&model, None, &expected_of(mirror)).is_proof());
+        assert!(!through_file(&model, None, &expected_of(map.mirror_image())).is_proof());
         built.push(map.name());
     }
     // C7.1 and its kin align on the tori of genus 7; a sweep that built nothing proves nothing.
@@ -101,9 +101,31 @@ fn c7_1() -> &'static SpaceModel {
     static MODEL: OnceLock<SpaceModel> = OnceLock::new();
     MODEL.get_or_init(|| {
         let map = Catalogue::shipped().find("C7.1").unwrap();
-        let (built, _) = build_chiral(map, quick(60), &targets_of_genus(7), &|_| {}).unwrap();
+        let (built, _) = build_chiral(map, quick(), &targets_of_genus(7), &|_| {}).unwrap();
         in_hand(built.built.model, &expected_of(map)).0
     })
+}
+
+/// The models a print chooses from (`regmap build`'s, the catalogue run's) are in the hand the
+/// name says, from both hands' tilings: each of C7.1's is proved C7.1 with the outward normal,
+/// each of C7.1~'s C7.1~, and the two tori C7.1 matches both give some.
+#[test]
+fn the_models_a_print_chooses_from_are_in_the_hand_named() {
+    let targets = targets_of_genus(7);
+    for name in ["C7.1", "C7.1~"] {
+        let map = Catalogue::shipped().find(name).unwrap();
+        let ranked = build_ranked(map, quick(), &targets, &|_| {}).unwrap();
+        let mut on: Vec<&str> = ranked.models.iter().map(|b| b.target.id.as_str()).collect();
+        on.sort_unstable();
+        on.dedup();
+        assert!(on.len() >= 2, "{name}: only on {on:?}");
+        for built in &ranked.models {
+            let (positions, cells) = (&built.model.positions, &built.model.cells);
+            let v = verify_in_space(positions, cells, None, &expected_of(map));
+            assert!(v.is_proof(), "{name}: {:?}", v.problems);
+            assert_eq!(v.chiral.unwrap().carries, name);
+        }
+    }
 }
 
 #[test]
@@ -127,24 +149,18 @@ fn a_reflected_file_is_recognised_as_the_other_hand() {
     // carries C7.1 is caught.
     let turned = mirrored(model);
     assert!(through_file(&turned, None, &expected_of(mirror)).is_proof());
+    // The same file saying it carries C7.1: only the stated hand differs, and it is refused.
     let lying = through_file(&turned, Some("C7.1"), &expected_of(mirror));
-    assert!(
-        lying
-            .problems
-            .iter()
-            .any(|p| p.contains("says it carries C7.1")),
-        "{:?}",
-        lying.problems
-    );
+    assert!(!lying.is_proof());
+    assert_eq!(lying.chiral.as_ref().unwrap().carries, "C7.1~");
     // The winding alone, read without positions, is the combinatorial hand: turning it flips it.
-    let v = verify(&turned.cells, &expected_of(named));
-    assert!(
-        v.chiral.unwrap().as_named
-            == !verify(&model.cells, &expected_of(named))
-                .chiral
-                .unwrap()
-                .as_named
-    );
+    let hand = |m: &SpaceModel| {
+        verify(&m.cells, &expected_of(named))
+            .chiral
+            .unwrap()
+            .as_named
+    };
+    assert_ne!(hand(&turned), hand(model));
 }
 
 #[test]
@@ -159,11 +175,6 @@ fn a_reflexible_maps_model_is_not_reported_chiral() {
     let proof = v.chiral.as_ref().expect("read as a chiral map");
     assert!(!proof.chiral);
     assert!(!v.is_proof());
-    assert!(
-        v.problems
-            .iter()
-            .any(|p| p.contains("orientation-reversing"))
-    );
     // Verified as the reflexible map it is, no hand is claimed.
     let flags = verify(
         &built.model.cells,

@@ -244,14 +244,3 @@ fn chiral_maps_are_listed_and_shown_from_their_rotation_groups() {
     assert!(text.starts_with("C7.1  {6,9}  genus 7"), "{text}");
     assert!(text.contains("V 6  E 27  F 9"), "{text}");
 }
-
-#[test]
-fn commands_that_need_reflections_refuse_chiral_maps_by_name() {
-    // Prints read the flag group; models, alignments and proofs run on darts.
-    for cmd in [vec!["build", "C7.1"], vec!["build", "C7.1~"]] {
-        let out = regmap(&cmd);
-        assert_eq!(out.status.code(), Some(2), "{cmd:?}");
-        let err = String::from_utf8(out.stderr).unwrap();
-        assert!(err.contains("C7.1") && err.contains("is chiral"), "{err}");
-    }
-}

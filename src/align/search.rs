@@ -12,10 +12,10 @@ use crate::allowance::{past, spend};
 use crate::geometry::{Complex, Geometry, Isometry, Triangle, locate};
 use crate::group::isomorphism::{Isomorphism, extend};
 use crate::group::{Element, Group, Word};
+use crate::tiles::MapTiles;
 use crate::tolerance::{
     CORNER_KEY, DIVISOR_FLOOR, EXACT_ZERO, RADIUS_SLACK, ROUNDING, SAME_ISOMETRY, STRICT_MARGIN,
 };
-use crate::tiles::MapTiles;
 use serde::Serialize;
 use std::collections::HashMap;
 use std::f64::consts::PI;

@@ -117,7 +117,7 @@ pub struct MapRef<'a> {
 /// Swapping a and c turns a map into its dual.
 pub const DUALITY: [Gen; 3] = [2, 1, 0];
 
-impl MapRef<'_> {
+impl<'a> MapRef<'a> {
     /// The name: the entry's, then `~` for the mirror image and `'` for the dual.
     pub fn name(&self) -> String {
         let mut name = self.entry.name.clone();
@@ -128,6 +128,14 @@ impl MapRef<'_> {
             name.push(DUAL_SUFFIX);
         }
         name
+    }
+
+    /// The map with its hand turned: C7.1~ for C7.1 and back.
+    pub fn mirror_image(&self) -> MapRef<'a> {
+        MapRef {
+            mirror: !self.mirror,
+            ..*self
+        }
     }
 
     /// Whether the entry is listed as chiral (its rotation group is the map's whole group).
@@ -197,6 +205,27 @@ impl Catalogue {
                     out.push(MapRef {
                         entry,
                         dual: true,
+                        mirror: false,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Conder's chiral maps of genus `min..=max` in catalogue order, each followed by its dual
+    /// unless listed self-dual; a mirror image is not listed (its model is the map's reflected).
+    pub fn chiral_maps_with_duals(&self, min: u32, max: u32) -> Vec<MapRef<'_>> {
+        let mut out = Vec::new();
+        for entry in self.conder_chiral() {
+            if !(min..=max).contains(&entry.genus) {
+                continue;
+            }
+            for dual in [false, true] {
+                if !dual || !entry.listed_self_dual {
+                    out.push(MapRef {
+                        entry,
+                        dual,
                         mirror: false,
                     });
                 }

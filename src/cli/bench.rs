@@ -308,17 +308,11 @@ fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
     let target = match &args.target {
         Some(id) => id.clone(),
         None => {
-            let targets = targets_of_genus(map.genus() as i64);
-            if map.is_chiral() {
-                let (model, _) =
-                    regmap::mapping::chiral::build_chiral(map, options, &targets, &|_| {})
-                        .map_err(|no| CliError::failure(no.error.to_string()))?;
-                model.built.target.id
-            } else {
-                let (built, _) = build_on_some_target(map, options, &targets)
+            // A chiral map's target too: the selection gives its first matched one.
+            let (built, _) =
+                build_on_some_target(map, options, &targets_of_genus(map.genus() as i64))
                     .map_err(|no| CliError::failure(no.error.to_string()))?;
-                built.target.id
-            }
+            built.target.id
         }
     };
     let mut times: Vec<StageTimes> = Vec::new();

@@ -22,8 +22,8 @@ use std::time::Instant;
 /// colours meet, the vertices as balls.
 #[derive(clap::Args)]
 pub struct BuildArgs {
-    /// Map name: a catalogue map with a space model (R3.1, R5.6, …), or the genus-0/1 maps cube
-    /// and T44-b-0.
+    /// Map name: a catalogue map with a space model (R3.1, R5.6, …, chiral C7.1 and its mirror
+    /// image C7.1~), or the genus-0/1 maps cube and T44-b-0.
     name: String,
     /// Print profile: fdm-0.4mm (default), resin, sls-pa12, preview, or a path to a .toml file.
     #[arg(long, default_value = DEFAULT_PROFILE)]
@@ -170,7 +170,6 @@ pub(super) fn build_print(
     choice: &ModelChoice,
 ) -> Result<(BuildReport, PathBuf), CliError> {
     let map = Catalogue::shipped().find(name)?;
-    super::refuse_chiral(map, "a print")?;
     let request = PrintRequest {
         map,
         profile: &profile,

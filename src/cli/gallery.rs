@@ -5,7 +5,7 @@ use super::build::build_print;
 use super::search::{SearchResult, merge};
 use super::{CliError, print_json, write_atomically};
 use indicatif::{ProgressBar, ProgressStyle};
-use regmap::catalog::Catalogue;
+use regmap::catalog::{Catalogue, MapRef};
 use regmap::colouring::face_colourings;
 use regmap::fabricate::profile::Profile;
 use regmap::gallery::{
@@ -202,10 +202,13 @@ impl TargetBook {
     }
 }
 
-fn plane_picture(regular: &RegularMap, facts: &MapFacts) -> Result<String, String> {
-    if !regular.is_reflexible() {
+fn plane_picture(map: MapRef, facts: &MapFacts) -> Result<String, String> {
+    // A chiral map's flag group collapses (its plane model is drawn from its darts by
+    // `regmap plane`, not here).
+    if map.is_chiral() {
         return Err("chiral: no plane model of reflected triangles".to_string());
     }
+    let regular = RegularMap::build(map).map_err(|e| e.to_string())?;
     let model = PlaneModel::build(&regular.group).map_err(|e| e.to_string())?;
     let colourings = face_colourings(&regular.group);
     let colouring = colourings
@@ -227,8 +230,7 @@ fn gather(
     book: &mut TargetBook,
 ) -> Result<Result<Gathered, Unrealized>, CliError> {
     let map = Catalogue::shipped().find(name)?;
-    let regular = RegularMap::build(map)?;
-    let facts = regular.facts();
+    let facts = MapFacts::of(map).map_err(|e| CliError::failure(e.to_string()))?;
     let mut notes = Vec::new();
     let mut dir = args.models.join(&facts.name);
     if !dir.is_dir() {
@@ -319,7 +321,7 @@ fn gather(
         ),
         None => None,
     };
-    let plane = match plane_picture(&regular, &facts) {
+    let plane = match plane_picture(map, &facts) {
         Ok(svg) => Some(svg),
         Err(e) => {
             notes.push(format!("No plane model: {e}."));

@@ -108,20 +108,6 @@ impl From<regmap::group::EnumerationError> for CliError {
     }
 }
 
-/// Prints are built for reflexible maps only: the print path reads the map's flag group, which
-/// collapses for a chiral map (docs/design.md §15). A chiral name gets this clear error rather
-/// than a collapsed group. (Matching, alignment, space models and their proofs run on darts.)
-pub fn refuse_chiral(map: regmap::catalog::MapRef<'_>, what: &str) -> Result<(), CliError> {
-    if map.is_chiral() {
-        return Err(CliError::input(format!(
-            "{} is chiral: {what} is built for reflexible maps only (`regmap info`, `list`, \
-             `plane`, `match`, `align`, `model` and `verify` cover chiral maps)",
-            map.name()
-        )));
-    }
-    Ok(())
-}
-
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     if let Err(e) = set_backend(cli.backend) {

@@ -115,7 +115,11 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         targets: args.targets as usize,
         max_radius: ModelOptions::default().max_radius.max(args.radius),
     };
-    let ((mut built, aligned_as), tried) = super::showing_targets(&map.name(), |progress| {
+    let Found {
+        mut built,
+        aligned_as,
+        tried,
+    } = super::showing_targets(&map.name(), |progress| {
         build(map, args.target.as_deref(), options, args.budget, progress)
     })?;
     let groups = MapGroups::build(map).map_err(|e| CliError::failure(e.to_string()))?;
@@ -214,15 +218,45 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A model `regmap model` found, and how.
+struct Found {
+    built: BuiltModel,
+    /// A chiral map aligned as its mirror image (the model reflected back): that name.
+    aligned_as: Option<String>,
+    /// The targets that gave no model before it.
+    tried: Vec<Attempt>,
+}
+
+impl Found {
+    /// A reflexible map's model.
+    fn reflexible(built: BuiltModel, tried: Vec<Attempt>) -> Found {
+        Found {
+            built,
+            aligned_as: None,
+            tried,
+        }
+    }
+
+    /// A chiral map's model, with the mirror image's name if it was aligned as that.
+    fn chiral(map: MapRef, model: ChiralModel, tried: Vec<Attempt>) -> Found {
+        let mirrored = model.aligned_as != map.name();
+        Found {
+            built: model.built,
+            aligned_as: mirrored.then_some(model.aligned_as),
+            tried,
+        }
+    }
+}
+
 /// The model on the target asked for, or on the best (for a chiral map: the first) of the
-/// map's genus, with the name it was aligned as when that is a chiral map's mirror image.
+/// map's genus.
 fn build(
     map: MapRef,
     target: Option<&str>,
     options: ModelOptions,
     budget: f64,
     progress: &dyn Fn(TargetProgress),
-) -> Result<((BuiltModel, Option<String>), Vec<Attempt>), CliError> {
+) -> Result<Found, CliError> {
     if let Some(id) = target {
         progress(TargetProgress {
             target: id,
@@ -233,21 +267,18 @@ fn build(
     let targets = || targets_of_genus(map.genus() as i64);
     match (target, map.is_chiral()) {
         (Some(id), true) => build_chiral_on_target(map, id, options)
-            .map(|model| (chiral_model(map, model), Vec::new()))
-            .map_err(|errors| {
-                let lines: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
-                CliError::failure(lines.join("\n"))
-            }),
+            .map(|model| Found::chiral(map, model, Vec::new()))
+            .map_err(|no| no_model(no, budget)),
         (Some(id), false) => build_on_target(map, id, options)
-            .map(|built| ((built, None), Vec::new()))
+            .map(|built| Found::reflexible(built, Vec::new()))
             .map_err(|e| CliError::failure(e.to_string())),
         // The ranking reads a reflexible map's flag group; a chiral map takes its first
         // matched target that aligns and maps.
         (None, true) => build_chiral(map, options, &targets(), progress)
-            .map(|(model, tried)| (chiral_model(map, model), tried))
+            .map(|(model, tried)| Found::chiral(map, model, tried))
             .map_err(|no| no_model(no, budget)),
         (None, false) => build_ranked(map, options, &targets(), progress)
-            .map(|mut ranked| ((ranked.models.swap_remove(0), None), ranked.attempts))
+            .map(|mut ranked| Found::reflexible(ranked.models.swap_remove(0), ranked.attempts))
             .map_err(|no| no_model(no, budget)),
     }
 }
@@ -268,12 +299,6 @@ fn no_model(no: NoModel, budget: f64) -> CliError {
         ));
     }
     CliError::failure(format!("{}\n{}", no.error, lines.join("\n")))
-}
-
-/// A chiral map's model, and the mirror image's name if it was aligned as that.
-fn chiral_model(map: MapRef, model: ChiralModel) -> (BuiltModel, Option<String>) {
-    let mirrored = model.aligned_as != map.name();
-    (model.built, mirrored.then_some(model.aligned_as))
 }
 
 /// The surface as binary glTF, faces in their colours and the map's edges as thin dark tubes

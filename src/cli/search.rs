@@ -8,6 +8,7 @@ use regmap::align::{FailureReason, SearchLimits};
 use regmap::allowance::with_work;
 use regmap::catalog::{Catalogue, MapRef};
 use regmap::mapping::model::{Failure, ModelOptions, targets_of_genus};
+use regmap::regular::MapFacts;
 use regmap::selection::build_on_some_target;
 use regmap::target::{Target, TargetSurface};
 use serde::{Deserialize, Serialize};
@@ -34,6 +35,11 @@ pub struct SearchArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
+    /// Also try Conder's chiral maps (C7.1, …): each, and its dual unless that is the map itself
+    /// or its mirror image. A mirror pair is tried once, since the mirror image's model is the
+    /// map's reflected in space; each model is proved in its hand.
+    #[arg(long)]
+    chiral: bool,
     /// Only these maps (repeatable, e.g. `--map R18.13 --map "R7.1'"`), within the genus range.
     #[arg(long = "map", value_name = "NAME")]
     only: Vec<String>,
@@ -129,9 +135,20 @@ pub const GENUS_BANDS: [(u32, u32); 7] = [
     (51, 101),
 ];
 
-/// The maps of a run, in catalogue order: each reflexible map, then its dual unless self-dual.
-fn maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
-    Catalogue::shipped().maps_with_duals(min, max)
+/// The maps of a run, in catalogue order: each reflexible map, then its dual unless self-dual;
+/// with `chiral`, then each chiral map and its dual unless self-dual (see [`same_pair`]).
+fn maps(min: u32, max: u32, chiral: bool) -> Vec<MapRef<'static>> {
+    let catalogue = Catalogue::shipped();
+    let mut out = catalogue.maps_with_duals(min, max);
+    if chiral {
+        out.extend(catalogue.chiral_maps_with_duals(min, max));
+    }
+    out
+}
+
+/// Whether a chiral map's dual is its mirror image, so the pair is already tried as the map.
+fn same_pair(map: &MapRef) -> bool {
+    map.is_chiral() && map.dual && MapFacts::of(*map).is_ok_and(|f| f.dual_is_mirror)
 }
 
 /// How much each map may spend: seconds, work units, or no limit.
@@ -251,7 +268,7 @@ fn finished_maps(progress: &Path) -> Result<Vec<SearchResult>, CliError> {
 }
 
 fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliError> {
-    let mut all = maps(args.genus_min, args.genus_max);
+    let mut all = maps(args.genus_min, args.genus_max, args.chiral);
     if !args.only.is_empty() {
         let mut wanted = Vec::new();
         for name in &args.only {
@@ -278,6 +295,7 @@ fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliEr
         (false, _) => Vec::new(),
     };
     all.retain(|m| !done.iter().any(|r| r.name == m.name()));
+    all.retain(|m| !same_pair(m));
     if let Some(dir) = progress.parent() {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError::failure(format!("cannot create {}: {e}", dir.display())))?;
@@ -340,7 +358,7 @@ fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliEr
 
 /// Sorts results as the catalogue lists their maps, whatever order the workers finished in.
 fn in_catalogue_order(results: &mut [SearchResult]) {
-    let order: HashMap<String, usize> = maps(0, u32::MAX)
+    let order: HashMap<String, usize> = maps(0, u32::MAX, true)
         .iter()
         .enumerate()
         .map(|(i, m)| (m.name(), i))

@@ -2,9 +2,10 @@
 //! darts through [`crate::tiles::MapTiles`], as [`super::model::build_with`] does for every map;
 //! what differs is which targets are tried and the hand. The targets are those a subgroup of G⁺
 //! matches ([`dart_matches`]), tried in the order the alignment driver uses (fewest cone points,
-//! then largest H), and the first that aligns and maps gives the model. Where the map's own
-//! tiling gives none on a target, its mirror image's is tried: the target's region meets it
-//! elsewhere, as it would meet the map's tiling reflected. The layout's orientation is the
+//! then largest H), and the first that aligns and maps gives the model (a print chooses among
+//! up to `targets` of them, [`chiral_candidates`]). Where the map's own tiling gives none on a
+//! target, its mirror image's is tried: the target's region meets it elsewhere, as it would
+//! meet the map's tiling reflected. The layout's orientation is the
 //! target's, so the model may come out as the mirror image; [`in_hand`] then reflects it in
 //! space, which turns it into the map asked for.
 
@@ -28,7 +29,7 @@ pub fn matched_targets<'t>(
 ) -> Vec<&'t (TargetSurface, Target)> {
     let fitting: Vec<&(TargetSurface, Target)> = candidates
         .iter()
-        .filter(|(_, t)| t.genus == map.map.genus() as i64 && map.darts() % t.h_order == 0)
+        .filter(|(_, t)| t.genus == map.map.genus() as i64 && map.darts().is_multiple_of(t.h_order))
         .collect();
     let index = TargetIndex::new(fitting.iter().map(|(_, t)| t.clone()).collect());
     let mut matched: Vec<usize> = dart_matches(map, &index)
@@ -63,49 +64,21 @@ pub struct ChiralModel {
     pub aligned_as: String,
 }
 
-/// The map with its hand turned: C7.1 for C7.1~ and back.
-fn mirror_of(map: MapRef<'_>) -> MapRef<'_> {
-    MapRef {
-        mirror: !map.mirror,
-        ..map
-    }
-}
-
-/// The model of a chiral map on one target: aligned in the map's own tiling, or failing that
-/// in its mirror image's. Both failures are returned, the map's first.
-pub fn build_chiral_with(
-    map: MapRef,
-    surface: &TargetSurface,
-    target: &Target,
-    options: ModelOptions,
-) -> Result<ChiralModel, Vec<ModelError>> {
-    let mut errors = Vec::new();
-    for hand in [map, mirror_of(map)] {
-        match build_with(hand, surface, target, options) {
-            Ok(built) => {
-                return Ok(ChiralModel {
-                    built,
-                    aligned_as: hand.name(),
-                });
-            }
-            Err(e) => errors.push(e),
-        }
-        if past(options.search.deadline) {
-            break;
-        }
-    }
-    Err(errors)
-}
-
-/// [`build_chiral_with`] on the target `target_id`.
+/// The first model of a chiral map on the target `target_id` (see [`chiral_candidates`]),
+/// which its rotation group must match.
 pub fn build_chiral_on_target(
     map: MapRef,
     target_id: &str,
     options: ModelOptions,
-) -> Result<ChiralModel, Vec<ModelError>> {
-    let (surface, target) = target_by_id(Catalogue::shipped(), target_id, &TargetLimits::default())
-        .map_err(|e| vec![ModelError::Target(e)])?;
-    build_chiral_with(map, &surface, &target, options)
+) -> Result<ChiralModel, NoModel> {
+    let one =
+        target_by_id(Catalogue::shipped(), target_id, &TargetLimits::default()).map_err(|e| {
+            NoModel {
+                error: ModelError::Target(e),
+                attempts: Vec::new(),
+            }
+        })?;
+    Ok(build_chiral(map, options, &[one], &|_| {})?.0)
 }
 
 /// The first model of a chiral map on its matched targets, with the targets that failed before
@@ -116,38 +89,76 @@ pub fn build_chiral(
     candidates: &[(TargetSurface, Target)],
     progress: &dyn Fn(TargetProgress),
 ) -> Result<(ChiralModel, Vec<Attempt>), NoModel> {
+    let first = ModelOptions {
+        targets: 1,
+        ..options
+    };
+    let mut found = chiral_candidates(map, first, candidates, progress)?;
+    Ok((found.models.swap_remove(0), found.attempts))
+}
+
+/// The models [`chiral_candidates`] gave a chiral map (never empty), and the tries that gave
+/// none.
+pub struct ChiralCandidates {
+    /// The models in the order tried.
+    pub models: Vec<ChiralModel>,
+    /// Each target and hand tried that gave no model, in the order tried.
+    pub attempts: Vec<Attempt>,
+}
+
+/// Up to `options.targets` models of a chiral map, unranked: on each matched target in turn, the
+/// map's own tiling, then its mirror image's, each a model when it aligns and maps (the two
+/// meet the target's region in different places, so both are layouts to choose from).
+/// `progress` hears of each target before it is tried.
+pub fn chiral_candidates(
+    map: MapRef,
+    options: ModelOptions,
+    candidates: &[(TargetSurface, Target)],
+    progress: &dyn Fn(TargetProgress),
+) -> Result<ChiralCandidates, NoModel> {
     let chiral = ChiralMap::build(map).map_err(|e| NoModel {
-        error: ModelError::Chiral(e),
+        error: e.into(),
         attempts: Vec::new(),
     })?;
     let targets = matched_targets(&chiral, candidates);
-    let mut attempts = Vec::new();
+    let (mut models, mut attempts) = (Vec::new(), Vec::new());
     let of = targets.len();
-    for (i, (surface, target)) in targets.into_iter().enumerate() {
-        if past(options.search.deadline) {
-            attempts.push(Attempt {
-                target: target.id.clone(),
-                error: AttemptError::NotReached,
-            });
-            continue;
-        }
+    'targets: for (i, (surface, target)) in targets.into_iter().enumerate() {
         progress(TargetProgress {
             target: &target.id,
             place: i + 1,
             of,
         });
-        match build_chiral_with(map, surface, target, options) {
-            Ok(model) => return Ok((model, attempts)),
-            Err(errors) => attempts.extend(errors.into_iter().map(|e| Attempt {
-                target: target.id.clone(),
-                error: AttemptError::Model(e),
-            })),
+        for hand in [map, map.mirror_image()] {
+            if past(options.search.deadline) {
+                attempts.push(Attempt {
+                    target: target.id.clone(),
+                    error: AttemptError::NotReached,
+                });
+                continue;
+            }
+            match build_with(hand, surface, target, options) {
+                Ok(built) => models.push(ChiralModel {
+                    built,
+                    aligned_as: hand.name(),
+                }),
+                Err(e) => attempts.push(Attempt {
+                    target: target.id.clone(),
+                    error: AttemptError::Model(e),
+                }),
+            }
+            if models.len() >= options.targets.max(1) {
+                break 'targets;
+            }
         }
     }
-    Err(NoModel {
-        error: ModelError::NoTarget(map.name()),
-        attempts,
-    })
+    if models.is_empty() {
+        return Err(NoModel {
+            error: ModelError::NoTarget(map.name()),
+            attempts,
+        });
+    }
+    Ok(ChiralCandidates { models, attempts })
 }
 
 /// The model reflected in space (x ↦ −x, every triangle turned so the winding stays outward):

@@ -34,12 +34,13 @@ pub enum ModelError {
     /// The map's name is not in the catalogue.
     #[error(transparent)]
     Catalogue(#[from] crate::catalog::CatalogueError),
-    /// A map's groups (a chiral map's rotation group among them) could not be built.
+    /// A map's groups (a chiral map's rotation group among them) could not be built (boxed: the
+    /// chiral errors name their map and relators, and every result of a model carries this).
     #[error(transparent)]
-    Groups(#[from] crate::tiles::MapGroupsError),
-    /// A chiral map's relators could not be read.
+    Groups(Box<crate::tiles::MapGroupsError>),
+    /// A chiral map's relators could not be read (boxed, as [`ModelError::Groups`]).
     #[error(transparent)]
-    Chiral(#[from] crate::chiral::ChiralError),
+    Chiral(Box<crate::chiral::ChiralError>),
     /// No region of the target (`.0`) reads as a chain polygon, so no cone vector was searched.
     #[error("target {0} has no region that reads as a chain polygon")]
     NoChain(String),
@@ -59,6 +60,18 @@ pub enum ModelError {
     /// No target of the map's genus (`.0` names the map) both aligned and mapped.
     #[error("no target of {0}'s genus aligned and mapped")]
     NoTarget(String),
+}
+
+impl From<crate::tiles::MapGroupsError> for ModelError {
+    fn from(e: crate::tiles::MapGroupsError) -> Self {
+        ModelError::Groups(Box::new(e))
+    }
+}
+
+impl From<crate::chiral::ChiralError> for ModelError {
+    fn from(e: crate::chiral::ChiralError) -> Self {
+        ModelError::Chiral(Box::new(e))
+    }
 }
 
 /// Seconds spent in each stage.

@@ -68,10 +68,7 @@ impl ExpectedMap {
         map: &crate::chiral::ChiralMap,
     ) -> Result<ExpectedMap, crate::chiral::ChiralError> {
         let [faces, vertices, edges] = map.cells().map(|c| c.classes);
-        let mirror = crate::catalog::MapRef {
-            mirror: !map.map.mirror,
-            ..map.map
-        };
+        let mirror = map.map.mirror_image();
         Ok(ExpectedMap {
             relators: Relators::Rotations {
                 relators: crate::chiral::rotation_relators(map.map)?,
