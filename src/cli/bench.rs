@@ -304,11 +304,11 @@ fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
     use regmap::mapping::model::{ModelOptions, StageTimes, build_on_target, targets_of_genus};
     use regmap::selection::build_on_some_target;
     let map = Catalogue::shipped().find(&args.name)?;
-    super::refuse_chiral(map, "a space model")?;
     let options = ModelOptions::default();
     let target = match &args.target {
         Some(id) => id.clone(),
         None => {
+            // A chiral map's target too: the selection gives its first matched one.
             let (built, _) =
                 build_on_some_target(map, options, &targets_of_genus(map.genus() as i64))
                     .map_err(|no| CliError::failure(no.error.to_string()))?;

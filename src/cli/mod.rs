@@ -108,20 +108,6 @@ impl From<regmap::group::EnumerationError> for CliError {
     }
 }
 
-/// Matching, alignment, space models and their proofs are built for reflexible maps only: the
-/// Coxeter-polygon model they stand on needs the reflections a chiral map lacks
-/// (docs/design.md §15). A chiral name gets this clear error rather than a collapsed group.
-pub fn refuse_chiral(map: regmap::catalog::MapRef<'_>, what: &str) -> Result<(), CliError> {
-    if map.is_chiral() {
-        return Err(CliError::input(format!(
-            "{} is chiral: {what} is built for reflexible maps only (`regmap info`, `list`, \
-             `plane` and `match` cover chiral maps)",
-            map.name()
-        )));
-    }
-    Ok(())
-}
-
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     if let Err(e) = set_backend(cli.backend) {

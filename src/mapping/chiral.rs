@@ -1,0 +1,189 @@
+//! Space models of chiral maps (docs/design.md §15). Alignment and mapping run on the map's
+//! darts through [`crate::tiles::MapTiles`], as [`super::model::build_with`] does for every map;
+//! what differs is which targets are tried and the hand. The targets are those a subgroup of G⁺
+//! matches ([`dart_matches`]), tried in the order the alignment driver uses (fewest cone points,
+//! then largest H), and the first that aligns and maps gives the model (a print chooses among
+//! up to `targets` of them, [`chiral_candidates`]). Where the map's own tiling gives none on a
+//! target, its mirror image's is tried: the target's region meets it elsewhere, as it would
+//! meet the map's tiling reflected. The layout's orientation is the
+//! target's, so the model may come out as the mirror image; [`in_hand`] then reflects it in
+//! space, which turns it into the map asked for.
+
+use super::SpaceModel;
+use super::model::{
+    Attempt, AttemptError, BuiltModel, ModelError, ModelOptions, NoModel, TargetProgress,
+    build_with,
+};
+use crate::align::matching::{TargetIndex, dart_matches};
+use crate::allowance::past;
+use crate::catalog::{Catalogue, MapRef};
+use crate::chiral::ChiralMap;
+use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
+use crate::verify::{ExpectedMap, Verification, verify_in_space};
+
+/// The targets of `candidates` that a subgroup of the chiral map's G⁺ matches, in the order they
+/// are tried: fewest cone points first, then largest H, then by id.
+pub fn matched_targets<'t>(
+    map: &ChiralMap<'_>,
+    candidates: &'t [(TargetSurface, Target)],
+) -> Vec<&'t (TargetSurface, Target)> {
+    let fitting: Vec<&(TargetSurface, Target)> = candidates
+        .iter()
+        .filter(|(_, t)| t.genus == map.map.genus() as i64 && map.darts().is_multiple_of(t.h_order))
+        .collect();
+    let index = TargetIndex::new(fitting.iter().map(|(_, t)| t.clone()).collect());
+    let mut matched: Vec<usize> = dart_matches(map, &index)
+        .iter()
+        .map(|m| m.target_index)
+        .collect();
+    matched.sort_unstable();
+    matched.dedup();
+    let mut out: Vec<&(TargetSurface, Target)> = matched.into_iter().map(|i| fitting[i]).collect();
+    out.sort_by(|a, b| {
+        (
+            a.1.cone_orders.len(),
+            std::cmp::Reverse(a.1.h_order),
+            &a.1.id,
+        )
+            .cmp(&(
+                b.1.cone_orders.len(),
+                std::cmp::Reverse(b.1.h_order),
+                &b.1.id,
+            ))
+    });
+    out
+}
+
+/// A chiral map's model and the hand it was aligned in: the map itself, or its mirror image,
+/// whose tiling is the mirror image of the map's and so meets the target's region in other
+/// places (the model is reflected back by [`in_hand`]).
+pub struct ChiralModel {
+    /// The model as aligned and mapped.
+    pub built: BuiltModel,
+    /// The name of the map it was aligned and mapped as: the map's or its mirror image's.
+    pub aligned_as: String,
+}
+
+/// The first model of a chiral map on the target `target_id` (see [`chiral_candidates`]),
+/// which its rotation group must match.
+pub fn build_chiral_on_target(
+    map: MapRef,
+    target_id: &str,
+    options: ModelOptions,
+) -> Result<ChiralModel, NoModel> {
+    let one =
+        target_by_id(Catalogue::shipped(), target_id, &TargetLimits::default()).map_err(|e| {
+            NoModel {
+                error: ModelError::Target(e),
+                attempts: Vec::new(),
+            }
+        })?;
+    Ok(build_chiral(map, options, &[one], &|_| {})?.0)
+}
+
+/// The first model of a chiral map on its matched targets, with the targets that failed before
+/// it. `progress` hears of each target before it is tried.
+pub fn build_chiral(
+    map: MapRef,
+    options: ModelOptions,
+    candidates: &[(TargetSurface, Target)],
+    progress: &dyn Fn(TargetProgress),
+) -> Result<(ChiralModel, Vec<Attempt>), NoModel> {
+    let first = ModelOptions {
+        targets: 1,
+        ..options
+    };
+    let mut found = chiral_candidates(map, first, candidates, progress)?;
+    Ok((found.models.swap_remove(0), found.attempts))
+}
+
+/// The models [`chiral_candidates`] gave a chiral map (never empty), and the tries that gave
+/// none.
+pub struct ChiralCandidates {
+    /// The models in the order tried.
+    pub models: Vec<ChiralModel>,
+    /// Each target and hand tried that gave no model, in the order tried.
+    pub attempts: Vec<Attempt>,
+}
+
+/// Up to `options.targets` models of a chiral map, unranked: on each matched target in turn, the
+/// map's own tiling, then its mirror image's, each a model when it aligns and maps (the two
+/// meet the target's region in different places, so both are layouts to choose from).
+/// `progress` hears of each target before it is tried.
+pub fn chiral_candidates(
+    map: MapRef,
+    options: ModelOptions,
+    candidates: &[(TargetSurface, Target)],
+    progress: &dyn Fn(TargetProgress),
+) -> Result<ChiralCandidates, NoModel> {
+    let chiral = ChiralMap::build(map).map_err(|e| NoModel {
+        error: e.into(),
+        attempts: Vec::new(),
+    })?;
+    let targets = matched_targets(&chiral, candidates);
+    let (mut models, mut attempts) = (Vec::new(), Vec::new());
+    let of = targets.len();
+    'targets: for (i, (surface, target)) in targets.into_iter().enumerate() {
+        progress(TargetProgress {
+            target: &target.id,
+            place: i + 1,
+            of,
+        });
+        for hand in [map, map.mirror_image()] {
+            if past(options.search.deadline) {
+                attempts.push(Attempt {
+                    target: target.id.clone(),
+                    error: AttemptError::NotReached,
+                });
+                continue;
+            }
+            match build_with(hand, surface, target, options) {
+                Ok(built) => models.push(ChiralModel {
+                    built,
+                    aligned_as: hand.name(),
+                }),
+                Err(e) => attempts.push(Attempt {
+                    target: target.id.clone(),
+                    error: AttemptError::Model(e),
+                }),
+            }
+            if models.len() >= options.targets.max(1) {
+                break 'targets;
+            }
+        }
+    }
+    if models.is_empty() {
+        return Err(NoModel {
+            error: ModelError::NoTarget(map.name()),
+            attempts,
+        });
+    }
+    Ok(ChiralCandidates { models, attempts })
+}
+
+/// The model reflected in space (x ↦ −x, every triangle turned so the winding stays outward):
+/// the same cells, carrying the mirror image of the map it carried.
+pub fn mirrored(model: &SpaceModel) -> SpaceModel {
+    let mut out = model.clone();
+    for p in &mut out.positions {
+        p[0] = -p[0];
+    }
+    for t in &mut out.cells.triangles {
+        t.swap(1, 2);
+    }
+    out
+}
+
+/// The model in the hand `expected` names, reflected if it came out as the mirror image, with its
+/// proof in space. A model of a reflexible map is returned as it is.
+pub fn in_hand(model: SpaceModel, expected: &ExpectedMap) -> (SpaceModel, Verification) {
+    let v = verify_in_space(&model.positions, &model.cells, None, expected);
+    match &v.chiral {
+        Some(proof) if !proof.as_named => {
+            let reflected = mirrored(&model);
+            let v = verify_in_space(&reflected.positions, &reflected.cells, None, expected);
+            (reflected, v)
+        }
+        _ => (model, v),
+    }
+}
