@@ -24,6 +24,7 @@
 //! - [`decorated`]: a closed mesh carrying a map (faces, colours, edge polylines, vertices);
 //! - [`clearance`]: how close a decorated surface's edges and faces come at print scale;
 //! - [`fabricate`]: print profiles, solids through Manifold, checks and exports;
+//! - [`polyhedral`]: triangle maps as polyhedra with flat faces, checked with exact predicates;
 //! - [`selection`]: which of a map's space models is printed, and in which style: layouts
 //!   ranked by clearance, tried in turn, painted when no frame fits;
 //! - [`gallery`]: the static web site of every model (index, pages, WebGL viewer);
@@ -80,6 +81,7 @@ pub mod group;
 pub mod mapping;
 pub mod mesh;
 pub mod plane;
+pub mod polyhedral;
 pub mod regular;
 pub mod selection;
 pub mod surface;

@@ -20,6 +20,7 @@ mod list;
 mod matches;
 mod model;
 mod plane;
+mod polyhedral;
 mod search;
 mod target;
 mod targets;
@@ -70,6 +71,8 @@ enum Command {
     Match(matches::MatchArgs),
     Align(align::AlignArgs),
     Gallery(gallery::GalleryArgs),
+    Polyhedral(polyhedral::PolyhedralArgs),
+    VerifyPolyhedral(polyhedral::VerifyPolyhedralArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -143,6 +146,8 @@ pub fn run() -> ExitCode {
         Command::Match(args) => matches::run(args),
         Command::Align(args) => align::run(args),
         Command::Gallery(args) => gallery::run(args),
+        Command::Polyhedral(args) => polyhedral::run(args),
+        Command::VerifyPolyhedral(args) => polyhedral::run_verify(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,197 @@
+//! `regmap polyhedral NAME` (search for a polyhedral realization of a triangle map) and
+//! `regmap verify-polyhedral FILE --map NAME` (check a certificate alone).
+
+use super::{CliError, print_json, write_atomically};
+use regmap::catalog::{Catalogue, MapRef};
+use regmap::polyhedral::certificate::{self, Certificate, Summary};
+use regmap::polyhedral::search::{SearchOptions, SearchReport, start_from_model, untangle};
+use regmap::polyhedral::{Complex, PolyhedralError, map_complex};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Search for a polyhedral realization of a triangle map {3,q}: flat triangles, straight edges,
+/// no two faces meeting except in a common side or corner, proven by exact predicates.
+///
+/// Stops with exit status 2 when the map is not a simplicial complex (it then has no
+/// realization). Otherwise starts from the map vertices of its space model, straightens the
+/// faces, and moves vertices (seeded) until no pair of triangles meets improperly or the budget
+/// ends. On success writes DIR/NAME/polyhedron.obj and DIR/NAME/certificate.json; otherwise
+/// DIR/NAME/best.obj and exit status 1.
+#[derive(clap::Args)]
+pub struct PolyhedralArgs {
+    /// Map name, e.g. R3.1.
+    name: String,
+    /// Directory for the files (a subdirectory per map).
+    #[arg(long, default_value = "output/polyhedral")]
+    out: PathBuf,
+    /// Seed of the random moves.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Seconds the untangling may take (the space model is built first, outside it).
+    #[arg(long, default_value_t = 60.0)]
+    budget: f64,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Check a polyhedral certificate alone against a map: the triangles are the map's faces up to
+/// relabelling the vertices, and every pair of triangles meets only where the map says (exact
+/// tests on the certificate's integer coordinates). Exit status 2 on any failure.
+#[derive(clap::Args)]
+pub struct VerifyPolyhedralArgs {
+    /// The certificate, e.g. output/polyhedral/R3.1/certificate.json.
+    file: PathBuf,
+    /// The map it should realize.
+    #[arg(long)]
+    map: String,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct SearchOutput {
+    map: String,
+    target: String,
+    #[serde(flatten)]
+    report: SearchReport,
+    summary: Option<Summary>,
+    files: Vec<String>,
+}
+
+/// The complex of a named map, or an input error: unknown, not triangles, not simplicial.
+fn named_complex(map: MapRef) -> Result<Complex, CliError> {
+    map_complex(map).map_err(|e| match e {
+        PolyhedralError::Enumeration(e) => CliError::failure(e.to_string()),
+        other => CliError::input(other.to_string()),
+    })
+}
+
+pub fn run(args: PolyhedralArgs) -> Result<(), CliError> {
+    let map = Catalogue::shipped().find(&args.name)?;
+    named_complex(map)?;
+    if !(args.budget.is_finite() && args.budget >= 0.0) {
+        return Err(CliError::input(format!(
+            "--budget {} is not a number of seconds",
+            args.budget
+        )));
+    }
+    let (start, target) = start_from_model(map).map_err(|e| CliError::failure(e.to_string()))?;
+    let options = SearchOptions {
+        seed: args.seed,
+        budget: Duration::from_secs_f64(args.budget),
+    };
+    let name = map.name();
+    let (found, best, report) = untangle(&name, start, options);
+    let dir = args.out.join(&name);
+    let mut files = Vec::new();
+    let mut write = |file: &str, text: String| -> Result<(), CliError> {
+        let path = dir.join(file);
+        write_atomically(&path, text.as_bytes())?;
+        files.push(path.display().to_string());
+        Ok(())
+    };
+    let summary = match &found {
+        Some(cert) => {
+            write("polyhedron.obj", cert.obj())?;
+            let json = serde_json::to_string_pretty(cert)
+                .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;
+            write("certificate.json", json)?;
+            Some(cert.summary.clone())
+        }
+        None => {
+            write("best.obj", best_obj(&name, &best))?;
+            None
+        }
+    };
+    let output = SearchOutput {
+        map: name,
+        target,
+        report,
+        summary,
+        files,
+    };
+    print_search(&output, args.json)?;
+    if output.report.certified {
+        Ok(())
+    } else {
+        Err(CliError::failure(format!(
+            "{}: no realization within {} s; the fewest improper pairs reached: {}",
+            output.map, args.budget, output.report.best_improper
+        )))
+    }
+}
+
+fn best_obj(name: &str, best: &regmap::polyhedral::Polyhedron) -> String {
+    let mut text = format!("# {name}: best attempt (not a realization)\n");
+    for [x, y, z] in &best.points {
+        text.push_str(&format!("v {x} {y} {z}\n"));
+    }
+    for [a, b, c] in &best.triangles {
+        text.push_str(&format!("f {} {} {}\n", a + 1, b + 1, c + 1));
+    }
+    text
+}
+
+fn print_search(output: &SearchOutput, json: bool) -> Result<(), CliError> {
+    if json {
+        return print_json(output);
+    }
+    let r = &output.report;
+    say!(
+        "{} (start from the space model on {}): {} improper pairs at the start, {} at best, \
+         {} of {} moves kept, {:.1} s",
+        output.map,
+        output.target,
+        r.start_improper,
+        r.best_improper,
+        r.moves_kept,
+        r.moves_tried,
+        r.seconds
+    )?;
+    if let Some(s) = &output.summary {
+        print_summary(&output.map, s)?;
+    }
+    for f in &output.files {
+        say!("wrote {f}")?;
+    }
+    Ok(())
+}
+
+fn print_summary(map: &str, s: &Summary) -> Result<(), CliError> {
+    let contacts: Vec<String> = s.contacts.iter().map(|(k, n)| format!("{k} {n}")).collect();
+    say!(
+        "{map}: a polyhedral realization, {} vertices, {} triangles; pairs: {}; smallest \
+         dihedral angle {:.2}°, smallest distance between faces that do not touch {:.4} \
+         ({:.4} of the extent)",
+        s.vertices,
+        s.triangles,
+        contacts.join(", "),
+        s.min_dihedral_degrees,
+        s.min_distance,
+        s.min_distance_relative
+    )
+}
+
+pub fn run_verify(args: VerifyPolyhedralArgs) -> Result<(), CliError> {
+    let map = Catalogue::shipped().find(&args.map)?;
+    let complex = named_complex(map)?;
+    let shown = args.file.display().to_string();
+    let text = std::fs::read_to_string(&args.file)
+        .map_err(|e| CliError::input(format!("cannot read {shown}: {e}")))?;
+    let cert = Certificate::parse(&text, &shown).map_err(|e| CliError::input(e.to_string()))?;
+    let summary = certificate::verify(&cert, &complex).map_err(|e| {
+        CliError::input(format!(
+            "{shown} is not a realization of {}: {e}",
+            map.name()
+        ))
+    })?;
+    if args.json {
+        print_json(&summary)
+    } else {
+        print_summary(&map.name(), &summary)?;
+        say!("{shown} realizes {}: proved", map.name())
+    }
+}

@@ -1,0 +1,360 @@
+//! The search for a polyhedral realization of a triangle map: start from the map vertices of its
+//! verified space model, straighten every face into the triangle on its corners, then remove the
+//! improper pairs by seeded random moves of their vertices, each kept only when the exact count
+//! of improper pairs does not rise, with a repulsion step between non-adjacent vertices now and
+//! then to open up crowded places. A polyhedron with no improper pair is rounded to the grid and
+//! certified there (see [`super::certificate`]).
+
+use super::certificate::Certificate;
+use super::check::Polyhedron;
+use super::exact::{self, Point};
+use crate::catalog::MapRef;
+use crate::mapping::SpaceModel;
+use crate::mapping::model::{ModelOptions, targets_of_genus};
+use crate::selection::build_on_some_target;
+use glam::DVec3;
+use serde::Serialize;
+use std::collections::{HashMap, HashSet};
+use std::time::{Duration, Instant};
+use thiserror::Error;
+
+/// Why no start could be had from a space model.
+#[derive(Debug, Error)]
+pub enum StartError {
+    /// No target of the map's genus gave a space model.
+    #[error("{map} has no space model to start from: {reason}")]
+    NoModel {
+        /// The map's name.
+        map: String,
+        /// Why, in the model builder's words.
+        reason: String,
+    },
+    /// The model's faces do not read as triangles on three map vertices.
+    #[error("face {face} of the space model has {corners} map vertices, not 3")]
+    NotTriangle {
+        /// The face label.
+        face: u32,
+        /// Map vertices found on it.
+        corners: usize,
+    },
+    /// A map edge of the model borders no labelled pair of faces.
+    #[error("map edge {edge} of the space model does not lie between two labelled faces")]
+    Unlabelled {
+        /// The edge's number among the model's polylines.
+        edge: usize,
+    },
+}
+
+/// Limits of a search.
+#[derive(Clone, Copy, Debug)]
+pub struct SearchOptions {
+    /// Seed of the random moves.
+    pub seed: u64,
+    /// Wall-clock time the untangling may take.
+    pub budget: Duration,
+}
+
+/// What a search reached.
+#[derive(Clone, Debug, Serialize)]
+pub struct SearchReport {
+    /// Improper pairs of the straightened space model.
+    pub start_improper: usize,
+    /// The fewest improper pairs reached.
+    pub best_improper: usize,
+    /// Moves tried and moves kept.
+    pub moves_tried: u64,
+    /// Moves kept.
+    pub moves_kept: u64,
+    /// Seconds spent untangling.
+    pub seconds: f64,
+    /// Whether a certificate was made (no improper pair, also after rounding to the grid).
+    pub certified: bool,
+}
+
+/// The straightened polyhedron of a map's space model, and the target it lies on.
+pub fn start_from_model(map: MapRef) -> Result<(Polyhedron, String), StartError> {
+    let candidates = targets_of_genus(map.genus() as i64);
+    let (built, _) =
+        build_on_some_target(map, ModelOptions::default(), &candidates).map_err(|e| {
+            StartError::NoModel {
+                map: map.name(),
+                reason: format!("{:?}", e.failure()),
+            }
+        })?;
+    Ok((straighten(&built.model)?, built.target.id.clone()))
+}
+
+/// The map vertices of a space model (the ends of its edge polylines) with each face as the
+/// triangle on its three map vertices.
+pub fn straighten(model: &SpaceModel) -> Result<Polyhedron, StartError> {
+    let cells = &model.cells;
+    let mut index: HashMap<u32, u32> = HashMap::new();
+    let mut points = Vec::new();
+    for e in &cells.edges {
+        for v in [e[0], e[e.len() - 1]] {
+            index.entry(v).or_insert_with(|| {
+                points.push(model.positions[v as usize]);
+                (points.len() - 1) as u32
+            });
+        }
+    }
+    // The two faces along each map edge: the labels of the mesh triangles on its first segment.
+    let mut on_segment: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
+    let wanted: HashSet<[u32; 2]> = cells.edges.iter().map(|e| key(e[0], e[1])).collect();
+    for (t, &[a, b, c]) in cells.triangles.iter().enumerate() {
+        for (x, y) in [(a, b), (b, c), (c, a)] {
+            if let (true, Some(face)) = (wanted.contains(&key(x, y)), cells.triangle_face[t]) {
+                on_segment.entry(key(x, y)).or_default().push(face);
+            }
+        }
+    }
+    let mut corners: HashMap<u32, HashSet<u32>> = HashMap::new();
+    for (edge, e) in cells.edges.iter().enumerate() {
+        let faces = on_segment.get(&key(e[0], e[1])).filter(|f| f.len() == 2);
+        let faces = faces.ok_or(StartError::Unlabelled { edge })?;
+        for &face in faces {
+            let ends = [index[&e[0]], index[&e[e.len() - 1]]];
+            corners.entry(face).or_default().extend(ends);
+        }
+    }
+    let mut faces: Vec<(u32, HashSet<u32>)> = corners.into_iter().collect();
+    faces.sort_unstable_by_key(|(f, _)| *f);
+    let triangles = faces
+        .into_iter()
+        .map(|(face, vs)| {
+            let v: Vec<u32> = vs.into_iter().collect();
+            let corners = v.len();
+            <[u32; 3]>::try_from(v).map_err(|_| StartError::NotTriangle { face, corners })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Polyhedron { points, triangles })
+}
+
+fn key(a: u32, b: u32) -> [u32; 2] {
+    [a.min(b), a.max(b)]
+}
+
+/// A small seeded generator (SplitMix64): the search needs reproducible, not strong, numbers.
+struct Random(u64);
+
+impl Random {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+
+    /// Uniform in the unit ball.
+    fn in_ball(&mut self) -> DVec3 {
+        loop {
+            let p = DVec3::new(self.unit(), self.unit(), self.unit()) * 2.0 - 1.0;
+            if p.length_squared() <= 1.0 {
+                return p;
+            }
+        }
+    }
+}
+
+/// Move sizes, as fractions of the mean edge length: large ones get a vertex out of a tangle,
+/// small ones settle the last crossings without making new ones.
+const STEP_SCALES: [f64; 4] = [0.5, 0.2, 0.05, 0.01];
+
+/// A repulsion sweep after this many random moves: often enough to spread crowded vertices,
+/// rarely enough that the moves (which do the untangling) have most of the time.
+const MOVES_PER_REPULSION: u64 = 2000;
+
+/// The polyhedron with its improper pairs, kept up to date as vertices move.
+struct Tangle {
+    poly: Polyhedron,
+    star: Vec<Vec<u32>>,
+    improper: HashSet<(u32, u32)>,
+    edge_length: f64,
+}
+
+impl Tangle {
+    fn new(poly: Polyhedron) -> Tangle {
+        let mut star = vec![Vec::new(); poly.points.len()];
+        for (t, tri) in poly.triangles.iter().enumerate() {
+            for &v in tri {
+                star[v as usize].push(t as u32);
+            }
+        }
+        let improper = all_improper(&poly);
+        let edge_length = mean_edge_length(&poly);
+        Tangle {
+            poly,
+            star,
+            improper,
+            edge_length,
+        }
+    }
+
+    /// The improper pairs that involve a triangle at vertex v, a degenerate triangle t counted
+    /// as the pair (t, t).
+    fn improper_at(&self, v: u32) -> HashSet<(u32, u32)> {
+        let star = &self.star[v as usize];
+        let degenerate: HashSet<(u32, u32)> = star
+            .iter()
+            .filter(|&&t| exact::is_degenerate(self.poly.corners(t)))
+            .map(|&t| (t, t))
+            .collect();
+        let mut out = degenerate.clone();
+        let n = self.poly.triangles.len() as u32;
+        for &t in star.iter().filter(|&&t| !degenerate.contains(&(t, t))) {
+            let others = (0..n).filter(|&u| u != t && !self.is_degenerate(u, star, &degenerate));
+            for u in others {
+                let (a, b) = (t.min(u), t.max(u));
+                if self.poly.check_pair(a, b).is_err() {
+                    out.insert((a, b));
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether triangle u is degenerate: as found now if it is at the moving vertex, as
+    /// recorded otherwise (it has not moved).
+    fn is_degenerate(&self, u: u32, star: &[u32], now: &HashSet<(u32, u32)>) -> bool {
+        if star.contains(&u) {
+            now.contains(&(u, u))
+        } else {
+            self.improper.contains(&(u, u))
+        }
+    }
+
+    /// Moves v to p if that does not raise the number of improper pairs; whether it moved.
+    fn try_move(&mut self, v: u32, p: Point) -> bool {
+        let old_point = self.poly.points[v as usize];
+        let before = self.improper_at(v);
+        self.poly.points[v as usize] = p;
+        let after = self.improper_at(v);
+        if after.len() <= before.len() {
+            self.improper.retain(|pair| !before.contains(pair));
+            self.improper.extend(after);
+            true
+        } else {
+            self.poly.points[v as usize] = old_point;
+            false
+        }
+    }
+
+    /// A vertex of a random improper pair (or any vertex when there is none).
+    fn troubled_vertex(&self, random: &mut Random) -> u32 {
+        if self.improper.is_empty() {
+            return random.below(self.poly.points.len()) as u32;
+        }
+        // A hash set's order differs from run to run: sorted, the seed alone fixes the pick.
+        let mut pairs: Vec<&(u32, u32)> = self.improper.iter().collect();
+        pairs.sort_unstable();
+        let &(s, t) = pairs[random.below(pairs.len())];
+        let tri = self.poly.triangles[if random.below(2) == 0 { s } else { t } as usize];
+        tri[random.below(3)]
+    }
+
+    /// One sweep: every vertex pushed away from nearby non-neighbours, each push kept only when
+    /// it does not raise the count.
+    fn repel(&mut self) {
+        let reach = self.edge_length;
+        let n = self.poly.points.len();
+        for v in 0..n as u32 {
+            let neighbours: HashSet<u32> = self.star[v as usize]
+                .iter()
+                .flat_map(|&t| self.poly.triangles[t as usize])
+                .collect();
+            let here = DVec3::from_array(self.poly.points[v as usize]);
+            let mut push = DVec3::ZERO;
+            for w in (0..n as u32).filter(|w| !neighbours.contains(w)) {
+                let d = here - DVec3::from_array(self.poly.points[w as usize]);
+                let dist = d.length();
+                if dist < reach && dist > 0.0 {
+                    push += d / dist * (reach - dist) * 0.1;
+                }
+            }
+            if push != DVec3::ZERO {
+                self.try_move(v, (here + push).to_array());
+            }
+        }
+    }
+}
+
+fn all_improper(poly: &Polyhedron) -> HashSet<(u32, u32)> {
+    let mut out: HashSet<(u32, u32)> = (0..poly.triangles.len() as u32)
+        .filter(|&t| exact::is_degenerate(poly.corners(t)))
+        .map(|t| (t, t))
+        .collect();
+    for (first, second) in poly.candidate_pairs() {
+        let degenerate = out.contains(&(first, first)) || out.contains(&(second, second));
+        if !degenerate && poly.check_pair(first, second).is_err() {
+            out.insert((first, second));
+        }
+    }
+    out
+}
+
+fn mean_edge_length(poly: &Polyhedron) -> f64 {
+    let mut total = 0.0;
+    for t in 0..poly.triangles.len() as u32 {
+        let [a, b, c] = poly.corners(t).map(DVec3::from_array);
+        total += a.distance(b) + b.distance(c) + c.distance(a);
+    }
+    total / (3 * poly.triangles.len().max(1)) as f64
+}
+
+/// Untangles a straightened polyhedron within the budget: the certificate when one is found,
+/// and what was reached. The start must have proper triangles.
+pub fn untangle(
+    map: &str,
+    start: Polyhedron,
+    options: SearchOptions,
+) -> (Option<Certificate>, Polyhedron, SearchReport) {
+    let clock = Instant::now();
+    let mut random = Random(options.seed);
+    let mut tangle = Tangle::new(start);
+    let start_improper = tangle.improper.len();
+    let (mut tried, mut kept, mut best) = (0u64, 0u64, start_improper);
+    let mut certificate = None;
+    while clock.elapsed() < options.budget {
+        if tangle.improper.is_empty() {
+            match Certificate::build(map, &tangle.poly) {
+                Ok(c) => {
+                    certificate = Some(c);
+                    break;
+                }
+                // Rounding made a crossing: the next moves will open it up again.
+                Err(_) => tangle.repel(),
+            }
+        }
+        let v = tangle.troubled_vertex(&mut random);
+        let scale = STEP_SCALES[random.below(STEP_SCALES.len())] * tangle.edge_length;
+        let here = DVec3::from_array(tangle.poly.points[v as usize]);
+        let to = (here + random.in_ball() * scale).to_array();
+        tried += 1;
+        if tangle.try_move(v, to) {
+            kept += 1;
+        }
+        if tried % MOVES_PER_REPULSION == 0 {
+            tangle.repel();
+        }
+        best = best.min(tangle.improper.len());
+    }
+    let report = SearchReport {
+        start_improper,
+        best_improper: best,
+        moves_tried: tried,
+        moves_kept: kept,
+        seconds: clock.elapsed().as_secs_f64(),
+        certified: certificate.is_some(),
+    };
+    (certificate, tangle.poly, report)
+}

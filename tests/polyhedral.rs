@@ -1,0 +1,483 @@
+//! Polyhedral realizations: the simplicial check of every triangle map of genus 2–8, the exact
+//! triangle tests against integer arithmetic, and certificates written, read and checked.
+
+use proptest::prelude::*;
+use regmap::catalog::{Catalogue, MapRef};
+use regmap::polyhedral::certificate::{self, Certificate, CertificateError};
+use regmap::polyhedral::complex::{LinkDefect, sorted};
+use regmap::polyhedral::exact;
+use regmap::polyhedral::{Complex, Contact, Improper, NotSimplicial, Polyhedron, TriangleMap};
+use regmap::regular::RegularMap;
+use std::collections::{HashMap, HashSet};
+
+fn triangle_maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
+    Catalogue::shipped()
+        .maps_with_duals(min, max)
+        .into_iter()
+        .filter(|m| m.pq().0 == 3 && !m.is_chiral())
+        .collect()
+}
+
+/// The link of a vertex as a degree count and a piece count, computed here on its own.
+fn link_shape(faces: &[[u32; 3]], vertex: u32) -> (Vec<(u32, usize)>, usize) {
+    let mut adjacent: HashMap<u32, Vec<u32>> = HashMap::new();
+    for f in faces.iter().filter(|f| f.contains(&vertex)) {
+        let others: Vec<u32> = f.iter().copied().filter(|&x| x != vertex).collect();
+        if let [a, b] = others[..] {
+            adjacent.entry(a).or_default().push(b);
+            adjacent.entry(b).or_default().push(a);
+        }
+    }
+    let mut degrees: Vec<(u32, usize)> = adjacent.iter().map(|(&v, n)| (v, n.len())).collect();
+    degrees.sort_unstable();
+    let mut seen = HashSet::new();
+    let mut pieces = 0;
+    for &start in adjacent.keys() {
+        if seen.insert(start) {
+            pieces += 1;
+            let mut stack = vec![start];
+            while let Some(x) = stack.pop() {
+                for &y in &adjacent[&x] {
+                    if seen.insert(y) {
+                        stack.push(y);
+                    }
+                }
+            }
+        }
+    }
+    (degrees, pieces)
+}
+
+/// Asserts that the reason given is true of the map's faces and edges.
+fn assert_reason_holds(tm: &TriangleMap, reason: &NotSimplicial, name: &str) {
+    match *reason {
+        NotSimplicial::RepeatedCorner { face, corners } => {
+            assert_eq!(tm.faces[face as usize], corners, "{name}");
+            let [a, b, c] = corners;
+            assert!(a == b || b == c || a == c, "{name}: {reason}");
+        }
+        NotSimplicial::Loop { edge, vertex } => {
+            assert_eq!(tm.edges[edge as usize], [vertex, vertex], "{name}");
+        }
+        NotSimplicial::ParallelEdges {
+            first,
+            second,
+            ends,
+        } => {
+            assert_ne!(first, second, "{name}");
+            for e in [first, second] {
+                let [a, b] = tm.edges[e as usize];
+                assert_eq!([a.min(b), a.max(b)], ends, "{name}: {reason}");
+            }
+        }
+        NotSimplicial::SameCorners {
+            first,
+            second,
+            corners,
+        } => {
+            assert_ne!(first, second, "{name}");
+            assert_eq!(sorted(tm.faces[first as usize]), corners, "{name}");
+            assert_eq!(sorted(tm.faces[second as usize]), corners, "{name}");
+        }
+        NotSimplicial::LinkNotCycle { vertex, defect } => {
+            let (degrees, pieces) = link_shape(&tm.faces, vertex);
+            match defect {
+                LinkDefect::Degree {
+                    link_vertex,
+                    degree,
+                } => {
+                    assert!(
+                        degrees.contains(&(link_vertex, degree)) && degree != 2,
+                        "{name}"
+                    )
+                }
+                LinkDefect::Pieces { pieces: p } => assert!(p == pieces && p != 1, "{name}"),
+            }
+        }
+    }
+}
+
+/// Asserts, independently of the library, that a complex is a simplicial closed surface.
+fn assert_simplicial(tm: &TriangleMap, name: &str) {
+    let ends: HashSet<[u32; 2]> = tm
+        .edges
+        .iter()
+        .map(|&[a, b]| [a.min(b), a.max(b)])
+        .collect();
+    assert_eq!(ends.len(), tm.edges.len(), "{name}: parallel edges");
+    assert!(ends.iter().all(|[a, b]| a != b), "{name}: a loop");
+    let faces: HashSet<[u32; 3]> = tm.faces.iter().map(|&f| sorted(f)).collect();
+    assert_eq!(faces.len(), tm.faces.len(), "{name}: repeated faces");
+    for v in 0..tm.vertex_count as u32 {
+        let (degrees, pieces) = link_shape(&tm.faces, v);
+        assert!(
+            degrees.iter().all(|&(_, d)| d == 2) && pieces == 1,
+            "{name}: link of {v}"
+        );
+    }
+}
+
+#[test]
+fn every_reason_a_triangle_map_is_not_simplicial_is_true() {
+    let maps = triangle_maps(2, 8);
+    assert!(maps.len() > 20, "{} triangle maps of genus 2-8", maps.len());
+    let (mut simplicial, mut not) = (0, 0);
+    for map in maps {
+        let name = map.name();
+        let regular = RegularMap::build(map).unwrap();
+        let facts = regular.facts();
+        let tm = TriangleMap::of(&regular).unwrap();
+        assert_eq!(
+            (tm.vertex_count, tm.edges.len(), tm.faces.len()),
+            (facts.vertices, facts.edges, facts.faces),
+            "{name}"
+        );
+        // Every edge of a face is a map edge: the face's sides are among the edges' end pairs.
+        let ends: HashSet<[u32; 2]> = tm
+            .edges
+            .iter()
+            .map(|&[a, b]| [a.min(b), a.max(b)])
+            .collect();
+        for &[a, b, c] in &tm.faces {
+            for (x, y) in [(a, b), (b, c), (c, a)] {
+                assert!(ends.contains(&[x.min(y), x.max(y)]), "{name}: side {x}-{y}");
+            }
+        }
+        match tm.simplicial() {
+            Ok(complex) => {
+                assert_simplicial(&tm, &name);
+                assert_eq!(complex.triangles, tm.faces);
+                simplicial += 1;
+            }
+            Err(reason) => {
+                assert_reason_holds(&tm, &reason, &name);
+                not += 1;
+            }
+        }
+    }
+    assert!(
+        simplicial > 0 && not > 0,
+        "{simplicial} simplicial, {not} not"
+    );
+}
+
+#[test]
+fn r2_1_has_more_edges_than_vertex_pairs_and_is_reported_for_it() {
+    let map = Catalogue::shipped().find("R2.1").unwrap();
+    let regular = RegularMap::build(map).unwrap();
+    let tm = TriangleMap::of(&regular).unwrap();
+    let pairs = tm.vertex_count * (tm.vertex_count - 1) / 2;
+    assert!(
+        tm.edges.len() > pairs,
+        "{} edges, {pairs} pairs",
+        tm.edges.len()
+    );
+    // With more edges than pairs of vertices, two edges share their ends (or one is a loop).
+    let reason = tm.simplicial().unwrap_err();
+    assert!(
+        matches!(
+            reason,
+            NotSimplicial::ParallelEdges { .. } | NotSimplicial::Loop { .. }
+        ),
+        "{reason}"
+    );
+    assert_reason_holds(&tm, &reason, "R2.1");
+}
+
+#[test]
+fn klein_quartic_is_simplicial_and_isomorphic_to_a_relabelling_of_itself() {
+    let map = Catalogue::shipped().find("R3.1").unwrap();
+    let complex = TriangleMap::of(&RegularMap::build(map).unwrap())
+        .unwrap()
+        .simplicial()
+        .unwrap();
+    let n = complex.vertex_count as u32;
+    // A relabelling (multiplication by a unit mod n keeps it a bijection) and a reversed order.
+    let relabel = |v: u32| (v * 5 + 3) % n;
+    assert_eq!(gcd(5, n), 1);
+    let mut moved = Complex {
+        vertex_count: complex.vertex_count,
+        triangles: complex.triangles.iter().map(|t| t.map(relabel)).collect(),
+    };
+    moved.triangles.reverse();
+    let image = moved.isomorphism_to(&complex).expect("an isomorphism");
+    let faces: HashSet<[u32; 3]> = complex.triangles.iter().map(|&t| sorted(t)).collect();
+    for t in &moved.triangles {
+        assert!(faces.contains(&sorted(t.map(|v| image[v as usize]))));
+    }
+    // Two triangles on a common side exchanging their far corners: no longer the map.
+    let (s, t) = first_adjacent_pair(&moved);
+    let (a, b) = (
+        third_of(moved.triangles[s], moved.triangles[t]),
+        third_of(moved.triangles[t], moved.triangles[s]),
+    );
+    let common: Vec<u32> = moved.triangles[s]
+        .iter()
+        .copied()
+        .filter(|v| moved.triangles[t].contains(v))
+        .collect();
+    moved.triangles[s] = [common[0], a, b];
+    moved.triangles[t] = [common[1], a, b];
+    assert!(moved.isomorphism_to(&complex).is_none());
+}
+
+fn gcd(a: u32, b: u32) -> u32 {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
+fn first_adjacent_pair(c: &Complex) -> (usize, usize) {
+    for (i, t) in c.triangles.iter().enumerate() {
+        for (j, u) in c.triangles.iter().enumerate().skip(i + 1) {
+            if t.iter().filter(|v| u.contains(v)).count() == 2 {
+                return (i, j);
+            }
+        }
+    }
+    panic!("no adjacent triangles")
+}
+
+fn third_of(t: [u32; 3], u: [u32; 3]) -> u32 {
+    *t.iter().find(|v| !u.contains(v)).unwrap()
+}
+
+// ---- The exact tests against integer arithmetic ----
+
+type I3 = [i128; 3];
+
+fn sub(a: I3, b: I3) -> I3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: I3, b: I3) -> I3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: I3, b: I3) -> i128 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Whether the convex hulls of two point sets (segments or triangles) meet, by separating axes:
+/// two convex polytopes are apart exactly when some axis among the cross products of their edge
+/// directions and normals separates their projections strictly.
+fn hulls_meet(p: &[I3], q: &[I3]) -> bool {
+    let directions = |s: &[I3]| -> Vec<I3> {
+        let mut d: Vec<I3> = (0..s.len())
+            .map(|i| sub(s[(i + 1) % s.len()], s[i]))
+            .collect();
+        if s.len() == 3 {
+            d.push(cross(d[0], d[1]));
+        }
+        d
+    };
+    let mut dirs = directions(p);
+    dirs.extend(directions(q));
+    let mut axes: Vec<I3> = dirs.clone();
+    for (i, &a) in dirs.iter().enumerate() {
+        for &b in &dirs[i + 1..] {
+            axes.push(cross(a, b));
+        }
+    }
+    let span = |s: &[I3], axis: I3| {
+        let v: Vec<i128> = s.iter().map(|&x| dot(x, axis)).collect();
+        (*v.iter().min().unwrap(), *v.iter().max().unwrap())
+    };
+    !axes.iter().any(|&axis| {
+        let ((plo, phi), (qlo, qhi)) = (span(p, axis), span(q, axis));
+        phi < qlo || qhi < plo
+    })
+}
+
+fn proper(t: &[I3; 3]) -> bool {
+    cross(sub(t[1], t[0]), sub(t[2], t[0])) != [0, 0, 0]
+}
+
+fn to_f64(t: &[I3; 3]) -> [[f64; 3]; 3] {
+    t.map(|p| p.map(|x| x as f64))
+}
+
+fn coordinates(range: i64) -> impl Strategy<Value = [I3; 3]> {
+    let point =
+        [-range..=range, -range..=range, -range..=range].prop_map(|p: [i64; 3]| p.map(i128::from));
+    [point.clone(), point.clone(), point]
+}
+
+/// Small grids give many coplanar, collinear and touching pairs; wide ones generic ones.
+fn triangle() -> impl Strategy<Value = [I3; 3]> {
+    prop_oneof![coordinates(2), coordinates(1_000_000)].prop_filter("proper", proper)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4000))]
+
+    #[test]
+    fn disjoint_pairs_meet_exactly_when_integer_arithmetic_says(t in triangle(), u in triangle()) {
+        prop_assert_eq!(exact::triangles_meet(to_f64(&t), to_f64(&u)), hulls_meet(&t, &u));
+    }
+
+    #[test]
+    fn segments_meet_triangles_exactly_when_integer_arithmetic_says(
+        t in triangle(), s in coordinates(2)
+    ) {
+        let (p, q) = (s[0], s[1]);
+        let f = |x: I3| x.map(|c| c as f64);
+        prop_assert_eq!(
+            exact::segment_meets_triangle(f(p), f(q), to_f64(&t)),
+            hulls_meet(&[p, q], &t)
+        );
+    }
+
+    #[test]
+    fn pairs_with_a_common_corner_meet_beyond_it_as_integer_arithmetic_says(
+        t in triangle(), c in coordinates(2)
+    ) {
+        // u = (v, c, d) on t's first corner v.
+        let u = [t[0], c[0], c[1]];
+        prop_assume!(proper(&u) && !t[1..].contains(&u[1]) && !t[1..].contains(&u[2]));
+        // Beyond v exactly when t's far side meets u or u's far side meets t (see exact.rs).
+        let expected = hulls_meet(&[t[1], t[2]], &u) || hulls_meet(&[u[1], u[2]], &t);
+        prop_assert_eq!(!exact::meet_only_in_corner(to_f64(&t), to_f64(&u)), expected);
+    }
+
+    #[test]
+    fn pairs_with_a_common_side_fold_exactly_when_coplanar_on_one_side(
+        t in triangle(), b in coordinates(2)
+    ) {
+        let u = [t[0], t[1], b[0]];
+        prop_assume!(proper(&u));
+        let edge = sub(t[1], t[0]);
+        let (na, nb) = (cross(edge, sub(t[2], t[0])), cross(edge, sub(u[2], t[0])));
+        let folded = dot(na, sub(u[2], t[0])) == 0 && dot(na, nb) > 0;
+        prop_assert_eq!(!exact::meet_only_in_side(to_f64(&t), to_f64(&u)), folded);
+    }
+}
+
+#[test]
+fn a_segment_through_a_triangle_corner_meets_it_and_one_past_its_side_does_not() {
+    let t = [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]];
+    assert!(exact::segment_meets_triangle(
+        [4.0, 0.0, -1.0],
+        [4.0, 0.0, 1.0],
+        t
+    ));
+    assert!(!exact::segment_meets_triangle(
+        [2.0, 2.0 + 1e-15, -1.0],
+        [2.0, 2.0 + 1e-15, 1.0],
+        t
+    ));
+    assert!(exact::segment_meets_triangle(
+        [2.0, 2.0, -1.0],
+        [2.0, 2.0, 1.0],
+        t
+    ));
+}
+
+// ---- Certificates ----
+
+/// The octahedron ±e_i: a convex, so proper, realization of the map `octahedron`.
+fn octahedron() -> Polyhedron {
+    let points: Vec<[f64; 3]> = (0..6)
+        .map(|i| {
+            let mut p = [0.0; 3];
+            p[i % 3] = if i < 3 { 1.0 } else { -1.0 };
+            p
+        })
+        .collect();
+    let mut triangles = Vec::new();
+    for sx in [0, 3] {
+        for sy in [1, 4] {
+            for sz in [2, 5] {
+                triangles.push([sx, sy, sz]);
+            }
+        }
+    }
+    Polyhedron { points, triangles }
+}
+
+fn map_complex(name: &str) -> Complex {
+    let map = Catalogue::shipped().find(name).unwrap();
+    TriangleMap::of(&RegularMap::build(map).unwrap())
+        .unwrap()
+        .simplicial()
+        .unwrap()
+}
+
+#[test]
+fn a_certificate_survives_json_and_is_checked_against_the_map() {
+    let cert = Certificate::build("octahedron", &octahedron()).unwrap();
+    let text = serde_json::to_string(&cert).unwrap();
+    let read = Certificate::parse(&text, "octahedron.json").unwrap();
+    assert_eq!(read, cert);
+    let summary = certificate::verify(&read, &map_complex("octahedron")).unwrap();
+    assert_eq!((summary.vertices, summary.triangles), (6, 8));
+    // The octahedron's dihedral angle is arccos(−1/3), about 109.47°.
+    assert!(
+        (summary.min_dihedral_degrees - 109.4712).abs() < 1e-3,
+        "{summary:?}"
+    );
+    // Opposite faces are 2/√3 apart.
+    assert!(
+        (summary.min_distance - 2.0 / 3f64.sqrt()).abs() < 1e-6,
+        "{summary:?}"
+    );
+    assert!(cert.obj().lines().filter(|l| l.starts_with("f ")).count() == 8);
+    // The same octahedron is not the tetrahedron, nor the icosahedron.
+    for other in ["tetrahedron", "icosahedron"] {
+        let e = certificate::verify(&read, &map_complex(other)).unwrap_err();
+        assert!(matches!(e, CertificateError::NotTheMap { .. }), "{e}");
+    }
+}
+
+#[test]
+fn a_tampered_certificate_is_refused_with_the_reason() {
+    let cert = Certificate::build("octahedron", &octahedron()).unwrap();
+    let map = map_complex("octahedron");
+    // A vertex moved onto the opposite one: triangles without a common corner meet there.
+    let mut moved = cert.clone();
+    moved.points[0] = moved.points[3];
+    let e = certificate::verify(&moved, &map).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            CertificateError::Improper(_) | CertificateError::ClaimFails { .. }
+        ),
+        "{e}"
+    );
+    // A listed pair removed.
+    let mut dropped = cert.clone();
+    dropped.pairs.pop();
+    let e = certificate::verify(&dropped, &map).unwrap_err();
+    assert!(matches!(e, CertificateError::Unlisted { .. }), "{e}");
+    // A false separation stated.
+    let mut false_claim = cert.clone();
+    let side = false_claim
+        .pairs
+        .iter()
+        .position(|p| p.contact == Contact::Side)
+        .unwrap();
+    false_claim.pairs[side].contact = Contact::Corner;
+    let e = certificate::verify(&false_claim, &map).unwrap_err();
+    assert!(matches!(e, CertificateError::ClaimFails { .. }), "{e}");
+    // A vertex out of range.
+    let mut out = cert.clone();
+    out.triangles[0][0] = 17;
+    let e = certificate::verify(&out, &map).unwrap_err();
+    assert!(
+        matches!(e, CertificateError::VertexOutOfRange { vertex: 17, .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_flattened_octahedron_is_found_improper() {
+    let mut flat = octahedron();
+    // Both apexes onto the equator's plane: the upper and lower fans fold onto each other.
+    flat.points[2] = [0.1, 0.1, 0.0];
+    flat.points[5] = [-0.1, 0.1, 0.0];
+    let e = flat.check().unwrap_err();
+    assert!(!matches!(e, Improper::Degenerate { .. }), "{e}");
+    assert!(Certificate::build("octahedron", &flat).is_err());
+}
