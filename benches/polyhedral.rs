@@ -13,7 +13,8 @@ use std::time::Duration;
 
 fn bench_klein(c: &mut Criterion) {
     let map = Catalogue::shipped().find("R3.1").expect("in the catalogue");
-    let (start, target) = start_from_model(map).expect("a space model");
+    let start = start_from_model(map).expect("a space model");
+    let target = &start.target;
     let options = SearchOptions {
         seed: 1,
         budget: Duration::from_secs(60),
@@ -22,7 +23,8 @@ fn bench_klein(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("R3.1 untangle", |b| {
         b.iter(|| {
-            let (cert, _, report) = untangle("R3.1", black_box(start.clone()), options);
+            let outcome = untangle("R3.1", black_box(start.polyhedron.clone()), options);
+            let (cert, report) = (outcome.certificate, outcome.report);
             println!(
                 "R3.1 from {target}: certified {}, improper pairs {} -> {}, {:.2} s",
                 cert.is_some(),

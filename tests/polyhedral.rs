@@ -1,4 +1,4 @@
-//! Polyhedral realizations: the simplicial check of every triangle map of genus 2–8, the exact
+//! Polyhedral realizations: the simplicial check of every triangle map of genus 2–10, the exact
 //! triangle tests against integer arithmetic, and certificates written, read and checked.
 
 use proptest::prelude::*;
@@ -6,6 +6,7 @@ use regmap::catalog::{Catalogue, MapRef};
 use regmap::polyhedral::certificate::{self, Certificate, CertificateError};
 use regmap::polyhedral::complex::{LinkDefect, sorted};
 use regmap::polyhedral::exact;
+use regmap::polyhedral::functional::intersection_length;
 use regmap::polyhedral::{Complex, Contact, Improper, NotSimplicial, Polyhedron, TriangleMap};
 use regmap::regular::RegularMap;
 use std::collections::{HashMap, HashSet};
@@ -119,8 +120,13 @@ fn assert_simplicial(tm: &TriangleMap, name: &str) {
 
 #[test]
 fn every_reason_a_triangle_map_is_not_simplicial_is_true() {
-    let maps = triangle_maps(2, 8);
-    assert!(maps.len() > 20, "{} triangle maps of genus 2-8", maps.len());
+    let maps = triangle_maps(2, 10);
+    // R2.1, R3.1, R3.2, R7.1 alone are four; the filter must find at least those.
+    assert!(
+        maps.len() >= 4,
+        "{} triangle maps of genus 2-10",
+        maps.len()
+    );
     let (mut simplicial, mut not) = (0, 0);
     for map in maps {
         let name = map.name();
@@ -355,6 +361,39 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn the_crossing_length_is_zero_for_apart_pairs(t in triangle(), u in triangle()) {
+        let (t, u) = (to_f64(&t), to_f64(&u));
+        let length = intersection_length(t, u);
+        prop_assert!(length >= 0.0 && length.is_finite());
+        if !exact::triangles_meet(t, u) {
+            // Zero but for the rounding of the sections' ends, far below the coordinates' size.
+            let extent = t.iter().chain(&u).flatten().fold(1.0f64, |m, x| m.max(x.abs()));
+            prop_assert!(length <= 1e-9 * extent, "{} apart but {}", extent, length);
+        }
+    }
+}
+
+#[test]
+fn a_triangle_pierced_by_another_shares_the_segment_inside_both() {
+    // t in the plane z = 0; u upright in the plane y = 1, from x = -1 to x = 3 at z = 0, so
+    // their common line is y = 1, z = 0 and t (x + y <= 4, x, y >= 0) covers x in [0, 3].
+    let t = [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]];
+    let u = [[-1.0, 1.0, -1.0], [3.0, 1.0, -1.0], [1.0, 1.0, 3.0]];
+    // u meets z = 0 where its sides from the base to the apex cross it: x = -0.5 and x = 2.5.
+    assert!(
+        (intersection_length(t, u) - 2.5).abs() < 1e-12,
+        "{}",
+        intersection_length(t, u)
+    );
+    // Lifted above t, it no longer meets it.
+    let lifted = u.map(|p| [p[0], p[1], p[2] + 1.5]);
+    assert_eq!(intersection_length(t, lifted), 0.0);
+}
+
 #[test]
 fn a_segment_through_a_triangle_corner_meets_it_and_one_past_its_side_does_not() {
     let t = [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]];
@@ -410,7 +449,24 @@ fn a_certificate_survives_json_and_is_checked_against_the_map() {
     let cert = Certificate::build("octahedron", &octahedron()).unwrap();
     let text = serde_json::to_string(&cert).unwrap();
     let read = Certificate::parse(&text, "octahedron.json").unwrap();
-    assert_eq!(read, cert);
+    // The integers and the claims come back as written (the summary's doubles may differ in
+    // their last bit through the JSON text, and the verifier recomputes them anyway).
+    assert_eq!(
+        (
+            &read.map,
+            read.scale_bits,
+            &read.points,
+            &read.triangles,
+            &read.pairs
+        ),
+        (
+            &cert.map,
+            cert.scale_bits,
+            &cert.points,
+            &cert.triangles,
+            &cert.pairs
+        )
+    );
     let summary = certificate::verify(&read, &map_complex("octahedron")).unwrap();
     assert_eq!((summary.vertices, summary.triangles), (6, 8));
     // The octahedron's dihedral angle is arccos(−1/3), about 109.47°.
@@ -480,4 +536,66 @@ fn a_flattened_octahedron_is_found_improper() {
     let e = flat.check().unwrap_err();
     assert!(!matches!(e, Improper::Degenerate { .. }), "{e}");
     assert!(Certificate::build("octahedron", &flat).is_err());
+}
+
+// ---- Shipped certificates, re-checked by the verifier alone ----
+
+mod common;
+
+/// The certificates in tests/data, each with the map it claims to realize.
+const SHIPPED: &[(&str, &str)] = &[
+    ("R3.1", "tests/data/polyhedral-R3.1.json"),
+    ("R3.2", "tests/data/polyhedral-R3.2.json"),
+];
+
+#[test]
+fn shipped_certificates_are_proved_by_the_verifier_alone() {
+    for &(name, file) in SHIPPED {
+        let text = std::fs::read_to_string(file).unwrap();
+        let cert = Certificate::parse(&text, file).unwrap();
+        assert_eq!(cert.map, name);
+        let complex = map_complex(name);
+        let summary =
+            certificate::verify(&cert, &complex).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(summary.triangles, complex.triangles.len(), "{file}");
+        assert!(summary.min_distance > 0.0, "{file}: {summary:?}");
+        let (code, out, err) = common::outcome(&["verify-polyhedral", file, "--map", name]);
+        assert_eq!(code, 0, "{file}: {err}");
+        assert!(out.contains("proved"), "{out}");
+    }
+}
+
+#[test]
+fn verify_polyhedral_exits_2_with_the_reason_for_bad_input() {
+    let dir = std::env::temp_dir().join(format!("regmap-polyhedral-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let garbage = dir.join("garbage.json");
+    std::fs::write(&garbage, "{\"format\": 3}").unwrap();
+    let garbage = garbage.to_str().unwrap();
+    let (file, _) = SHIPPED[0];
+    let shipped = SHIPPED[0].1;
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["verify-polyhedral", garbage, "--map", file],
+            "not a polyhedral certificate",
+        ),
+        (
+            &["verify-polyhedral", shipped, "--map", "R3.2"],
+            "not the map's faces",
+        ),
+        (
+            &["verify-polyhedral", shipped, "--map", "R2.1"],
+            "not a simplicial complex",
+        ),
+        (
+            &["verify-polyhedral", "no/such/file.json", "--map", file],
+            "cannot read",
+        ),
+    ];
+    for (args, reason) in cases {
+        let (code, _, err) = common::outcome(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(reason), "{args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

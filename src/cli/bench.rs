@@ -28,6 +28,9 @@ enum BenchKind {
     /// maps or backends, each pair in its own process (so each has its own peak memory), and a
     /// table with the ratio of each backend's total to the C API's.
     Build(BuildBenchArgs),
+    /// Search for a polyhedral realization of triangle maps, once per seed, from each map's
+    /// straightened space model, and report what each run reached and how long it took.
+    Polyhedral(super::bench_polyhedral::PolyhedralBenchArgs),
 }
 
 #[derive(clap::Args)]
@@ -132,6 +135,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         BenchKind::Enumerate(a) => run_enumerate(a),
         BenchKind::Model(a) => run_model(a),
         BenchKind::Build(a) => run_build(a),
+        BenchKind::Polyhedral(a) => super::bench_polyhedral::run(a),
     }
 }
 

@@ -11,6 +11,7 @@ macro_rules! say {
 mod align;
 mod bench;
 mod bench_peers;
+mod bench_polyhedral;
 mod build;
 mod census;
 mod check;

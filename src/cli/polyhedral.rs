@@ -78,13 +78,13 @@ pub fn run(args: PolyhedralArgs) -> Result<(), CliError> {
             args.budget
         )));
     }
-    let (start, target) = start_from_model(map).map_err(|e| CliError::failure(e.to_string()))?;
+    let start = start_from_model(map).map_err(|e| CliError::failure(e.to_string()))?;
     let options = SearchOptions {
         seed: args.seed,
         budget: Duration::from_secs_f64(args.budget),
     };
     let name = map.name();
-    let (found, best, report) = untangle(&name, start, options);
+    let outcome = untangle(&name, start.polyhedron, options);
     let dir = args.out.join(&name);
     let mut files = Vec::new();
     let mut write = |file: &str, text: String| -> Result<(), CliError> {
@@ -93,7 +93,7 @@ pub fn run(args: PolyhedralArgs) -> Result<(), CliError> {
         files.push(path.display().to_string());
         Ok(())
     };
-    let summary = match &found {
+    let summary = match &outcome.certificate {
         Some(cert) => {
             write("polyhedron.obj", cert.obj())?;
             let json = serde_json::to_string_pretty(cert)
@@ -102,14 +102,15 @@ pub fn run(args: PolyhedralArgs) -> Result<(), CliError> {
             Some(cert.summary.clone())
         }
         None => {
-            write("best.obj", best_obj(&name, &best))?;
+            let header = format!("{name}: best attempt (not a realization)");
+            write("best.obj", outcome.last.obj(&header))?;
             None
         }
     };
     let output = SearchOutput {
         map: name,
-        target,
-        report,
+        target: start.target,
+        report: outcome.report,
         summary,
         files,
     };
@@ -122,17 +123,6 @@ pub fn run(args: PolyhedralArgs) -> Result<(), CliError> {
             output.map, args.budget, output.report.best_improper
         )))
     }
-}
-
-fn best_obj(name: &str, best: &regmap::polyhedral::Polyhedron) -> String {
-    let mut text = format!("# {name}: best attempt (not a realization)\n");
-    for [x, y, z] in &best.points {
-        text.push_str(&format!("v {x} {y} {z}\n"));
-    }
-    for [a, b, c] in &best.triangles {
-        text.push_str(&format!("f {} {} {}\n", a + 1, b + 1, c + 1));
-    }
-    text
 }
 
 fn print_search(output: &SearchOutput, json: bool) -> Result<(), CliError> {

@@ -7,10 +7,11 @@
 use super::check::{Contact, Improper, PairCheck, Polyhedron};
 use super::complex::Complex;
 use super::exact::{self, Point, Separation};
+use crate::clearance::segment_distance;
+use crate::fabricate::drain::point_triangle_distance;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::fmt::Write;
 use thiserror::Error;
 
 /// The `format` field of every certificate this version writes and reads.
@@ -189,20 +190,13 @@ impl Certificate {
 
     /// The polyhedron as Wavefront OBJ text (1-based faces), in real coordinates.
     pub fn obj(&self) -> String {
-        let mut text = format!(
-            "# {}: polyhedral realization, {} vertices, {} triangles (regmap)\n",
+        let header = format!(
+            "{}: polyhedral realization, {} vertices, {} triangles (regmap)",
             self.map,
             self.points.len(),
             self.triangles.len()
         );
-        let real = self.real_polyhedron();
-        for [x, y, z] in &real.points {
-            let _ = writeln!(text, "v {x} {y} {z}");
-        }
-        for [a, b, c] in &self.triangles {
-            let _ = writeln!(text, "f {} {} {}", a + 1, b + 1, c + 1);
-        }
-        text
+        self.real_polyhedron().obj(&header)
     }
 }
 
@@ -456,57 +450,7 @@ pub fn triangle_distance(t: [DVec3; 3], u: [DVec3; 3]) -> f64 {
         .chain(u.iter().map(|&p| point_triangle_distance(p, t)));
     let sides = (0..9).map(|k| {
         let (i, j) = (k / 3, k % 3);
-        segment_distance(t[i], t[(i + 1) % 3], u[j], u[(j + 1) % 3])
+        segment_distance(t[i], t[(i + 1) % 3], u[j], u[(j + 1) % 3]).0
     });
     corners.chain(sides).fold(f64::INFINITY, f64::min)
-}
-
-fn point_triangle_distance(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
-    let n = (b - a).cross(c - a);
-    let inside = [(a, b), (b, c), (c, a)]
-        .iter()
-        .all(|&(x, y)| (y - x).cross(p - x).dot(n) >= 0.0);
-    if inside {
-        return (p - a).dot(n).abs() / n.length();
-    }
-    [(a, b), (b, c), (c, a)]
-        .iter()
-        .map(|&(x, y)| segment_distance(p, p, x, y))
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// The distance between segments pq and rs (clamped closest points).
-fn segment_distance(p: DVec3, q: DVec3, r: DVec3, s: DVec3) -> f64 {
-    let (d1, d2, w) = (q - p, s - r, p - r);
-    let (a, e, f) = (d1.dot(d1), d2.dot(d2), d2.dot(w));
-    let (mut sc, mut tc);
-    if a <= f64::EPSILON * e.max(1.0) {
-        sc = 0.0;
-        tc = if e > 0.0 {
-            (f / e).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-    } else if e <= f64::EPSILON * a {
-        tc = 0.0;
-        sc = (-d1.dot(w) / a).clamp(0.0, 1.0);
-    } else {
-        let c = d1.dot(w);
-        let b = d1.dot(d2);
-        let denom = a * e - b * b;
-        sc = if denom > 0.0 {
-            ((b * f - c * e) / denom).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        tc = (b * sc + f) / e;
-        if tc < 0.0 {
-            tc = 0.0;
-            sc = (-c / a).clamp(0.0, 1.0);
-        } else if tc > 1.0 {
-            tc = 1.0;
-            sc = ((b - c) / a).clamp(0.0, 1.0);
-        }
-    }
-    ((p + d1 * sc) - (r + d2 * tc)).length()
 }

@@ -9,6 +9,7 @@ use parry3d_f64::math::Vector;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
+use std::fmt::Write;
 use thiserror::Error;
 
 /// Vertex positions and triangles: a candidate polyhedral realization.
@@ -98,6 +99,18 @@ impl Polyhedron {
     /// The corners of triangle t.
     pub fn corners(&self, t: u32) -> [Point; 3] {
         self.triangles[t as usize].map(|v| self.points[v as usize])
+    }
+
+    /// The polyhedron as Wavefront OBJ text (1-based faces) under a comment line.
+    pub fn obj(&self, header: &str) -> String {
+        let mut text = format!("# {header}\n");
+        for [x, y, z] in &self.points {
+            let _ = writeln!(text, "v {x} {y} {z}");
+        }
+        for [a, b, c] in &self.triangles {
+            let _ = writeln!(text, "f {} {} {}", a + 1, b + 1, c + 1);
+        }
+        text
     }
 
     /// Checks every pair of triangles exactly. On success, the pairs whose boxes meet or that

@@ -6,6 +6,8 @@
 //! - [`exact`]: exact contact tests for pairs of triangles with f64 corners (adaptive-precision
 //!   orientation determinants);
 //! - [`check`]: the exact check of a whole polyhedron, with a BVH broad phase;
+//! - [`functional`]: the intersection segment functional (how long the segment two crossing
+//!   triangles share), which guides the search;
 //! - [`certificate`]: a polyhedron on an integer grid with the reasons every pair is proper, its
 //!   files, and its check from the file alone against the map;
 //! - [`search`]: from a space model's map vertices, straightened, to a polyhedron without
@@ -17,6 +19,7 @@ pub mod certificate;
 pub mod check;
 pub mod complex;
 pub mod exact;
+pub mod functional;
 pub mod search;
 
 pub use check::{Contact, Improper, PairCheck, Polyhedron};

@@ -8,9 +8,10 @@
 use super::certificate::Certificate;
 use super::check::Polyhedron;
 use super::exact::{self, Point};
+use super::functional::intersection_length;
 use crate::catalog::MapRef;
 use crate::mapping::SpaceModel;
-use crate::mapping::model::{ModelOptions, targets_of_genus};
+use crate::mapping::model::{ModelError, ModelOptions, targets_of_genus};
 use crate::selection::build_on_some_target;
 use glam::DVec3;
 use serde::Serialize;
@@ -22,12 +23,13 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum StartError {
     /// No target of the map's genus gave a space model.
-    #[error("{map} has no space model to start from: {reason}")]
+    #[error("{map} has no space model to start from: {error}")]
     NoModel {
         /// The map's name.
         map: String,
-        /// Why, in the model builder's words.
-        reason: String,
+        /// What ended the model builder's attempt.
+        #[source]
+        error: ModelError,
     },
     /// The model's faces do not read as triangles on three map vertices.
     #[error("face {face} of the space model has {corners} map vertices, not 3")]
@@ -71,17 +73,40 @@ pub struct SearchReport {
     pub certified: bool,
 }
 
+/// Where a search starts: the straightened space model.
+#[derive(Clone, Debug)]
+pub struct Start {
+    /// The map vertices of the space model, each face the triangle on its corners.
+    pub polyhedron: Polyhedron,
+    /// The id of the target surface the space model was built on.
+    pub target: String,
+}
+
+/// What a search ends with.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The certificate, when the search found a realization.
+    pub certificate: Option<Certificate>,
+    /// The positions the search ended at (the realization, before rounding, when found).
+    pub last: Polyhedron,
+    /// What it reached.
+    pub report: SearchReport,
+}
+
 /// The straightened polyhedron of a map's space model, and the target it lies on.
-pub fn start_from_model(map: MapRef) -> Result<(Polyhedron, String), StartError> {
+pub fn start_from_model(map: MapRef) -> Result<Start, StartError> {
     let candidates = targets_of_genus(map.genus() as i64);
     let (built, _) =
         build_on_some_target(map, ModelOptions::default(), &candidates).map_err(|e| {
             StartError::NoModel {
                 map: map.name(),
-                reason: format!("{:?}", e.failure()),
+                error: e.error,
             }
         })?;
-    Ok((straighten(&built.model)?, built.target.id.clone()))
+    Ok(Start {
+        polyhedron: straighten(&built.model)?,
+        target: built.target.id.clone(),
+    })
 }
 
 /// The map vertices of a space model (the ends of its edge polylines) with each face as the
@@ -174,6 +199,15 @@ const STEP_SCALES: [f64; 4] = [0.5, 0.2, 0.05, 0.01];
 /// rarely enough that the moves (which do the untangling) have most of the time.
 const MOVES_PER_REPULSION: u64 = 2000;
 
+/// A repulsion sweep moves a vertex this fraction of the overlap (mean edge length less the
+/// distance) away from each nearby non-neighbour: a tenth spreads a crowd over a few sweeps
+/// without flinging vertices through faces, which the exact count would refuse anyway.
+const REPULSION_STEP: f64 = 0.1;
+
+/// What one improper pair weighs in a move's energy, against the length of its crossing in mean
+/// edge lengths.
+const PAIR_WEIGHT: f64 = 1.0;
+
 /// The polyhedron with its improper pairs, kept up to date as vertices move.
 struct Tangle {
     poly: Polyhedron,
@@ -233,13 +267,15 @@ impl Tangle {
         }
     }
 
-    /// Moves v to p if that does not raise the number of improper pairs; whether it moved.
+    /// Moves v to p if that does not raise the tangle (see [`Tangle::energy`]) of the pairs at
+    /// v; whether it moved.
     fn try_move(&mut self, v: u32, p: Point) -> bool {
         let old_point = self.poly.points[v as usize];
         let before = self.improper_at(v);
+        let energy_before = self.energy(&before);
         self.poly.points[v as usize] = p;
         let after = self.improper_at(v);
-        if after.len() <= before.len() {
+        if self.energy(&after) <= energy_before {
             self.improper.retain(|pair| !before.contains(pair));
             self.improper.extend(after);
             true
@@ -247,6 +283,24 @@ impl Tangle {
             self.poly.points[v as usize] = old_point;
             false
         }
+    }
+
+    /// How tangled a set of improper pairs is: for each, a unit plus the length of the segment
+    /// its triangles share in mean edge lengths (Hougardy–Lutz–Zelke): a move may trade a
+    /// crossing for a shorter one, or loosen one without removing it; a degenerate triangle
+    /// counts as a pair with a whole edge length of crossing.
+    fn energy(&self, pairs: &HashSet<(u32, u32)>) -> f64 {
+        pairs
+            .iter()
+            .map(|&(s, t)| {
+                let crossing = if s == t {
+                    self.edge_length
+                } else {
+                    intersection_length(self.poly.corners(s), self.poly.corners(t))
+                };
+                PAIR_WEIGHT + crossing / self.edge_length
+            })
+            .sum()
     }
 
     /// A vertex of a random improper pair (or any vertex when there is none).
@@ -278,7 +332,7 @@ impl Tangle {
                 let d = here - DVec3::from_array(self.poly.points[w as usize]);
                 let dist = d.length();
                 if dist < reach && dist > 0.0 {
-                    push += d / dist * (reach - dist) * 0.1;
+                    push += d / dist * (reach - dist) * REPULSION_STEP;
                 }
             }
             if push != DVec3::ZERO {
@@ -313,11 +367,7 @@ fn mean_edge_length(poly: &Polyhedron) -> f64 {
 
 /// Untangles a straightened polyhedron within the budget: the certificate when one is found,
 /// and what was reached. The start must have proper triangles.
-pub fn untangle(
-    map: &str,
-    start: Polyhedron,
-    options: SearchOptions,
-) -> (Option<Certificate>, Polyhedron, SearchReport) {
+pub fn untangle(map: &str, start: Polyhedron, options: SearchOptions) -> Outcome {
     let clock = Instant::now();
     let mut random = Random(options.seed);
     let mut tangle = Tangle::new(start);
@@ -356,5 +406,9 @@ pub fn untangle(
         seconds: clock.elapsed().as_secs_f64(),
         certified: certificate.is_some(),
     };
-    (certificate, tangle.poly, report)
+    Outcome {
+        certificate,
+        last: tangle.poly,
+        report,
+    }
 }
