@@ -7,9 +7,11 @@ use regmap::polyhedral::certificate::{self, Certificate, CertificateError};
 use regmap::polyhedral::complex::{LinkDefect, sorted};
 use regmap::polyhedral::exact;
 use regmap::polyhedral::functional::intersection_length;
+use regmap::polyhedral::search::{SearchOptions, untangle};
 use regmap::polyhedral::{Complex, Contact, Improper, NotSimplicial, Polyhedron, TriangleMap};
 use regmap::regular::RegularMap;
 use std::collections::{HashMap, HashSet};
+use std::time::Duration;
 
 fn triangle_maps(min: u32, max: u32) -> Vec<MapRef<'static>> {
     Catalogue::shipped()
@@ -536,6 +538,78 @@ fn a_flattened_octahedron_is_found_improper() {
     let e = flat.check().unwrap_err();
     assert!(!matches!(e, Improper::Degenerate { .. }), "{e}");
     assert!(Certificate::build("octahedron", &flat).is_err());
+}
+
+/// The octahedron with the positions of two opposite vertex pairs exchanged (0 with 1, 3 with
+/// 4): faces now pass through each other.
+fn tangled_octahedron() -> Polyhedron {
+    let mut tangled = octahedron();
+    tangled.points.swap(0, 1);
+    tangled.points.swap(3, 4);
+    for (i, p) in tangled.points.iter_mut().enumerate() {
+        // Off the symmetric positions, so no pair starts coplanar by accident.
+        p[i % 3] += 0.01 * i as f64;
+    }
+    tangled
+}
+
+#[test]
+fn a_search_reports_what_it_reached_and_certifies_only_what_verifies() {
+    let start = tangled_octahedron();
+    let start_improper = start.improper_pairs().len();
+    assert!(
+        start_improper > 0,
+        "the exchanged vertices tangle the faces"
+    );
+    let map = map_complex("octahedron");
+    for seed in 1..=3 {
+        let options = SearchOptions {
+            seed,
+            budget: Duration::from_secs(20),
+        };
+        let outcome = untangle("octahedron", start.clone(), options);
+        let report = &outcome.report;
+        assert_eq!(report.start_improper, start_improper, "seed {seed}");
+        assert!(
+            report.best_improper <= report.start_improper,
+            "seed {seed}: {report:?}"
+        );
+        assert!(
+            report.moves_kept <= report.moves_tried,
+            "seed {seed}: {report:?}"
+        );
+        assert_eq!(
+            report.certified,
+            outcome.certificate.is_some(),
+            "seed {seed}"
+        );
+        assert_eq!(outcome.last.triangles, start.triangles, "seed {seed}");
+        if let Some(cert) = &outcome.certificate {
+            assert_eq!(report.best_improper, 0, "seed {seed}");
+            certificate::verify(cert, &map).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        }
+    }
+}
+
+#[test]
+fn a_search_that_ends_in_a_certificate_is_fixed_by_its_seed() {
+    let start = tangled_octahedron();
+    let run = |seed| {
+        let options = SearchOptions {
+            seed,
+            budget: Duration::from_secs(20),
+        };
+        untangle("octahedron", start.clone(), options)
+    };
+    let (first, second) = (run(7), run(7));
+    // A run that ends at a budget stops wherever the clock says; one that ends in a certificate
+    // stops where the seed says, so a second run must make the same moves to the same end.
+    if first.report.certified {
+        assert!(second.report.certified);
+        assert_eq!(first.report.moves_tried, second.report.moves_tried);
+        assert_eq!(first.last, second.last);
+        assert_eq!(first.certificate, second.certificate);
+    }
 }
 
 // ---- Shipped certificates, re-checked by the verifier alone ----

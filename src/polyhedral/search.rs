@@ -147,7 +147,9 @@ pub fn straighten(model: &SpaceModel) -> Result<Polyhedron, StartError> {
     let triangles = faces
         .into_iter()
         .map(|(face, vs)| {
-            let v: Vec<u32> = vs.into_iter().collect();
+            // Sorted: a hash set's order would give each run its own corner order.
+            let mut v: Vec<u32> = vs.into_iter().collect();
+            v.sort_unstable();
             let corners = v.len();
             <[u32; 3]>::try_from(v).map_err(|_| StartError::NotTriangle { face, corners })
         })
@@ -290,9 +292,13 @@ impl Tangle {
     /// crossing for a shorter one, or loosen one without removing it; a degenerate triangle
     /// counts as a pair with a whole edge length of crossing.
     fn energy(&self, pairs: &HashSet<(u32, u32)>) -> f64 {
-        pairs
-            .iter()
-            .map(|&(s, t)| {
+        // Summed in the pairs' order, not the hash set's: a sum's last bit, and so a move's fate
+        // on a tie, would otherwise differ from run to run with the same seed.
+        let mut sorted: Vec<(u32, u32)> = pairs.iter().copied().collect();
+        sorted.sort_unstable();
+        sorted
+            .into_iter()
+            .map(|(s, t)| {
                 let crossing = if s == t {
                     self.edge_length
                 } else {
