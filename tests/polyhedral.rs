@@ -540,12 +540,11 @@ fn a_flattened_octahedron_is_found_improper() {
     assert!(Certificate::build("octahedron", &flat).is_err());
 }
 
-/// The octahedron with the positions of two opposite vertex pairs exchanged (0 with 1, 3 with
-/// 4): faces now pass through each other.
+/// The octahedron with the positions of vertices 0 and 1 (+x and +y) exchanged: faces (0, 4, 2)
+/// and (3, 1, 2) now both hold the segment from +z to the origin.
 fn tangled_octahedron() -> Polyhedron {
     let mut tangled = octahedron();
     tangled.points.swap(0, 1);
-    tangled.points.swap(3, 4);
     for (i, p) in tangled.points.iter_mut().enumerate() {
         // Off the symmetric positions, so no pair starts coplanar by accident.
         p[i % 3] += 0.01 * i as f64;
