@@ -33,6 +33,12 @@ impl ObjWriter {
         let _ = writeln!(self.text, "v {x:.decimals$} {y:.decimals$} {z:.decimals$}");
     }
 
+    /// A vertex in the shortest decimals that read back as the same `f64`s (for coordinates
+    /// that must survive the file exactly, such as a certified polyhedron's).
+    pub fn exact_vertex(&mut self, [x, y, z]: [f64; 3]) {
+        let _ = writeln!(self.text, "v {x} {y} {z}");
+    }
+
     /// A group, and the material its faces take when there is one.
     pub fn group(&mut self, name: &str, material: Option<&str>) {
         let _ = writeln!(self.text, "g {name}");
@@ -67,13 +73,14 @@ mod tests {
         let mut obj = ObjWriter::new();
         obj.mtllib("m.mtl");
         obj.vertex([0.5, -1.0, 2.0 / 3.0], 3);
+        obj.exact_vertex([0.1, 2.0, -0.25]);
         obj.group("face_0", Some("red"));
         obj.triangle([0, 1, 2]);
         obj.group("edge_0", None);
         obj.polyline(&[2, 0]);
         assert_eq!(
             obj.finish(),
-            "mtllib m.mtl\nv 0.500 -1.000 0.667\ng face_0\nusemtl red\nf 1 2 3\ng edge_0\nl 3 1\n"
+            "mtllib m.mtl\nv 0.500 -1.000 0.667\nv 0.1 2 -0.25\ng face_0\nusemtl red\nf 1 2 3\ng edge_0\nl 3 1\n"
         );
     }
 }
