@@ -244,3 +244,27 @@ fn chiral_maps_are_listed_and_shown_from_their_rotation_groups() {
     assert!(text.starts_with("C7.1  {6,9}  genus 7"), "{text}");
     assert!(text.contains("V 6  E 27  F 9"), "{text}");
 }
+
+#[test]
+fn the_model_benchmark_builds_a_chiral_map_in_either_hand_on_the_target_its_model_takes() {
+    // C12.2's model comes from its mirror image's tiling; the benchmark must take that path.
+    for name in ["C12.2", "C12.2~"] {
+        let out = scratch(name);
+        let model = json(&["model", name, "--out", &out, "--json"]);
+        std::fs::remove_dir_all(&out).unwrap();
+        let target = model["target"].as_str().unwrap();
+        let bench = json(&[
+            "bench", "model", name, "--target", target, "--runs", "1", "--json",
+        ]);
+        assert_eq!(bench["map"], name);
+        assert_eq!(bench["target"], target, "{name}");
+        assert!(bench["triangles"].as_u64().unwrap() > 0, "{name}");
+    }
+}
+
+/// A fresh directory under the system's temporary directory for one test's files.
+fn scratch(name: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("regmap-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.display().to_string()
+}

@@ -305,6 +305,7 @@ fn print_backend_table(reports: &[BuildBenchReport]) -> Result<(), CliError> {
 }
 
 fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
+    use regmap::mapping::chiral::build_chiral_on_target;
     use regmap::mapping::model::{ModelOptions, StageTimes, build_on_target, targets_of_genus};
     use regmap::selection::build_on_some_target;
     let map = Catalogue::shipped().find(&args.name)?;
@@ -322,8 +323,14 @@ fn run_model(args: ModelBenchArgs) -> Result<(), CliError> {
     let mut times: Vec<StageTimes> = Vec::new();
     let mut last = None;
     for _ in 0..args.runs {
-        let built =
-            build_on_target(map, &target, options).map_err(|e| CliError::failure(e.to_string()))?;
+        // A chiral map may align only in its mirror image's tiling: the same path as `model`.
+        let built = if map.is_chiral() {
+            build_chiral_on_target(map, &target, options)
+                .map(|chiral| chiral.built)
+                .map_err(|no| CliError::failure(no.error.to_string()))?
+        } else {
+            build_on_target(map, &target, options).map_err(|e| CliError::failure(e.to_string()))?
+        };
         times.push(built.times.clone());
         last = Some(built);
     }
