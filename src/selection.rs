@@ -73,21 +73,11 @@ pub fn build_ranked(
     let tagged = found
         .models
         .into_iter()
-        .map(|mut c| {
-            let model = std::mem::take(&mut c.built.model);
-            (c, model)
-        })
+        .map(|c| (c.built, c.failed_before))
         .collect();
-    let ranked = ranked_layouts(tagged, |m| clearance_score(m, map.pq()));
-    let failed_before = ranked.first().map_or(0, |(c, _, _)| c.failed_before);
-    let models = ranked
-        .into_iter()
-        .map(|(c, model, score)| BuiltModel {
-            model,
-            score,
-            ..c.built
-        })
-        .collect();
+    let ranked = rank_by_clearance(map, tagged);
+    let failed_before = ranked.first().map_or(0, |(_, failed)| *failed);
+    let models = ranked.into_iter().map(|(built, _)| built).collect();
     // The failures met before the kept model's target, as when it was the first.
     let mut attempts = found.attempts;
     attempts.truncate(failed_before);
@@ -116,7 +106,8 @@ fn chiral_in_hand(
     for mut candidate in found.models {
         let (model, proof) = in_hand(std::mem::take(&mut candidate.built.model), &expected);
         if proof.is_proof() {
-            tagged.push((candidate.built, model));
+            candidate.built.model = model;
+            tagged.push((candidate.built, ()));
         } else {
             let why = MappingError::NotProved(proof.problems.join("; "));
             attempts.push(Attempt {
@@ -131,15 +122,34 @@ fn chiral_in_hand(
             attempts,
         });
     }
-    let models = ranked_layouts(tagged, |m| clearance_score(m, map.pq()))
+    let models = rank_by_clearance(map, tagged)
         .into_iter()
-        .map(|(built, model, score)| BuiltModel {
-            model,
-            score,
-            ..built
-        })
+        .map(|(built, ())| built)
         .collect();
     Ok(Ranked { models, attempts })
+}
+
+/// Built models ranked by [`clearance_score`], best first, each carrying its score when there
+/// were several; `tag` rides along with its model.
+fn rank_by_clearance<T: Sync>(map: MapRef, models: Vec<(BuiltModel, T)>) -> Vec<(BuiltModel, T)> {
+    let tagged = models
+        .into_iter()
+        .map(|(mut built, tag)| {
+            let model = std::mem::take(&mut built.model);
+            ((built, tag), model)
+        })
+        .collect();
+    ranked_layouts(tagged, |m| clearance_score(m, map.pq()))
+        .into_iter()
+        .map(|((built, tag), model, score)| {
+            let built = BuiltModel {
+                model,
+                score,
+                ..built
+            };
+            (built, tag)
+        })
+        .collect()
 }
 
 /// The best layout over the given targets (those of the map's genus, largest H first), with
