@@ -20,7 +20,7 @@ use crate::fabricate::drain::Drainage;
 use crate::fabricate::package::{Timings, peak_memory_mib};
 use crate::fabricate::profile::{Profile, Style};
 use crate::fabricate::report::FabricationReport;
-use crate::mapping::chiral::{chiral_candidates, in_hand};
+use crate::mapping::chiral::{Hand, chiral_candidates, in_hand};
 use crate::mapping::model::{
     Attempt, AttemptError, BuiltModel, LayoutScore, ModelError, ModelOptions, NoModel,
     TargetProgress, build_candidates, ranked_layouts, targets_of_genus,
@@ -213,6 +213,8 @@ pub enum PrintEvent<'a> {
 pub struct ChosenPrint {
     /// The map's facts.
     pub facts: MapFacts,
+    /// Which of a chiral map's mirror pair the print carries (None for a reflexible map).
+    pub hand: Option<Hand>,
     /// The bodies.
     pub fabrication: Fabrication,
     /// Their checks.
@@ -332,6 +334,7 @@ pub fn print_map(
     let timings = printer.timings;
     Ok(ChosenPrint {
         facts,
+        hand: Hand::of(request.map),
         fabrication: kept.fabrication,
         checks: kept.checks,
         timings,

@@ -11,6 +11,7 @@
 
 use crate::catalog::MapRef;
 use crate::chiral::{ChiralError, ChiralMap, ChiralTriangles};
+use crate::colouring::{FaceColouring, face_colourings};
 use crate::group::{Element, EnumerationError, Gen, Group, Partition};
 use crate::plane::Flags;
 use crate::regular::RegularMap;
@@ -161,6 +162,24 @@ impl<'a> MapGroups<'a> {
         match self {
             MapGroups::Flags(r) => Ok(ExpectedMap::of(r)),
             MapGroups::Darts(c, _) => ExpectedMap::of_chiral(c),
+        }
+    }
+
+    /// The map's triangles as a plane model draws them: its flags, or two triangles per dart
+    /// with the neighbours of the (p, q, 2) tiling (docs/design.md §15).
+    pub fn plane_triangles(&self) -> &dyn Flags {
+        match self {
+            MapGroups::Flags(r) => &r.group,
+            MapGroups::Darts(_, t) => t,
+        }
+    }
+
+    /// The map's face colourings by cosets, fewest colours first, one colour per triangle of
+    /// [`MapGroups::plane_triangles`]: pictures and prints colour a map by the first.
+    pub fn face_colourings(&self) -> Vec<FaceColouring> {
+        match self {
+            MapGroups::Flags(r) => face_colourings(&r.group),
+            MapGroups::Darts(c, _) => c.face_colourings(),
         }
     }
 

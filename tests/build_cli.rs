@@ -206,6 +206,7 @@ fn passes_with_the_default_profile(name: &str) -> serde_json::Value {
             .unwrap();
     assert_eq!(report["passed"], true);
     no_frame_touches(name, &report);
+    files_name_the_map_and_its_hand(name, &out.join(name), &report);
     assert_eq!(report["profile"]["name"], "fdm-0.4mm");
     // The layouts tried, in order: each one before the kept one failed or was skipped, and the
     // build stopped at the first that passed.
@@ -223,6 +224,44 @@ fn passes_with_the_default_profile(name: &str) -> serde_json::Value {
     );
     std::fs::remove_dir_all(&out).unwrap();
     report
+}
+
+/// A print's files say what it carries: report.json's `hand` (a chiral map's alone, naming it and
+/// its mirror image), the 3MF's standard `Description` metadata and the OBJ's header, each
+/// naming the map, and for a chiral map the hand.
+fn files_name_the_map_and_its_hand(name: &str, dir: &std::path::Path, report: &serde_json::Value) {
+    let map = regmap::catalog::Catalogue::shipped().find(name).unwrap();
+    let mut said = vec![format!("{name} {{")];
+    if map.is_chiral() {
+        let mirror = map.mirror_image().name();
+        assert_ne!(mirror, name);
+        assert_eq!(report["hand"]["map"], name);
+        assert_eq!(report["hand"]["mirror_image"], mirror.as_str());
+        said.push(format!("this hand; its mirror image is {mirror}"));
+    } else {
+        assert!(report.get("hand").is_none(), "{name}: {}", report["hand"]);
+    }
+    let file = std::fs::File::open(dir.join("model.3mf")).unwrap();
+    let mut package = zip::ZipArchive::new(file).unwrap();
+    let mut model = String::new();
+    std::io::Read::read_to_string(
+        &mut package.by_name("3D/3dmodel.model").unwrap(),
+        &mut model,
+    )
+    .unwrap();
+    let description = model
+        .lines()
+        .find(|l| l.contains("<metadata name=\"Description\">"))
+        .expect("a Description in the 3MF");
+    let obj = std::fs::read_to_string(dir.join("model.obj")).unwrap();
+    let header: Vec<&str> = obj.lines().take_while(|l| l.starts_with('#')).collect();
+    for text in &said {
+        assert!(description.contains(text.as_str()), "{name}: {description}");
+        assert!(
+            header.iter().any(|l| l.contains(text.as_str())),
+            "{name}: {header:?}"
+        );
+    }
 }
 
 /// Klein's quartic prints with the default FDM profile: its frame has the genus of its 84 edges

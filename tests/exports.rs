@@ -31,6 +31,7 @@ fn build(name: &str, style: Style, tag: &str) -> (Fabrication, PathBuf, BuildRep
     let checks = FabricationReport::of(&f, &profile);
     let mut report = BuildReport {
         map: facts,
+        hand: None,
         profile,
         checks,
         timings: Timings::default(),

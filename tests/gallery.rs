@@ -419,3 +419,65 @@ fn a_gallery_with_no_models_and_no_build_is_refused_with_the_way_out() {
     ]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// A chiral map's page carries its plane model, drawn from its darts by the same library policy
+/// as `regmap plane` (triangles and colouring from `MapGroups`): the two pictures are the same
+/// file, for the map and for its mirror image.
+#[test]
+fn a_chiral_maps_page_has_the_plane_model_regmap_plane_draws() {
+    let dir = std::env::temp_dir().join(format!("regmap-gallery-chiral-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (models, site) = (dir.join("models"), dir.join("site"));
+    for name in ["C7.1", "C7.1~"] {
+        let model = regmap(&["model", name, "--out", models.to_str().unwrap()]);
+        assert!(
+            model.status.success(),
+            "{}",
+            String::from_utf8_lossy(&model.stderr)
+        );
+    }
+    let out = regmap(&[
+        "gallery",
+        "--maps",
+        "C7.1",
+        "C7.1~",
+        "--models",
+        models.to_str().unwrap(),
+        "--out",
+        site.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for page in summary["models"].as_array().unwrap() {
+        let name = page["name"].as_str().unwrap();
+        let folder = Path::new(page["page"].as_str().unwrap()).parent().unwrap();
+        let drawn = dir.join(format!("plane-{}.svg", name.replace('~', "-mirror")));
+        let plane = regmap(&[
+            "plane",
+            name,
+            "--size",
+            "720",
+            "-o",
+            drawn.to_str().unwrap(),
+        ]);
+        assert!(
+            plane.status.success(),
+            "{}",
+            String::from_utf8_lossy(&plane.stderr)
+        );
+        let in_gallery = std::fs::read(folder.join("plane.svg")).expect("a plane picture");
+        assert_eq!(in_gallery, std::fs::read(&drawn).unwrap(), "{name}");
+        let html = std::fs::read_to_string(folder.join("index.html")).unwrap();
+        assert!(
+            html.contains("plane.svg") && !html.contains("No plane model"),
+            "{name}"
+        );
+    }
+    assert_eq!(summary["models"].as_array().unwrap().len(), 2, "{summary}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -231,4 +231,117 @@ fn the_census_prints_every_realized_model_of_its_shard_and_counts_the_passes() {
         text.contains(&format!("2–10  {passed:>6}/{:<7}", realized.len())),
         "{text}"
     );
+
+    // The census of a finished run, in two parts without searching again, merges into the same
+    // census: each part holds its maps alone, each print with the same outcome.
+    let mut parts = Vec::new();
+    for k in ["1/2", "2/2"] {
+        let part = dir.join(format!("part-{}.json", &k[..1]));
+        let again = dir.join(format!("again-{}", &k[..1]));
+        let out = regmap(&[
+            "search",
+            "--merge",
+            file.to_str().unwrap(),
+            "--build",
+            "--shard",
+            k,
+            "--profile",
+            "preview",
+            "--out",
+            again.to_str().unwrap(),
+            "--results",
+            part.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        parts.push(part);
+    }
+    let sizes: Vec<usize> = parts.iter().map(|p| results(p).len()).collect();
+    assert_eq!(
+        sizes,
+        [all.len().div_ceil(2), all.len() / 2],
+        "each part its own maps"
+    );
+    let joined = dir.join("joined.json");
+    let mut args = vec!["search", "--results", joined.to_str().unwrap(), "--merge"];
+    args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+    assert!(regmap(&args).status.success());
+    let outcome = |r: &serde_json::Value| {
+        let p = &r["print"];
+        (
+            r["name"].clone(),
+            p["passed"].clone(),
+            p["style"].clone(),
+            p["failed"].clone(),
+        )
+    };
+    let once: Vec<_> = all.iter().map(outcome).collect();
+    let twice: Vec<_> = results(&joined).iter().map(outcome).collect();
+    assert_eq!(once, twice);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Chiral maps are in the run unless `--chiral=false` leaves them out: each result says whether
+/// its map is chiral, the summary counts reflexible and chiral maps apart by genus band, and
+/// naming a chiral map while leaving them out is refused.
+#[test]
+fn chiral_maps_are_searched_by_default_and_counted_apart() {
+    let dir = std::env::temp_dir().join(format!("regmap-search-chiral-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    // A genus-7 run of the maps named, with `extra` options, into `file`.
+    let genus_7 = |maps: &[&str], extra: &[&str], file: &std::path::Path| {
+        let mut args = vec![
+            "search",
+            "--genus-min",
+            "7",
+            "--genus-max",
+            "7",
+            "--work",
+            "300000",
+        ];
+        for name in maps {
+            args.extend_from_slice(&["--map", name]);
+        }
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--results", file.to_str().unwrap()]);
+        let out = regmap(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out
+    };
+    let file = dir.join("results.json");
+    let out = genus_7(&["C7.1", "C7.2", "R7.1", "R7.2"], &[], &file);
+    let all = results(&file);
+    assert_eq!(all.len(), 4, "{all:?}");
+    let catalogue = regmap::catalog::Catalogue::shipped();
+    for r in &all {
+        let map = catalogue.find(r["name"].as_str().unwrap()).unwrap();
+        assert_eq!(r["chiral"], map.is_chiral(), "{r}");
+    }
+    let count = |chiral: bool| {
+        let band: Vec<_> = all.iter().filter(|r| r["chiral"] == chiral).collect();
+        let realized = band.iter().filter(|r| r["realized"] == true).count();
+        format!("{realized}/{}", band.len())
+    };
+    let summary = String::from_utf8_lossy(&out.stdout);
+    let row = summary
+        .lines()
+        .find(|l| l.trim_start().starts_with("2–10"))
+        .unwrap_or_else(|| panic!("a row for genus 2–10 in {summary}"));
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!(cells, ["2–10", &count(false), &count(true)], "{summary}");
+
+    let without = dir.join("reflexible.json");
+    genus_7(&["R7.1"], &["--chiral=false"], &without);
+    assert!(results(&without).iter().all(|r| r["chiral"] == false));
+    let refused = regmap(&["search", "--map", "C7.1", "--chiral=false"]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("C7.1"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -197,6 +197,7 @@ pub(super) fn build_print(
     })?;
     let mut report = BuildReport {
         map: chosen.facts,
+        hand: chosen.hand,
         profile,
         checks: chosen.checks,
         timings: chosen.timings,

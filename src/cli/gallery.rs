@@ -6,7 +6,6 @@ use super::search::{SearchResult, merge};
 use super::{CliError, print_json, write_atomically};
 use indicatif::{ProgressBar, ProgressStyle};
 use regmap::catalog::{Catalogue, MapRef};
-use regmap::colouring::face_colourings;
 use regmap::fabricate::profile::Profile;
 use regmap::gallery::{
     ASSETS, BodyRow, FileLink, ModelRecord, PrintRecord, Unrealized, glb_script, index_html,
@@ -15,7 +14,8 @@ use regmap::gallery::{
 use regmap::mapping::model::targets_of_genus;
 use regmap::plane::PlaneModel;
 use regmap::plane::svg::{SvgOptions, plane_svg};
-use regmap::regular::{MapFacts, RegularMap};
+use regmap::regular::MapFacts;
+use regmap::tiles::MapGroups;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::fs;
@@ -203,14 +203,10 @@ impl TargetBook {
 }
 
 fn plane_picture(map: MapRef, facts: &MapFacts) -> Result<String, String> {
-    // A chiral map's flag group collapses (its plane model is drawn from its darts by
-    // `regmap plane`, not here).
-    if map.is_chiral() {
-        return Err("chiral: no plane model of reflected triangles".to_string());
-    }
-    let regular = RegularMap::build(map).map_err(|e| e.to_string())?;
-    let model = PlaneModel::build(&regular.group).map_err(|e| e.to_string())?;
-    let colourings = face_colourings(&regular.group);
+    let groups = MapGroups::build(map).map_err(|e| e.to_string())?;
+    let triangles = groups.plane_triangles();
+    let model = PlaneModel::build(triangles).map_err(|e| e.to_string())?;
+    let colourings = groups.face_colourings();
     let colouring = colourings
         .first()
         .ok_or_else(|| "no face colouring found".to_string())?;
@@ -219,7 +215,7 @@ fn plane_picture(map: MapRef, facts: &MapFacts) -> Result<String, String> {
         pairings: false,
         title: format!("{} {{{},{}}} plane model", facts.name, facts.p, facts.q),
     };
-    Ok(plane_svg(&model, colouring, &regular.group, &options))
+    Ok(plane_svg(&model, colouring, triangles, &options))
 }
 
 fn gather(

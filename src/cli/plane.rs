@@ -4,12 +4,10 @@
 
 use super::{CliError, write_atomically};
 use regmap::catalog::Catalogue;
-use regmap::chiral::{ChiralMap, ChiralTriangles};
-use regmap::colouring::{FaceColouring, face_colourings};
 use regmap::plane::png::render_png;
 use regmap::plane::svg::{SvgOptions, plane_svg};
-use regmap::plane::{Flags, PlaneError, PlaneModel};
-use regmap::regular::RegularMap;
+use regmap::plane::{PlaneError, PlaneModel};
+use regmap::tiles::MapGroups;
 use std::path::{Path, PathBuf};
 
 /// Draw a map's plane model: one triangle per flag in the Poincaré disk, on the sphere
@@ -51,18 +49,10 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
         ));
     }
     let map = Catalogue::shipped().find(&args.name)?;
-    let (flags, candidates): (Box<dyn Flags>, Vec<FaceColouring>) = if map.is_chiral() {
-        let chiral = ChiralMap::build(map).map_err(|e| CliError::failure(e.to_string()))?;
-        (
-            Box::new(ChiralTriangles::of(&chiral)),
-            chiral.face_colourings(),
-        )
-    } else {
-        let regular = RegularMap::build(map)?;
-        let colourings = face_colourings(&regular.group);
-        (Box::new(regular.group), colourings)
-    };
-    let model = PlaneModel::build(flags.as_ref())?;
+    let groups = MapGroups::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+    let flags = groups.plane_triangles();
+    let candidates = groups.face_colourings();
+    let model = PlaneModel::build(flags)?;
     let colouring = match args.colours {
         None => &candidates[0],
         Some(k) => candidates.iter().find(|c| c.colours == k).ok_or_else(|| {
@@ -80,7 +70,7 @@ pub fn run(args: PlaneArgs) -> Result<(), CliError> {
         pairings: args.pairings,
         title: format!("{} {{{p},{q}}} plane model", map.name()),
     };
-    let svg = plane_svg(&model, colouring, flags.as_ref(), &options);
+    let svg = plane_svg(&model, colouring, flags, &options);
     let svg_path = args.output.clone().unwrap_or_else(|| {
         Path::new("output")
             .join(map.name().replace('~', "-mirror").replace('\'', "-dual"))

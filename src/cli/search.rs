@@ -35,10 +35,12 @@ pub struct SearchArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
-    /// Also try Conder's chiral maps (C7.1, …): each, and its dual unless that is the map itself
+    /// Try Conder's chiral maps (C7.1, …) too: each, and its dual unless that is the map itself
     /// or its mirror image. A mirror pair is tried once, since the mirror image's model is the
-    /// map's reflected in space; each model is proved in its hand.
-    #[arg(long)]
+    /// map's reflected in space; each model is proved in its hand. On by default;
+    /// `--chiral=false` tries the reflexible maps alone.
+    #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set,
+          num_args = 0..=1, require_equals = true, default_missing_value = "true")]
     chiral: bool,
     /// Only these maps (repeatable, e.g. `--map R18.13 --map "R7.1'"`), within the genus range.
     #[arg(long = "map", value_name = "NAME")]
@@ -81,8 +83,11 @@ pub struct SearchArgs {
     results: Option<PathBuf>,
     /// Print every model the run realizes (the print census): each by `regmap build` in a
     /// process of its own, into OUT/census/, its outcome (passed, style, size, failed checks,
-    /// seconds, peak MiB) in the map's result. Sharded with the search.
-    #[arg(long, conflicts_with = "merge")]
+    /// seconds, peak MiB) in the map's result. Sharded with the search. With `--merge FILE…`,
+    /// prints the realized maps of finished runs instead of searching again (with `--shard K/N`
+    /// the K-th of N parts of their maps, each part's results file holding its maps alone, so
+    /// the parts merge into the whole census).
+    #[arg(long)]
     build: bool,
     /// The census's print profile (with --build).
     #[arg(long, default_value = regmap::fabricate::profile::DEFAULT_PROFILE, requires = "build")]
@@ -119,6 +124,9 @@ pub struct SearchResult {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<Failure>,
     pub seconds: f64,
+    /// A chiral map (one of Conder's chiral entries, its dual or mirror image).
+    #[serde(default)]
+    pub chiral: bool,
     /// The print of the model, when the run was a census (`--build`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub print: Option<super::census::PrintResult>,
@@ -207,6 +215,7 @@ fn try_map(
         reason,
         failure,
         seconds: clock.elapsed().as_secs_f64(),
+        chiral: map.is_chiral(),
         print: None,
     }
 }
@@ -216,12 +225,13 @@ pub fn run(args: SearchArgs) -> Result<(), CliError> {
         .results
         .clone()
         .unwrap_or_else(|| args.out.join("search").join("results.json"));
-    let mut results = if args.merge.is_empty() {
-        search(&args, &results_path.with_extension("progress.jsonl"))?
-    } else {
-        merge(&args.merge)?
+    let mut results = match (args.merge.is_empty(), args.shard) {
+        (true, _) => search(&args, &results_path.with_extension("progress.jsonl"))?,
+        // A census of finished runs, sharded as a search would be.
+        (false, Some(shard)) if args.build => in_shard(merge(&args.merge)?, shard),
+        (false, _) => merge(&args.merge)?,
     };
-    if args.build && args.merge.is_empty() {
+    if args.build {
         let plan = super::census::CensusPlan {
             profile: &args.profile,
             out: &args.out.join("census"),
@@ -272,17 +282,18 @@ fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliEr
     if !args.only.is_empty() {
         let mut wanted = Vec::new();
         for name in &args.only {
-            wanted.push(Catalogue::shipped().find(name)?.name());
+            let map = Catalogue::shipped().find(name)?;
+            if map.is_chiral() && !args.chiral {
+                return Err(CliError::input(format!(
+                    "--map {name}: a chiral map, and --chiral=false leaves chiral maps out"
+                )));
+            }
+            wanted.push(map.name());
         }
         all.retain(|m| wanted.contains(&m.name()));
     }
-    if let Some((k, n)) = args.shard {
-        all = all
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| i % n == k - 1)
-            .map(|(_, m)| m)
-            .collect();
+    if let Some(shard) = args.shard {
+        all = in_shard(all, shard);
     }
     let done = match (progress.exists(), args.resume) {
         (true, true) => finished_maps(progress)?,
@@ -356,6 +367,16 @@ fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliEr
     Ok(results)
 }
 
+/// The K-th of N parts of a list: every N-th item starting at the K-th (1-based).
+fn in_shard<T>(items: Vec<T>, (k, n): (usize, usize)) -> Vec<T> {
+    items
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % n == k - 1)
+        .map(|(_, item)| item)
+        .collect()
+}
+
 /// Sorts results as the catalogue lists their maps, whatever order the workers finished in.
 fn in_catalogue_order(results: &mut [SearchResult]) {
     let order: HashMap<String, usize> = maps(0, u32::MAX, true)
@@ -378,6 +399,11 @@ pub(super) fn merge(files: &[PathBuf]) -> Result<Vec<SearchResult>, CliError> {
             ))
         })?;
         all.extend(part);
+    }
+    // Files written before results said whether their map is chiral: the catalogue tells.
+    let catalogue = Catalogue::shipped();
+    for r in &mut all {
+        r.chiral = catalogue.find(&r.name).is_ok_and(|m| m.is_chiral());
     }
     in_catalogue_order(&mut all);
     all.dedup_by(|a, b| a.name == b.name);
@@ -402,10 +428,43 @@ fn summary(results: &[SearchResult], results_path: &Path) -> Result<(), CliError
     for (g, (ok, all)) in by_genus {
         let _ = writeln!(text, "{g:>5}  {ok}/{all}");
     }
+    text += &realized_by_band(results);
     text += &failures_by_band(results);
     text += &super::census::summary(results);
     let _ = writeln!(text, "results → {}", results_path.display());
     print_text(&text)
+}
+
+/// Realized of tried by genus band, reflexible and chiral maps apart (a mirror pair counts once):
+/// a table, one row per band that has any map tried.
+fn realized_by_band(results: &[SearchResult]) -> String {
+    use std::fmt::Write as _;
+    let cell = |band: &[&SearchResult], chiral: bool| {
+        let tried: Vec<_> = band.iter().filter(|r| r.chiral == chiral).collect();
+        let realized = tried.iter().filter(|r| r.realized).count();
+        match tried.len() {
+            0 => "–".to_string(),
+            n => format!("{realized}/{n}"),
+        }
+    };
+    let mut text = format!("{:>15}  {:>12}  {:>12}\n", "genus", "reflexible", "chiral");
+    for (lo, hi) in GENUS_BANDS {
+        let band: Vec<&SearchResult> = results
+            .iter()
+            .filter(|r| (lo..=hi).contains(&r.genus))
+            .collect();
+        if band.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            text,
+            "{:>15}  {:>12}  {:>12}",
+            format!("{lo}–{hi}"),
+            cell(&band, false),
+            cell(&band, true)
+        );
+    }
+    text
 }
 
 /// The unrealized maps by genus band and failure: a table, one row per band that has any.

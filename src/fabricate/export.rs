@@ -90,12 +90,13 @@ pub fn mtl_text(materials: &[Material]) -> String {
 const PRINT_DECIMALS: usize = 6;
 
 /// OBJ text (referring to `mtl_name`) and MTL text, one material and group per colour used.
-pub fn obj_and_mtl(m: &ColouredMesh, mtl_name: &str) -> (String, String) {
+pub fn obj_and_mtl(m: &ColouredMesh, mtl_name: &str, heading: &Heading) -> (String, String) {
     let mut obj = ObjWriter::new();
     obj.comment(&format!(
         "regmap: {} triangles, units mm",
         m.mesh.triangles.len()
     ));
+    obj.comment(heading.description);
     obj.mtllib(mtl_name);
     for p in &m.mesh.positions {
         obj.vertex(p.to_array(), PRINT_DECIMALS);
@@ -165,8 +166,33 @@ fn xml_escape(text: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// What a print's files say it is: its title (the map's name) and a line of description (the
+/// map's type and counts, and a chiral map's hand), in the 3MF's `Title` and `Description`
+/// metadata and the OBJ's header.
+pub struct Heading<'a> {
+    /// The print's title: the map's name.
+    pub title: &'a str,
+    /// One line saying what the print carries.
+    pub description: &'a str,
+}
+
+/// The 3MF model's standard `Title`, `Description` and `Application` metadata.
+fn threemf_metadata(x: &mut String, heading: &Heading) {
+    let _ = writeln!(
+        x,
+        " <metadata name=\"Title\">{}</metadata>",
+        xml_escape(heading.title)
+    );
+    let _ = writeln!(
+        x,
+        " <metadata name=\"Description\">{}</metadata>",
+        xml_escape(heading.description)
+    );
+    x.push_str(" <metadata name=\"Application\">regmap</metadata>\n");
+}
+
 /// The 3MF model part (3D/3dmodel.model): one object, per-triangle colour in all three forms.
-pub fn threemf_model(m: &ColouredMesh, title: &str) -> String {
+pub fn threemf_model(m: &ColouredMesh, heading: &Heading) -> String {
     let paint = m.colours.len() <= MAX_PAINT_COLOURS;
     let mut x = String::with_capacity(64 * m.mesh.triangles.len() + 64 * m.mesh.positions.len());
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -176,12 +202,8 @@ pub fn threemf_model(m: &ColouredMesh, title: &str) -> String {
          xmlns:m=\"http://schemas.microsoft.com/3dmanufacturing/material/2015/02\" \
          xmlns:slic3rpe=\"http://schemas.slic3r.org/3mf/2017/06\">\n",
     );
-    let _ = writeln!(
-        x,
-        " <metadata name=\"Title\">{}</metadata>",
-        xml_escape(title)
-    );
-    x.push_str(" <metadata name=\"Application\">regmap</metadata>\n <resources>\n");
+    threemf_metadata(&mut x, heading);
+    x.push_str(" <resources>\n");
     x.push_str("  <m:colorgroup id=\"1\">\n");
     for c in m.colours {
         let _ = writeln!(x, "   <m:color color=\"{}FF\"/>", c.hex());
@@ -190,7 +212,7 @@ pub fn threemf_model(m: &ColouredMesh, title: &str) -> String {
     let _ = writeln!(
         x,
         "  <object id=\"2\" type=\"model\" name=\"{}\" pid=\"1\" pindex=\"0\">\n   <mesh>\n    <vertices>",
-        xml_escape(title)
+        xml_escape(heading.title)
     );
     for p in &m.mesh.positions {
         let _ = writeln!(
@@ -234,7 +256,7 @@ pub struct Part<'a> {
 /// and assigned to extruder `colour` (0-based) with Cura's `cura:extruder_nr`, assembled as
 /// components of one object so that slicers keep the parts together. For Cura, and for more
 /// colours than the paint encoding takes.
-pub fn threemf_parts_model(parts: &[Part], colours: &[Colour], title: &str) -> String {
+pub fn threemf_parts_model(parts: &[Part], colours: &[Colour], heading: &Heading) -> String {
     let mut x = String::new();
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     x.push_str(
@@ -243,12 +265,8 @@ pub fn threemf_parts_model(parts: &[Part], colours: &[Colour], title: &str) -> S
          xmlns:m=\"http://schemas.microsoft.com/3dmanufacturing/material/2015/02\" \
          xmlns:cura=\"http://software.ultimaker.com/xml/cura/3mf/2015/10\">\n",
     );
-    let _ = writeln!(
-        x,
-        " <metadata name=\"Title\">{}</metadata>",
-        xml_escape(title)
-    );
-    x.push_str(" <metadata name=\"Application\">regmap</metadata>\n <resources>\n");
+    threemf_metadata(&mut x, heading);
+    x.push_str(" <resources>\n");
     x.push_str("  <m:colorgroup id=\"1\">\n");
     for c in colours {
         let _ = writeln!(x, "   <m:color color=\"{}FF\"/>", c.hex());
@@ -282,7 +300,7 @@ pub fn threemf_parts_model(parts: &[Part], colours: &[Colour], title: &str) -> S
     let _ = writeln!(
         x,
         "  <object id=\"{assembly}\" type=\"model\" name=\"{}\">\n   <components>",
-        xml_escape(title)
+        xml_escape(heading.title)
     );
     for k in 0..parts.len() {
         let _ = writeln!(x, "    <component objectid=\"{}\"/>", k + 2);
@@ -308,8 +326,12 @@ Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/>\n\
 </Relationships>\n";
 
 /// A 3MF package (zip) holding [`threemf_model`].
-pub fn write_3mf(out: impl Write + io::Seek, m: &ColouredMesh, title: &str) -> io::Result<()> {
-    write_3mf_package(out, threemf_model(m, title))
+pub fn write_3mf(
+    out: impl Write + io::Seek,
+    m: &ColouredMesh,
+    heading: &Heading,
+) -> io::Result<()> {
+    write_3mf_package(out, threemf_model(m, heading))
 }
 
 /// A 3MF package (zip) holding [`threemf_parts_model`].
@@ -317,9 +339,9 @@ pub fn write_3mf_parts(
     out: impl Write + io::Seek,
     parts: &[Part],
     colours: &[Colour],
-    title: &str,
+    heading: &Heading,
 ) -> io::Result<()> {
-    write_3mf_package(out, threemf_parts_model(parts, colours, title))
+    write_3mf_package(out, threemf_parts_model(parts, colours, heading))
 }
 
 fn write_3mf_package(out: impl Write + io::Seek, model: String) -> io::Result<()> {

@@ -5,11 +5,12 @@ use crate::decorated::Colour;
 use crate::fabricate::bodies::Fabrication;
 use crate::fabricate::drain::DrainAction;
 use crate::fabricate::export::{
-    ColouredMesh, Part, glb, obj_and_mtl, write_3mf, write_3mf_parts, write_stl,
+    ColouredMesh, Heading, Part, glb, obj_and_mtl, write_3mf, write_3mf_parts, write_stl,
 };
 use crate::fabricate::profile::{Profile, Style};
 use crate::fabricate::render::{render, write_png};
 use crate::fabricate::report::FabricationReport;
+use crate::mapping::chiral::Hand;
 use crate::regular::MapFacts;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -75,6 +76,9 @@ pub struct FileEntry {
 pub struct BuildReport {
     /// The map's name, type and counts.
     pub map: MapFacts,
+    /// Which of a chiral map's mirror pair the print carries (absent for a reflexible map).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hand: Option<Hand>,
     /// The printer profile the print was built with.
     pub profile: Profile,
     /// The checks of every body and the union, flattened into the report's top level.
@@ -84,6 +88,23 @@ pub struct BuildReport {
     pub timings: Timings,
     /// The files written, with their sizes.
     pub files: Vec<FileEntry>,
+}
+
+impl BuildReport {
+    /// What the print is, in a line for the files' descriptions: the map, its type and counts,
+    /// and for a chiral map its hand.
+    pub fn description(&self) -> String {
+        let m = &self.map;
+        let mut line = format!(
+            "{} {{{},{}}} of genus {}: V = {}, E = {}, F = {}",
+            m.name, m.p, m.q, m.genus, m.vertices, m.edges, m.faces
+        );
+        if let Some(hand) = &self.hand {
+            line += "; ";
+            line += &hand.line();
+        }
+        line
+    }
 }
 
 /// The distinct colours of the bodies, and each body's index into them.
@@ -151,6 +172,11 @@ pub fn write_print(
             colour_of_triangle: &per_triangle,
             colours: &colours,
         };
+        let description = report.description();
+        let heading = Heading {
+            title: name,
+            description: &description,
+        };
         // Three groups of files written side by side: the meshes, the 3MF models, the glTF and
         // the picture.
         let meshes = || -> io::Result<()> {
@@ -160,12 +186,16 @@ pub fn write_print(
                     write_stl(w, &body.mesh)
                 })?;
             }
-            let (obj, mtl) = obj_and_mtl(&coloured, "model.mtl");
+            let (obj, mtl) = obj_and_mtl(&coloured, "model.mtl", &heading);
             fs::write(tmp.join("model.obj"), obj)?;
             fs::write(tmp.join("model.mtl"), mtl)
         };
         let threemf = || -> io::Result<()> {
-            write_3mf(fs::File::create(tmp.join("model.3mf"))?, &coloured, name)?;
+            write_3mf(
+                fs::File::create(tmp.join("model.3mf"))?,
+                &coloured,
+                &heading,
+            )?;
             let (_, body_colour) = body_colours(f);
             let parts: Vec<Part> = f
                 .bodies
@@ -178,7 +208,7 @@ pub fn write_print(
                 })
                 .collect();
             let file = fs::File::create(tmp.join("model_parts.3mf"))?;
-            write_3mf_parts(file, &parts, &colours, name)
+            write_3mf_parts(file, &parts, &colours, &heading)
         };
         let pictures = || -> io::Result<()> {
             fs::write(tmp.join("model.glb"), glb(&coloured, name))?;
@@ -283,6 +313,13 @@ pub fn markdown(r: &BuildReport) -> String {
         "# {} — {{{},{}}}, genus {}: V = {}, E = {}, F = {}\n",
         m.name, m.p, m.q, m.genus, m.vertices, m.edges, m.faces
     );
+    if let Some(hand) = &r.hand {
+        let _ = writeln!(
+            s,
+            "Chiral: this print carries **{}**, not its mirror image {} (proved by {}).\n",
+            hand.map, hand.mirror_image, hand.proved_by
+        );
+    }
     let _ = writeln!(
         s,
         "Profile `{}` ({}), style `{}`, size {} mm, shell {} mm, tubes r = {} mm, balls r = {} mm.\n",

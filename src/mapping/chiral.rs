@@ -187,3 +187,37 @@ pub fn in_hand(model: SpaceModel, expected: &ExpectedMap) -> (SpaceModel, Verifi
         _ => (model, v),
     }
 }
+
+/// Which of a chiral map's mirror pair a print carries. Every model a chiral map's print is
+/// chosen from was proved in this hand on its verified space model (`selection::build_ranked`, through [`in_hand`]), and
+/// fabrication only scales and offsets it, so the print keeps the hand: reflected in a plane it
+/// would carry `mirror_image`.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Hand {
+    /// The map the print carries, as named: `C7.1`, or its mirror image `C7.1~`.
+    pub map: String,
+    /// The other map of the pair, which the print's reflection carries.
+    pub mirror_image: String,
+    /// How the hand was proved.
+    pub proved_by: &'static str,
+}
+
+impl Hand {
+    /// The hand of a print of `map`: None for a reflexible map, which is its own mirror image.
+    pub fn of(map: MapRef) -> Option<Hand> {
+        map.is_chiral().then(|| Hand {
+            map: map.name(),
+            mirror_image: map.mirror_image().name(),
+            proved_by: "the outward normal of the verified space model against the map's \
+                        rotations R and S (regmap verify)",
+        })
+    }
+
+    /// One line for a file's description: which map of the pair, and the other.
+    pub fn line(&self) -> String {
+        format!(
+            "chiral map {}: this hand; its mirror image is {}",
+            self.map, self.mirror_image
+        )
+    }
+}
