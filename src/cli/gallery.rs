@@ -218,6 +218,103 @@ fn plane_picture(map: MapRef, facts: &MapFacts) -> Result<String, String> {
     Ok(plane_svg(&model, colouring, triangles, &options))
 }
 
+/// A map's model folder under MODELS (its name, or its file-safe slug), built first when
+/// missing and `--build` asks; a failed build's message joins `notes`.
+fn model_folder(
+    facts: &MapFacts,
+    args: &GalleryArgs,
+    profile: &Profile,
+    notes: &mut Vec<String>,
+) -> PathBuf {
+    let dir = args.models.join(&facts.name);
+    if dir.is_dir() {
+        return dir;
+    }
+    let slugged = args.models.join(slug(&facts.name));
+    if slugged.is_dir() || !args.build {
+        return slugged;
+    }
+    let built = build_print(
+        &facts.name,
+        profile.clone(),
+        None,
+        &args.models,
+        &Default::default(),
+    );
+    if let Err(e) = built {
+        notes.push(format!("regmap build failed: {}", e.message));
+    }
+    dir
+}
+
+/// What a model folder holds: the print's report, the space model's provenance, the 3D view.
+struct Folder {
+    print: Option<PrintRecord>,
+    space_model: Option<ModelFile>,
+    glb_name: Option<&'static str>,
+}
+
+impl Folder {
+    fn read(dir: &Path) -> Result<Folder, CliError> {
+        let report = dir.join("report.json");
+        let space_model = dir.join("model.json");
+        Ok(Folder {
+            print: match report.is_file() {
+                true => Some(print_record(&report)?),
+                false => None,
+            },
+            space_model: match space_model.is_file() {
+                true => Some(read_json(&space_model, "regmap model model.json")?),
+                false => None,
+            },
+            glb_name: ["model.glb", "surface.glb"]
+                .into_iter()
+                .find(|f| dir.join(f).is_file()),
+        })
+    }
+
+    /// The surface the model lies on, and H with its signature: from the space model, the
+    /// search's target, or for genus 0 and 1 the map's own surface.
+    fn surface_and_h(
+        &self,
+        facts: &MapFacts,
+        searched: Option<&SearchResult>,
+        book: &mut TargetBook,
+    ) -> (String, Option<(usize, String)>) {
+        match (&self.space_model, searched.and_then(|r| r.target.clone())) {
+            (Some(m), _) => (m.target.clone(), Some((m.h_order, m.signature.clone()))),
+            (None, Some(id)) => {
+                let h = book.find(facts.genus, &id);
+                (id, h)
+            }
+            // Genus 0: the map on its own sphere, all of G⁺ acting with cone points p, q, 2.
+            (None, None) if facts.genus == 0 => {
+                let mut cones = [2, facts.p, facts.q];
+                cones.sort_unstable();
+                let signature = format!("(0; {}, {}, {})", cones[0], cones[1], cones[2]);
+                ("sphere".to_string(), Some((facts.flags / 2, signature)))
+            }
+            (None, None) if facts.genus == 1 => ("torus of revolution".to_string(), None),
+            (None, None) => ("–".to_string(), None),
+        }
+    }
+}
+
+/// The files of a folder to copy, by name, in name order (hidden ones left out).
+fn folder_files(dir: &Path) -> Vec<(String, PathBuf)> {
+    let mut files = Vec::new();
+    if let Ok(entries) = fs::read_dir(dir) {
+        for e in entries.filter_map(Result::ok) {
+            let file_name = e.file_name().to_string_lossy().into_owned();
+            if e.path().is_file() && !file_name.starts_with('.') {
+                files.push((file_name, e.path()));
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
 fn gather(
     name: &str,
     searched: Option<&SearchResult>,
@@ -228,39 +325,10 @@ fn gather(
     let map = Catalogue::shipped().find(name)?;
     let facts = MapFacts::of(map).map_err(|e| CliError::failure(e.to_string()))?;
     let mut notes = Vec::new();
-    let mut dir = args.models.join(&facts.name);
-    if !dir.is_dir() {
-        dir = args.models.join(slug(&facts.name));
-    }
-    if !dir.is_dir() && args.build {
-        if let Err(e) = build_print(
-            &facts.name,
-            profile.clone(),
-            None,
-            &args.models,
-            &Default::default(),
-        ) {
-            notes.push(format!("regmap build failed: {}", e.message));
-        }
-        dir = args.models.join(&facts.name);
-    }
-    let report = dir.join("report.json");
-    let print = if report.is_file() {
-        Some(print_record(&report)?)
-    } else {
-        None
-    };
-    let space_model = dir.join("model.json");
-    let space_model: Option<ModelFile> = if space_model.is_file() {
-        Some(read_json(&space_model, "regmap model model.json")?)
-    } else {
-        None
-    };
-    let glb_name = ["model.glb", "surface.glb"]
-        .into_iter()
-        .find(|f| dir.join(f).is_file());
+    let dir = model_folder(&facts, args, profile, &mut notes);
+    let folder = Folder::read(&dir)?;
     let realized = searched.is_some_and(|r| r.realized);
-    if print.is_none() && glb_name.is_none() && !realized {
+    if folder.print.is_none() && folder.glb_name.is_none() && !realized {
         let reason = notes.pop().unwrap_or_else(|| {
             format!(
                 "no model files in {} (run regmap build {} or pass --build)",
@@ -276,54 +344,24 @@ fn gather(
             reason,
         }));
     }
-    if print.is_none() {
+    if folder.print.is_none() {
         notes.push(format!(
             "No print in {}: run `regmap build {}`.",
             dir.display(),
             facts.name
         ));
     }
-    // The surface the model lies on, and H with its signature.
-    let (target, h) = match (&space_model, searched.and_then(|r| r.target.clone())) {
-        (Some(m), _) => (m.target.clone(), Some((m.h_order, m.signature.clone()))),
-        (None, Some(id)) => {
-            let h = book.find(facts.genus, &id);
-            (id, h)
-        }
-        // Genus 0: the map on its own sphere, all of G⁺ acting with cone points p, q, 2.
-        (None, None) if facts.genus == 0 => {
-            let mut cones = [2, facts.p, facts.q];
-            cones.sort_unstable();
-            let signature = format!("(0; {}, {}, {})", cones[0], cones[1], cones[2]);
-            ("sphere".to_string(), Some((facts.flags / 2, signature)))
-        }
-        (None, None) if facts.genus == 1 => ("torus of revolution".to_string(), None),
-        (None, None) => ("–".to_string(), None),
-    };
-    let mut files = Vec::new();
-    if let Ok(entries) = fs::read_dir(&dir) {
-        for e in entries.filter_map(Result::ok) {
-            let file_name = e.file_name().to_string_lossy().into_owned();
-            if e.path().is_file() && !file_name.starts_with('.') {
-                files.push((file_name, e.path()));
-            }
-        }
-    }
-    files.sort();
-    let glb = match glb_name {
+    let (target, h) = folder.surface_and_h(&facts, searched, book);
+    let glb = match folder.glb_name {
         Some(f) => Some(
             fs::read(dir.join(f))
                 .map_err(|e| CliError::failure(format!("cannot read {}: {e}", dir.display())))?,
         ),
         None => None,
     };
-    let plane = match plane_picture(map, &facts) {
-        Ok(svg) => Some(svg),
-        Err(e) => {
-            notes.push(format!("No plane model: {e}."));
-            None
-        }
-    };
+    let plane = plane_picture(map, &facts)
+        .map_err(|e| notes.push(format!("No plane model: {e}.")))
+        .ok();
     let record = ModelRecord {
         name: facts.name.clone(),
         genus: facts.genus,
@@ -337,13 +375,13 @@ fn gather(
         target,
         h_order: h.as_ref().map(|h| h.0),
         signature: h.map(|h| h.1),
-        glb: glb_name.map(str::to_string),
-        print,
+        glb: folder.glb_name.map(str::to_string),
+        print: folder.print,
         notes,
     };
     Ok(Ok(Gathered {
         record,
-        files,
+        files: folder_files(&dir),
         glb,
         plane,
     }))
