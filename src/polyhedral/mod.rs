@@ -11,7 +11,9 @@
 //! - [`certificate`]: a polyhedron on an integer grid with the reasons every pair is proper, its
 //!   files, and its check from the file alone against the map;
 //! - [`search`]: from a space model's map vertices, straightened, to a polyhedron without
-//!   crossings by seeded random moves.
+//!   crossings by seeded random moves;
+//! - [`print`]: a certificate's polyhedron as a decorated surface (flat faces numbered by
+//!   face coset and coloured as other prints, straight edges) and its print through the fabrication.
 //!
 //! See docs/polyhedral.md.
 
@@ -20,6 +22,7 @@ pub mod check;
 pub mod complex;
 pub mod exact;
 pub mod functional;
+pub mod print;
 pub mod search;
 
 pub use check::{Contact, Improper, PairCheck, Polyhedron};
