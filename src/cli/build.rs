@@ -25,17 +25,31 @@ pub struct BuildArgs {
     /// Map name: a catalogue map with a space model (R3.1, R5.6, …, chiral C7.1 and its mirror
     /// image C7.1~), or the genus-0/1 maps cube and T44-b-0.
     name: String,
-    /// Print profile: fdm-0.4mm (default), resin, sls-pa12, preview, or a path to a .toml file.
-    #[arg(long, default_value = DEFAULT_PROFILE)]
-    profile: String,
-    /// Body style, overriding the profile's.
-    #[arg(long, value_enum)]
-    style: Option<Style>,
+    #[command(flatten)]
+    print: PrintChoice,
     /// Output folder; the files go to OUT/NAME/.
     #[arg(long, default_value = "output")]
     out: PathBuf,
     #[command(flatten)]
     models: ModelChoice,
+}
+
+/// The profile and style a print is built with (`regmap build`, `regmap polyhedral-print`).
+#[derive(clap::Args)]
+pub struct PrintChoice {
+    /// Print profile: fdm-0.4mm (default), resin, sls-pa12, preview, or a path to a .toml file.
+    #[arg(long, default_value = DEFAULT_PROFILE)]
+    profile: String,
+    /// Body style, overriding the profile's.
+    #[arg(long, value_enum)]
+    pub style: Option<Style>,
+}
+
+impl PrintChoice {
+    /// The profile named, or an input error naming it.
+    pub fn profile(&self) -> Result<Profile, CliError> {
+        Profile::load(&self.profile).map_err(|e| CliError::input(e.to_string()))
+    }
 }
 
 /// Which space models a print is made from (genus ≥ 2).
@@ -61,34 +75,21 @@ impl ModelChoice {
 }
 
 pub fn run(args: BuildArgs) -> Result<(), CliError> {
-    let profile = Profile::load(&args.profile).map_err(|e| CliError::input(e.to_string()))?;
-    let (report, dir) = build_print(&args.name, profile, args.style, &args.out, &args.models)?;
+    let profile = args.print.profile()?;
+    let style = args.print.style;
+    let (report, dir) = build_print(&args.name, profile, style, &args.out, &args.models)?;
     let passed = report.checks.passed;
-    // One line per body: the watertightness table CI prints.
-    for b in report.checks.bodies.iter().chain([&report.checks.union]) {
-        say!(
-            "{:<10} {:<6} {:<14} {:>8} triangles  watertight {:<5} genus {:?} (expected {:?})  \
-             boundaries {} (expected {})  self-intersections {}  min wall {}  {:.1} mm³",
-            report.map.name,
-            report.checks.style,
-            b.name,
-            b.triangles,
-            b.watertight && b.two_manifold && b.oriented,
-            b.genus_measured,
-            b.genus_expected,
-            b.boundaries,
-            b.boundaries_expected,
-            b.self_intersections,
-            b.wall.min.map_or("–".to_string(), |w| format!("{w:.2} mm")),
-            b.volume
-        )?;
-    }
+    say_bodies(&report)?;
     say!("wrote {}", dir.display())?;
     if passed {
         return Ok(());
     }
-    // Where the map's own edges crowd closer than the tubes, no construction can pass: say so,
-    // with the size that would.
+    Err(checks_failed(&report, &dir))
+}
+
+/// The error of a print whose checks failed: where the map's own edges crowd closer than the
+/// tubes (no construction can pass), with the size that would; where the frame touches.
+pub(super) fn checks_failed(report: &BuildReport, dir: &Path) -> CliError {
     let clearance = &report.checks.clearance;
     let (size, r) = (report.profile.print.size, report.profile.wire.tube_radius);
     let framed = report.checks.style != Style::Painted;
@@ -112,10 +113,33 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         .touches
         .summary()
         .map_or(String::new(), |t| format!(" ({t})"));
-    Err(CliError::failure(format!(
+    CliError::failure(format!(
         "checks failed{crowded}{touching}; see {}",
         dir.join("report.md").display()
-    )))
+    ))
+}
+
+/// One line per body and one for the union: the watertightness table CI prints.
+pub(super) fn say_bodies(report: &BuildReport) -> Result<(), CliError> {
+    for b in report.checks.bodies.iter().chain([&report.checks.union]) {
+        say!(
+            "{:<10} {:<6} {:<14} {:>8} triangles  watertight {:<5} genus {:?} (expected {:?})  \
+             boundaries {} (expected {})  self-intersections {}  min wall {}  {:.1} mm³",
+            report.map.name,
+            report.checks.style,
+            b.name,
+            b.triangles,
+            b.watertight && b.two_manifold && b.oriented,
+            b.genus_measured,
+            b.genus_expected,
+            b.boundaries,
+            b.boundaries_expected,
+            b.self_intersections,
+            b.wall.min.map_or("–".to_string(), |w| format!("{w:.2} mm")),
+            b.volume
+        )?;
+    }
+    Ok(())
 }
 
 /// What became of a print's sealed cavities, on standard error, when it had any its profile

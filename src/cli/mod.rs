@@ -22,6 +22,7 @@ mod matches;
 mod model;
 mod plane;
 mod polyhedral;
+mod polyhedral_print;
 mod search;
 mod target;
 mod targets;
@@ -74,6 +75,7 @@ enum Command {
     Gallery(gallery::GalleryArgs),
     Polyhedral(polyhedral::PolyhedralArgs),
     VerifyPolyhedral(polyhedral::VerifyPolyhedralArgs),
+    PolyhedralPrint(polyhedral_print::PolyhedralPrintArgs),
 }
 
 /// A failure to report: the message and the exit status.
@@ -135,6 +137,7 @@ pub fn run() -> ExitCode {
         Command::Gallery(args) => gallery::run(args),
         Command::Polyhedral(args) => polyhedral::run(args),
         Command::VerifyPolyhedral(args) => polyhedral::run_verify(args),
+        Command::PolyhedralPrint(args) => polyhedral_print::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

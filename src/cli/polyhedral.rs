@@ -7,7 +7,7 @@ use regmap::polyhedral::certificate::{self, Certificate, Summary};
 use regmap::polyhedral::search::{SearchOptions, SearchReport, start_from_model, untangle};
 use regmap::polyhedral::{Complex, PolyhedralError, map_complex};
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// Search for a polyhedral realization of a triangle map {3,q}: flat triangles, straight edges,
@@ -166,22 +166,44 @@ fn print_summary(map: &str, s: &Summary) -> Result<(), CliError> {
 }
 
 pub fn run_verify(args: VerifyPolyhedralArgs) -> Result<(), CliError> {
-    let map = Catalogue::shipped().find(&args.map)?;
+    let verified = verified_certificate(&args.file, &args.map)?;
+    let name = verified.map.name();
+    if args.json {
+        print_json(&verified.summary)
+    } else {
+        print_summary(&name, &verified.summary)?;
+        say!("{} realizes {name}: proved", args.file.display())
+    }
+}
+
+/// A certificate read and proved against a named map, with the map's complex.
+pub(super) struct Verified<'a> {
+    pub map: MapRef<'a>,
+    pub complex: Complex,
+    pub certificate: Certificate,
+    pub summary: Summary,
+}
+
+/// Reads `file` and proves it realizes the map `name`; any failure is an input error (exit
+/// status 2) naming the file.
+pub(super) fn verified_certificate(file: &Path, name: &str) -> Result<Verified<'static>, CliError> {
+    let map = Catalogue::shipped().find(name)?;
     let complex = named_complex(map)?;
-    let shown = args.file.display().to_string();
-    let text = std::fs::read_to_string(&args.file)
+    let shown = file.display().to_string();
+    let text = std::fs::read_to_string(file)
         .map_err(|e| CliError::input(format!("cannot read {shown}: {e}")))?;
-    let cert = Certificate::parse(&text, &shown).map_err(|e| CliError::input(e.to_string()))?;
-    let summary = certificate::verify(&cert, &complex).map_err(|e| {
+    let certificate =
+        Certificate::parse(&text, &shown).map_err(|e| CliError::input(e.to_string()))?;
+    let summary = certificate::verify(&certificate, &complex).map_err(|e| {
         CliError::input(format!(
             "{shown} is not a realization of {}: {e}",
             map.name()
         ))
     })?;
-    if args.json {
-        print_json(&summary)
-    } else {
-        print_summary(&map.name(), &summary)?;
-        say!("{shown} realizes {}: proved", map.name())
-    }
+    Ok(Verified {
+        map,
+        complex,
+        certificate,
+        summary,
+    })
 }
