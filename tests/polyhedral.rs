@@ -638,13 +638,20 @@ fn shipped_certificates_are_proved_by_the_verifier_alone() {
     }
 }
 
-#[test]
-fn verify_polyhedral_exits_2_with_the_reason_for_bad_input() {
-    let dir = std::env::temp_dir().join(format!("regmap-polyhedral-{}", std::process::id()));
+/// A fresh temporary folder for this process, holding `garbage.json`: JSON that is no
+/// certificate.
+fn folder_with_garbage(prefix: &str) -> (std::path::PathBuf, String) {
+    let dir = std::env::temp_dir().join(format!("{prefix}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let garbage = dir.join("garbage.json");
     std::fs::write(&garbage, "{\"format\": 3}").unwrap();
-    let garbage = garbage.to_str().unwrap();
+    (dir, garbage.to_str().unwrap().to_string())
+}
+
+#[test]
+fn verify_polyhedral_exits_2_with_the_reason_for_bad_input() {
+    let (dir, garbage) = folder_with_garbage("regmap-polyhedral");
+    let garbage = garbage.as_str();
     let (file, _) = SHIPPED[0];
     let shipped = SHIPPED[0].1;
     let cases: [(&[&str], &str); 4] = [
@@ -670,5 +677,148 @@ fn verify_polyhedral_exits_2_with_the_reason_for_bad_input() {
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(reason), "{args:?}: {err}");
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+// ---- Prints of the shipped polyhedra ----
+
+/// A shipped certificate's map, complex and certificate, the certificate proved first.
+fn shipped_print_input(name: &str, file: &str) -> (RegularMap<'static>, Complex, Certificate) {
+    let text = std::fs::read_to_string(file).unwrap();
+    let cert = Certificate::parse(&text, file).unwrap();
+    let complex = map_complex(name);
+    certificate::verify(&cert, &complex).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let map = Catalogue::shipped().find(name).unwrap();
+    (RegularMap::build(map).unwrap(), complex, cert)
+}
+
+/// The decorated surface of each shipped polyhedron is its map: V, E, F and the genus of the
+/// group, each face a single triangle (so flat) of positive area, normals outward, and a
+/// colouring of at most 16 colours under which faces across every edge differ.
+#[test]
+fn a_polyhedron_surface_is_its_map_with_flat_faces_coloured_properly() {
+    use regmap::polyhedral::print::polyhedron_surface;
+    for &(name, file) in SHIPPED {
+        let (map, complex, cert) = shipped_print_input(name, file);
+        let facts = map.facts();
+        let surface = polyhedron_surface(&map, &complex, &cert, 16).unwrap();
+        let counts = surface.counts();
+        assert_eq!(
+            (counts.vertices, counts.edges, counts.faces),
+            (facts.vertices, facts.edges, facts.faces),
+            "{name}"
+        );
+        assert_eq!(counts.genus, Some(facts.genus), "{name}");
+        assert_eq!(counts.face_degrees, vec![3], "{name}");
+        assert_eq!(counts.vertex_degrees, vec![facts.q as usize], "{name}");
+        assert_eq!(
+            counts.face_euler_characteristics,
+            vec![1],
+            "{name}: faces are disks"
+        );
+        // One triangle per face: each face is its own flat triangle.
+        let faces: HashSet<u32> = surface.face_of_triangle.iter().copied().collect();
+        assert_eq!(faces.len(), surface.mesh.triangles.len(), "{name}");
+        for t in 0..surface.mesh.triangles.len() {
+            let [a, b, c] = surface.mesh.corners(t);
+            assert!((b - a).cross(c - a).length() > 0.0, "{name}: triangle {t}");
+        }
+        assert!(surface.mesh.volume() > 0.0, "{name}: normals point outward");
+        let colour = |f: u32| {
+            let t = surface.face_of_triangle.iter().position(|&g| g == f);
+            surface.colour_of_triangle[t.unwrap()]
+        };
+        let sides = surface.edge_sides();
+        assert_eq!(sides.len(), surface.edges.len(), "{name}");
+        for (l, r) in sides.into_iter().map(Option::unwrap) {
+            assert_ne!(
+                colour(l),
+                colour(r),
+                "{name}: faces {l} and {r} share an edge"
+            );
+        }
+        assert!(
+            surface.palette.len() <= 16,
+            "{name}: {} colours",
+            surface.palette.len()
+        );
+    }
+}
+
+/// Each shipped polyhedron goes through the whole fabrication with the preview profile: every
+/// body comes out a closed oriented manifold, and the checks judge the print. They fail it, and
+/// for the reason the certificates' summaries foretell: at 50 mm the polyhedra's edges come
+/// closer than the tubes' diameter (their smallest gaps are about 10⁻⁴ of the extent), which no
+/// construction of tubes can pass. A certificate with wider gaps must turn this test around.
+#[test]
+fn shipped_polyhedra_print_and_their_checks_find_the_edges_too_close() {
+    use regmap::fabricate::profile::Profile;
+    use regmap::polyhedral::print::print_polyhedron;
+    let profile = Profile::load("preview").unwrap();
+    let r = profile.wire.tube_radius;
+    for &(name, file) in SHIPPED {
+        let (map, complex, cert) = shipped_print_input(name, file);
+        let print = print_polyhedron(&map, &complex, &cert, &profile, None).unwrap();
+        let checks = &print.checks;
+        for b in checks.bodies.iter().chain([&checks.union]) {
+            assert!(
+                b.watertight && b.two_manifold && b.oriented,
+                "{name}: {}",
+                b.name
+            );
+        }
+        let room = checks.clearance.max_tube_radius();
+        assert!(room < r, "{name}: edges leave room for tubes of {room} mm");
+        assert!(!checks.passed, "{name}: passed with edges {room} mm apart");
+        assert!(!checks.failure_list().is_empty(), "{name}");
+    }
+}
+
+/// `polyhedral-print` proves the certificate first: a missing file, a file that is not a
+/// certificate, and a certificate of another map exit with status 2 and name the file, and
+/// write nothing.
+#[test]
+fn polyhedral_print_exits_2_naming_a_bad_certificate() {
+    let (dir, garbage) = folder_with_garbage("regmap-polyprint");
+    let garbage = garbage.as_str();
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let (r31, r32) = (SHIPPED[0].1, SHIPPED[1].1);
+    let cases: [(&str, &str, &str); 3] = [
+        ("no/such/file.json", "R3.1", "cannot read"),
+        (garbage, "R3.1", "not a polyhedral certificate"),
+        (r31, "R3.2", "is not a realization of R3.2"),
+    ];
+    for (file, map, reason) in cases {
+        let args = ["polyhedral-print", file, "--map", map, "--out", out];
+        let (code, _, err) = common::outcome(&args);
+        assert_eq!(code, 2, "{file}: {err}");
+        assert!(err.contains(file) && err.contains(reason), "{file}: {err}");
+    }
+    assert!(!std::path::Path::new(out).exists(), "nothing written");
+    // A good certificate prints into OUT/NAME-polyhedron with the files of `regmap build`.
+    let args = ["polyhedral-print", r32, "--map", "R3.2"];
+    let (code, stdout, err) =
+        common::outcome(&[&args[..], &["--profile", "preview", "--out", out]].concat());
+    assert_eq!(code, 1, "the checks fail (see above): {err}");
+    assert!(stdout.contains("realizes R3.2: proved"), "{stdout}");
+    let folder = std::path::Path::new(out).join("R3.2-polyhedron");
+    for f in [
+        "model.stl",
+        "model.3mf",
+        "model_parts.3mf",
+        "model.obj",
+        "model.mtl",
+    ] {
+        assert!(folder.join(f).is_file(), "{f}");
+    }
+    for f in ["model.glb", "preview.png", "report.json", "report.md"] {
+        assert!(folder.join(f).is_file(), "{f}");
+    }
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(folder.join("report.json")).unwrap())
+            .unwrap();
+    assert_eq!(report["map"]["name"], "R3.2");
+    assert_eq!(report["passed"], false);
     std::fs::remove_dir_all(&dir).unwrap();
 }
