@@ -64,6 +64,8 @@ pub fn run(args: PolyhedralPrintArgs) -> Result<(), CliError> {
     })?;
     let mut report = BuildReport {
         map: print.facts,
+        // Polyhedral realizations are of reflexible maps only (`polyhedral::map_complex`).
+        hand: None,
         profile,
         checks: print.checks,
         timings: print.timings,
