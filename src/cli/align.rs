@@ -3,9 +3,12 @@
 
 use super::write_atomically;
 use super::{CliError, print_json, print_text};
-use regmap::align::driver::{DriverLimits, MapSide, TargetAlignment, align_on_matches};
-use regmap::align::matching::{TargetIndex, dart_matches, matches};
-use regmap::catalog::Catalogue;
+use regmap::align::driver::{
+    DriverLimits, MapSide, TargetAlignment, TargetFailure, align_on_matches,
+};
+use regmap::align::matching::{Match, TargetIndex, dart_matches, matches};
+use regmap::align::search::SearchStats;
+use regmap::catalog::{Catalogue, MapRef};
 use regmap::chiral::column_word;
 use regmap::colouring::face_colourings;
 use regmap::geometry::{Complex, Geometry};
@@ -82,22 +85,81 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
         MapGroups::Flags(_) => Some(Surface::regular(map)?),
         MapGroups::Darts(..) => None,
     };
-    let (p, q) = map.pq();
     let index = TargetIndex::of_genus(catalogue, map.genus() as i64);
-    let found = match (&groups, &surface) {
-        (MapGroups::Darts(chiral, _), _) => dart_matches(chiral, &index),
-        (_, Some(surface)) => matches(surface, &index),
-        (MapGroups::Flags(_), None) => unreachable!("a reflexible map has its surface"),
+    let found = matched_targets(&groups, surface.as_ref(), &index);
+    check_matched(map, &index, &found, args.target.as_deref())?;
+    let attempts = align_on_matches(
+        catalogue,
+        &map_side(map, &groups, surface.as_ref()),
+        &index,
+        &found,
+        args.target.as_deref(),
+        &limits(&args),
+    );
+    let Some(aligned) = attempts.found else {
+        if args.json {
+            print_json(&attempts.failures)?;
+        }
+        return Err(no_alignment(map, &attempts.failures));
     };
-    if let Some(id) = &args.target {
-        if !index.targets.iter().any(|t| &t.id == id) {
+    let svg_path = args.svg.clone().unwrap_or_else(|| {
+        Path::new("output")
+            .join(map.name().replace('\'', "-dual"))
+            .join("align.svg")
+    });
+    let svg = picture(&groups, &aligned, map.name())?;
+    write_atomically(&svg_path, svg.as_bytes())?;
+    if let Some(png_path) = &args.png {
+        let png = regmap::plane::png::render_png(&svg, 1000).map_err(CliError::failure)?;
+        write_atomically(png_path, &png)?;
+    }
+    let (overlapping, samples) = aligned.alignment.overlapping_samples(200);
+    let report = Report {
+        map: map.name(),
+        found: &aligned,
+        generators: generators(&aligned),
+        pairings: pairings(&groups, &aligned),
+        overlapping_samples: overlapping,
+        samples,
+        svg: svg_path.display().to_string(),
+    };
+    if args.json {
+        return print_json(&report);
+    }
+    print_text(&report_text(&report, &attempts.failures))
+}
+
+/// The targets whose |H|, signature and fingerprint a subgroup of the map's rotation group
+/// matches: on darts for a chiral map, on its Coxeter surface for a reflexible one.
+fn matched_targets(
+    groups: &MapGroups,
+    surface: Option<&Surface>,
+    index: &TargetIndex,
+) -> Vec<Match> {
+    match (groups, surface) {
+        (MapGroups::Darts(chiral, _), _) => dart_matches(chiral, index),
+        (_, Some(surface)) => matches(surface, index),
+        (MapGroups::Flags(_), None) => unreachable!("a reflexible map has its surface"),
+    }
+}
+
+/// The input errors before any search: --target names no target of the genus, or one the map
+/// does not match; and the failure of a map that matches no target at all.
+fn check_matched(
+    map: MapRef,
+    index: &TargetIndex,
+    found: &[Match],
+    target: Option<&str>,
+) -> Result<(), CliError> {
+    if let Some(id) = target {
+        if !index.targets.iter().any(|t| t.id == id) {
             return Err(CliError::input(format!(
                 "no target {id} of genus {}; `regmap targets --genus {}` lists them",
                 map.genus(),
                 map.genus()
             )));
         }
-        if !found.iter().any(|m| &m.target == id) {
+        if !found.iter().any(|m| m.target == id) {
             return Err(CliError::input(format!(
                 "{id} does not match {}: no subgroup of its rotation group has that |H|, \
                  signature and fingerprint (`regmap match {}`)",
@@ -114,11 +176,23 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
             map.genus()
         )));
     }
+    Ok(())
+}
+
+/// The search limits the options ask for, the rest as the driver's defaults.
+fn limits(args: &AlignArgs) -> DriverLimits {
     let mut limits = DriverLimits::default();
     limits.search.radius = args.radius;
     limits.search.max_nodes = args.max_nodes;
     limits.region_steps = args.region_steps;
-    let side = match &surface {
+    limits
+}
+
+/// The map's side of the alignment: its flags on the Coxeter surface when it has one, else its
+/// tiles on darts.
+fn map_side<'a>(map: MapRef, groups: &'a MapGroups, surface: Option<&'a Surface>) -> MapSide<'a> {
+    let (p, q) = map.pq();
+    match surface {
         Some(surface) => MapSide::flags(surface, p, q),
         None => MapSide {
             surface: None,
@@ -126,63 +200,46 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
             p,
             q,
         },
-    };
-    let attempts = align_on_matches(
-        catalogue,
-        &side,
-        &index,
-        &found,
-        args.target.as_deref(),
-        &limits,
-    );
-    let Some(aligned) = attempts.found else {
-        if args.json {
-            print_json(&attempts.failures)?;
-        }
-        let mut message = format!(
-            "{} aligned on none of {} matched target(s):",
-            map.name(),
-            attempts.failures.len()
-        );
-        for f in &attempts.failures {
-            if f.proven_inequivalent {
-                message.push_str(&format!(
-                    "\n  {}: different actions — {} ({} braid vectors, {:.2} s)",
-                    f.target, f.detail, f.braid_states, f.seconds
-                ));
-                continue;
-            }
-            message.push_str(&format!(
-                "\n  {}: {} — {}; {} search(es), {} nodes, {} backtracks, {} closed, {} not \
-                 convex, {} isomorphism failures, {} braid vectors, {:.2} s",
-                f.target,
-                f.reason,
-                f.detail,
-                f.searches,
-                f.nodes,
-                f.backtracks,
-                f.closed,
-                f.not_convex,
-                f.isomorphism_failures,
-                f.braid_states,
-                f.seconds
-            ));
-        }
-        return Err(CliError::failure(message));
-    };
-    let svg_path = args.svg.clone().unwrap_or_else(|| {
-        Path::new("output")
-            .join(map.name().replace('\'', "-dual"))
-            .join("align.svg")
-    });
-    let svg = picture(&groups, &aligned, map.name())?;
-    write_atomically(&svg_path, svg.as_bytes())?;
-    if let Some(png_path) = &args.png {
-        let png = regmap::plane::png::render_png(&svg, 1000).map_err(CliError::failure)?;
-        write_atomically(png_path, &png)?;
     }
-    let (overlapping, samples) = aligned.alignment.overlapping_samples(200);
-    let generators: Vec<Generator> = aligned
+}
+
+/// Why no matched target aligned, target by target.
+fn no_alignment(map: MapRef, failures: &[TargetFailure]) -> CliError {
+    let mut message = format!(
+        "{} aligned on none of {} matched target(s):",
+        map.name(),
+        failures.len()
+    );
+    for f in failures {
+        if f.proven_inequivalent {
+            message.push_str(&format!(
+                "\n  {}: different actions — {} ({} braid vectors, {:.2} s)",
+                f.target, f.detail, f.braid_states, f.seconds
+            ));
+            continue;
+        }
+        message.push_str(&format!(
+            "\n  {}: {} — {}; {} search(es), {} nodes, {} backtracks, {} closed, {} not \
+             convex, {} isomorphism failures, {} braid vectors, {:.2} s",
+            f.target,
+            f.reason,
+            f.detail,
+            f.searches,
+            f.nodes,
+            f.backtracks,
+            f.closed,
+            f.not_convex,
+            f.isomorphism_failures,
+            f.braid_states,
+            f.seconds
+        ));
+    }
+    CliError::failure(message)
+}
+
+/// h_k ↦ π(y_k): each cone rotation of the target with its image in the map's group.
+fn generators(aligned: &TargetAlignment) -> Vec<Generator> {
+    aligned
         .vector
         .iter()
         .zip(&aligned.alignment.cones)
@@ -191,37 +248,29 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
             map: c.image.clone(),
             order: c.order,
         })
-        .collect();
+        .collect()
+}
+
+/// The side pairings π(P_k) = π(y₁⋯y_k), k = 1 … n−1, as words (over x, y for a chiral map).
+fn pairings(groups: &MapGroups, aligned: &TargetAlignment) -> Vec<String> {
     let group = groups.tiles().rotations();
+    let cones = &aligned.alignment.cones;
     let mut prefix = 0;
     let mut pairings = Vec::new();
-    for c in &aligned.alignment.cones[..aligned.alignment.cones.len().saturating_sub(1)] {
+    for c in &cones[..cones.len().saturating_sub(1)] {
         prefix = group.mul(prefix, c.element);
-        pairings.push(match &groups {
+        pairings.push(match groups {
             MapGroups::Flags(_) => group.word(prefix).to_string(),
             MapGroups::Darts(..) => column_word(&group.word(prefix)),
         });
     }
-    let report = Report {
-        map: map.name(),
-        found: &aligned,
-        generators,
-        pairings,
-        overlapping_samples: overlapping,
-        samples,
-        svg: svg_path.display().to_string(),
-    };
-    if args.json {
-        return print_json(&report);
-    }
-    print_text(&report_text(&report, &attempts.failures))
+    pairings
 }
 
 /// The report as text, written once: a reader that stops early (`| head`) is no error.
-fn report_text(report: &Report, failures: &[regmap::align::driver::TargetFailure]) -> String {
+fn report_text(report: &Report, failures: &[TargetFailure]) -> String {
     let mut text = String::new();
     let a = report.found;
-    let s = &a.alignment.stats;
     for f in failures {
         let why = if f.proven_inequivalent {
             "the actions differ".to_string()
@@ -235,25 +284,59 @@ fn report_text(report: &Report, failures: &[regmap::align::driver::TargetFailure
         "{} on {}  |H| = {}  {}",
         report.map, a.target, a.h_order, a.signature
     );
-    let braid = if a.braid.is_empty() {
-        "the region's own chain vector".to_string()
-    } else {
-        let moves: Vec<String> = a
-            .braid
-            .iter()
-            .map(|&m| {
-                if m > 0 {
-                    format!("σ{m}")
-                } else {
-                    format!("σ{}⁻¹", -m)
-                }
-            })
-            .collect();
-        format!("the region's chain vector braided by {}", moves.join(" "))
-    };
-    let _ = writeln!(text, "  cone vector ({}, {braid}):", a.method);
+    let _ = writeln!(
+        text,
+        "  cone vector ({}, {}):",
+        a.method,
+        braid_text(&a.braid)
+    );
+    base_points_text(&mut text, report);
+    let _ = writeln!(
+        text,
+        "  pairings: P_k = y1⋯y_k maps side B_k B_(k+1) onto B'_k B'_(k+1):"
+    );
+    for (k, w) in report.pairings.iter().enumerate() {
+        let _ = writeln!(text, "    P{} = {w}", k + 1);
+    }
+    let _ = writeln!(
+        text,
+        "  isomorphism H_T → H_S: {} elements, checked on every edge of H_T's Cayley graph",
+        a.alignment.isomorphism.order()
+    );
+    search_text(&mut text, &a.alignment.stats);
+    let _ = writeln!(
+        text,
+        "  copies of the region: {} of {} sample points lie in two copies",
+        report.overlapping_samples, report.samples
+    );
+    let _ = writeln!(text, "  SVG → {}", report.svg);
+    text
+}
+
+/// How the cone vector came from the region's chain vector: as it is, or by braid moves σ_k
+/// (σ_k⁻¹ for a negative move).
+fn braid_text(braid: &[i32]) -> String {
+    if braid.is_empty() {
+        return "the region's own chain vector".to_string();
+    }
+    let moves: Vec<String> = braid
+        .iter()
+        .map(|&m| {
+            if m > 0 {
+                format!("σ{m}")
+            } else {
+                format!("σ{}⁻¹", -m)
+            }
+        })
+        .collect();
+    format!("the region's chain vector braided by {}", moves.join(" "))
+}
+
+/// One line per cone point B_k: its order, corner, position, distance and generator image.
+fn base_points_text(text: &mut String, report: &Report) {
     let _ = writeln!(text, "  base points:");
-    for (k, (c, g)) in a.alignment.cones.iter().zip(&report.generators).enumerate() {
+    let cones = &report.found.alignment.cones;
+    for (k, (c, g)) in cones.iter().zip(&report.generators).enumerate() {
         let _ = writeln!(
             text,
             "    B{}  order {}  at {} ({:+.6}, {:+.6})  distance {:.4}   {} ↦ {}",
@@ -267,18 +350,10 @@ fn report_text(report: &Report, failures: &[regmap::align::driver::TargetFailure
             g.map
         );
     }
-    let _ = writeln!(
-        text,
-        "  pairings: P_k = y1⋯y_k maps side B_k B_(k+1) onto B'_k B'_(k+1):"
-    );
-    for (k, w) in report.pairings.iter().enumerate() {
-        let _ = writeln!(text, "    P{} = {w}", k + 1);
-    }
-    let _ = writeln!(
-        text,
-        "  isomorphism H_T → H_S: {} elements, checked on every edge of H_T's Cayley graph",
-        a.alignment.isomorphism.order()
-    );
+}
+
+/// The line on what the cone-point search did.
+fn search_text(text: &mut String, s: &SearchStats) {
     let _ = writeln!(
         text,
         "  search: {} candidates, {} nodes, {} backtracks, {} closed, {} not convex, {} \
@@ -291,13 +366,6 @@ fn report_text(report: &Report, failures: &[regmap::align::driver::TargetFailure
         s.isomorphism_failures,
         s.seconds
     );
-    let _ = writeln!(
-        text,
-        "  copies of the region: {} of {} sample points lie in two copies",
-        report.overlapping_samples, report.samples
-    );
-    let _ = writeln!(text, "  SVG → {}", report.svg);
-    text
 }
 
 /// The map's plane model with the region polygon on top and its neighbouring copies lighter.
