@@ -5,10 +5,11 @@ use super::{CliError, print_json, write_atomically};
 use glam::DVec3;
 use regmap::align::{FailureReason, SearchLimits};
 use regmap::catalog::{Catalogue, MapRef};
-use regmap::colouring::face_colouring;
+use regmap::colouring::{FaceColouring, face_colouring};
 use regmap::decorated::Colour;
 use regmap::fabricate::bodies::{centre_line, tube};
 use regmap::fabricate::export::{ColouredMesh, Material, glb, hex_channels, mtl_text};
+use regmap::group::Partition;
 use regmap::mapping::chiral::{ChiralModel, build_chiral, build_chiral_on_target, in_hand};
 use regmap::mapping::model::{
     Attempt, BuiltModel, ModelOptions, NoModel, TargetProgress, build_on_target, targets_of_genus,
@@ -19,7 +20,7 @@ use regmap::selection::build_ranked;
 use regmap::tiles::MapGroups;
 use regmap::verify::{Verification, obj, verify};
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Build the space model of a map: align a target's region in the map's hyperbolic plane, map the
 /// target mesh onto it, and write DIR/NAME/surface.obj (triangles grouped `g face_<i>` with
@@ -100,7 +101,66 @@ struct ModelReport<'a> {
 
 pub fn run(args: ModelArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.name)?;
-    let options = ModelOptions {
+    let options = model_options(&args);
+    let Found {
+        mut built,
+        aligned_as,
+        tried,
+    } = super::showing_targets(&map.name(), |progress| {
+        build(map, args.target.as_deref(), options, args.budget, progress)
+    })?;
+    let groups = MapGroups::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+    let verification = verified(map, &groups, &mut built)?;
+    let colours = FaceColours::of(&groups);
+    let dir = args.out.join(map.name());
+    write_surface(&dir, &built, &verification, &colours)?;
+    let report = ModelReport {
+        map: map.name(),
+        genus: map.genus(),
+        p: map.pq().0,
+        q: map.pq().1,
+        target: &built.target.id,
+        aligned_as,
+        h_order: built.target.h_order,
+        signature: &built.target.signature,
+        alignment: &built.alignment,
+        resolution: built.resolution,
+        smoothing_sweeps: built.model.smoothing_sweeps,
+        face_area_spread: regmap::mapping::model::face_area_spread(&built.model),
+        vertices: built.model.positions.len(),
+        triangles: built.model.cells.triangles.len(),
+        edges: built.model.cells.edges.len(),
+        colours: colours.colouring.colours,
+        seconds: &built.times,
+        verification: &verification,
+        tried: tried
+            .iter()
+            .map(|a| (a.target.clone(), a.error.to_string()))
+            .collect(),
+    };
+    let json = serde_json::to_string_pretty(&report)
+        .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;
+    write_atomically(&dir.join("model.json"), json.as_bytes())?;
+    if args.json {
+        return print_json(&report);
+    }
+    say!(
+        "{} on {} ({} , |H| = {}): {} triangles, V {} E {} F {} — verified → {}",
+        map.name(),
+        built.target.id,
+        built.target.signature,
+        built.target.h_order,
+        report.triangles,
+        verification.vertices,
+        verification.edges,
+        verification.faces,
+        dir.display()
+    )
+}
+
+/// The search, layout and ranking options the arguments ask for.
+fn model_options(args: &ModelArgs) -> ModelOptions {
+    ModelOptions {
         search: SearchLimits {
             radius: args.radius,
             max_nodes: args.max_nodes,
@@ -114,19 +174,19 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         alignments: args.alignments as usize,
         targets: args.targets as usize,
         max_radius: ModelOptions::default().max_radius.max(args.radius),
-    };
-    let Found {
-        mut built,
-        aligned_as,
-        tried,
-    } = super::showing_targets(&map.name(), |progress| {
-        build(map, args.target.as_deref(), options, args.budget, progress)
-    })?;
-    let groups = MapGroups::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+    }
+}
+
+/// The model checked against the map its group describes; a chiral model drawn as the mirror
+/// image is reflected in space first. A model that fails its own check is an error.
+fn verified(
+    map: MapRef,
+    groups: &MapGroups,
+    built: &mut BuiltModel,
+) -> Result<Verification, CliError> {
     let expected = groups
         .expected()
         .map_err(|e| CliError::failure(e.to_string()))?;
-    let (p, q) = map.pq();
     let verification = if map.is_chiral() {
         // The layout may have drawn the mirror image: reflected in space, it is the map.
         let (model, v) = in_hand(std::mem::take(&mut built.model), &expected);
@@ -143,79 +203,69 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
             verification.problems.join("; ")
         )));
     }
-    let colouring = match &groups {
-        MapGroups::Flags(regular) => face_colouring(&regular.group),
-        MapGroups::Darts(chiral, _) => chiral.face_colourings().swap_remove(0),
-    };
-    let faces = groups.tiles().cells(&[0, 1]);
-    // Face numbers in the model are face cosets; the colouring is indexed the same way.
-    let colour_of_face = |f: u32| {
-        let flag = faces.class_of.iter().position(|&c| c == f).unwrap_or(0);
-        colouring.colour_of_flag[flag]
-    };
-    let dir = args.out.join(map.name());
+    Ok(verification)
+}
+
+/// The map's face colouring read by face number, as the model numbers its faces.
+struct FaceColours {
+    /// The first face colouring of the map's group, indexed by flag.
+    colouring: FaceColouring,
+    /// The faces: the cells of the tiles' sides 0 and 1, numbered as the model numbers them.
+    faces: Partition,
+}
+
+impl FaceColours {
+    /// The colouring of a reflexible map's flag group or a chiral map's first on darts.
+    fn of(groups: &MapGroups) -> FaceColours {
+        let colouring = match groups {
+            MapGroups::Flags(regular) => face_colouring(&regular.group),
+            MapGroups::Darts(chiral, _) => chiral.face_colourings().swap_remove(0),
+        };
+        FaceColours {
+            colouring,
+            faces: groups.tiles().cells(&[0, 1]),
+        }
+    }
+
+    /// The colour of face `f`: face numbers in the model are face cosets, and the colouring is
+    /// indexed the same way.
+    fn of_face(&self, f: u32) -> u32 {
+        let flag = self
+            .faces
+            .class_of
+            .iter()
+            .position(|&c| c == f)
+            .unwrap_or(0);
+        self.colouring.colour_of_flag[flag]
+    }
+}
+
+/// surface.obj (with its hand line for a chiral map), surface.mtl and surface.glb in `dir`.
+fn write_surface(
+    dir: &Path,
+    built: &BuiltModel,
+    verification: &Verification,
+    colours: &FaceColours,
+) -> Result<(), CliError> {
     let mut text = obj::write(
         &built.model.positions,
         &built.model.cells,
-        &|f| format!("colour_{}", colour_of_face(f)),
+        &|f| format!("colour_{}", colours.of_face(f)),
         Some("surface.mtl"),
     );
     if let Some(proof) = &verification.chiral {
         text.insert_str(0, &obj::hand_line(&proof.carries));
     }
     write_atomically(&dir.join("surface.obj"), text.as_bytes())?;
-    let materials: Vec<Material> = (0..colouring.colours)
-        .map(|k| Material::of_hex(format!("colour_{k}"), &shades(k, colouring.colours).1))
+    let count = colours.colouring.colours;
+    let materials: Vec<Material> = (0..count)
+        .map(|k| Material::of_hex(format!("colour_{k}"), &shades(k, count).1))
         .collect();
     write_atomically(&dir.join("surface.mtl"), mtl_text(&materials).as_bytes())?;
     write_atomically(
         &dir.join("surface.glb"),
-        &surface_glb(&built, &colour_of_face, colouring.colours),
-    )?;
-    let report = ModelReport {
-        map: map.name(),
-        genus: map.genus(),
-        p,
-        q,
-        target: &built.target.id,
-        aligned_as,
-        h_order: built.target.h_order,
-        signature: &built.target.signature,
-        alignment: &built.alignment,
-        resolution: built.resolution,
-        smoothing_sweeps: built.model.smoothing_sweeps,
-        face_area_spread: regmap::mapping::model::face_area_spread(&built.model),
-        vertices: built.model.positions.len(),
-        triangles: built.model.cells.triangles.len(),
-        edges: built.model.cells.edges.len(),
-        colours: colouring.colours,
-        seconds: &built.times,
-        verification: &verification,
-        tried: tried
-            .iter()
-            .map(|a| (a.target.clone(), a.error.to_string()))
-            .collect(),
-    };
-    let json = serde_json::to_string_pretty(&report)
-        .map_err(|e| CliError::failure(format!("cannot write JSON: {e}")))?;
-    write_atomically(&dir.join("model.json"), json.as_bytes())?;
-    if args.json {
-        print_json(&report)?;
-    } else {
-        say!(
-            "{} on {} ({} , |H| = {}): {} triangles, V {} E {} F {} — verified → {}",
-            map.name(),
-            built.target.id,
-            built.target.signature,
-            built.target.h_order,
-            report.triangles,
-            verification.vertices,
-            verification.edges,
-            verification.faces,
-            dir.display()
-        )?;
-    }
-    Ok(())
+        &surface_glb(built, &|f| colours.of_face(f), count),
+    )
 }
 
 /// A model `regmap model` found, and how.
