@@ -2,7 +2,7 @@
 //! map, its rotation group on darts for a chiral one.
 
 use super::{CliError, print_json, print_text};
-use regmap::catalog::{Catalogue, Source};
+use regmap::catalog::{Catalogue, MapRef, Source};
 use regmap::chiral::{ChiralMap, column_word};
 use regmap::group::Fingerprint;
 use regmap::regular::{MapFacts, RegularMap};
@@ -46,37 +46,54 @@ pub fn run(args: InfoArgs) -> Result<(), CliError> {
     let catalogue = Catalogue::shipped();
     let map = catalogue.find(&args.name)?;
     let info = if map.is_chiral() {
-        let chiral = ChiralMap::build(map).map_err(|e| CliError::failure(e.to_string()))?;
-        Info {
-            facts: chiral.facts(),
-            listed_genus: map.genus(),
-            listed_rotation_order: map.entry.rotation_order,
-            source: map.entry.source.clone(),
-            enumerated: Enumerated::Darts,
-            relators: regmap::chiral::rotation_relators(map)
-                .map_err(|e| CliError::failure(e.to_string()))?
-                .iter()
-                .map(column_word)
-                .collect(),
-            fingerprint: chiral.fingerprint(),
-        }
+        chiral_info(map)?
     } else {
-        let regular = RegularMap::build(map)?;
-        Info {
-            facts: regular.facts(),
-            listed_genus: map.genus(),
-            listed_rotation_order: map.entry.rotation_order,
-            source: map.entry.source.clone(),
-            enumerated: Enumerated::Flags,
-            relators: map.relators().iter().map(|r| r.to_string()).collect(),
-            fingerprint: regular.fingerprint(),
-        }
+        reflexible_info(map)?
     };
     if args.json {
         return print_json(&info);
     }
     // Built whole, then written once: a reader that stops early (`| head`) is no error.
     let mut text = String::new();
+    facts_text(&mut text, &info);
+    group_text(&mut text, &info);
+    print_text(&text)
+}
+
+/// A chiral map as its rotation group on darts sees it.
+fn chiral_info(map: MapRef) -> Result<Info, CliError> {
+    let chiral = ChiralMap::build(map).map_err(|e| CliError::failure(e.to_string()))?;
+    Ok(Info {
+        facts: chiral.facts(),
+        listed_genus: map.genus(),
+        listed_rotation_order: map.entry.rotation_order,
+        source: map.entry.source.clone(),
+        enumerated: Enumerated::Darts,
+        relators: regmap::chiral::rotation_relators(map)
+            .map_err(|e| CliError::failure(e.to_string()))?
+            .iter()
+            .map(column_word)
+            .collect(),
+        fingerprint: chiral.fingerprint(),
+    })
+}
+
+/// A reflexible map as its flag group sees it.
+fn reflexible_info(map: MapRef) -> Result<Info, CliError> {
+    let regular = RegularMap::build(map)?;
+    Ok(Info {
+        facts: regular.facts(),
+        listed_genus: map.genus(),
+        listed_rotation_order: map.entry.rotation_order,
+        source: map.entry.source.clone(),
+        enumerated: Enumerated::Flags,
+        relators: map.relators().iter().map(|r| r.to_string()).collect(),
+        fingerprint: regular.fingerprint(),
+    })
+}
+
+/// The map's name, type and genus, how it is enumerated, its counts, Petrie length and duality.
+fn facts_text(text: &mut String, info: &Info) {
     let f = &info.facts;
     let _ = writeln!(text, "{}  {{{},{}}}  genus {}", f.name, f.p, f.q, f.genus);
     if info.enumerated == Enumerated::Darts {
@@ -111,6 +128,10 @@ pub fn run(args: InfoArgs) -> Result<(), CliError> {
             ""
         }
     );
+}
+
+/// The fingerprint of the rotation group and the relators of the group enumerated.
+fn group_text(text: &mut String, info: &Info) {
     let fp = &info.fingerprint;
     let _ = writeln!(text, "  rotation group G+: order {}", fp.order);
     let histogram: Vec<String> = fp
@@ -135,5 +156,4 @@ pub fn run(args: InfoArgs) -> Result<(), CliError> {
     for r in &info.relators {
         let _ = writeln!(text, "    {r}");
     }
-    print_text(&text)
 }
