@@ -57,7 +57,23 @@ fn parse_type(text: &str) -> Result<(u32, u32), String> {
 }
 
 pub fn run(args: ListArgs) -> Result<(), CliError> {
-    let catalogue = Catalogue::shipped();
+    let wanted = wanted_maps(Catalogue::shipped(), &args);
+    let mut rows = map_facts(&wanted)?;
+    // A self-dual map's dual is the map itself, and a dual that is the mirror image is already
+    // listed as the mirror image (or, without --mirrors, stands for the same mirror pair): drop
+    // those rows.
+    if args.duals {
+        rows.retain(|f| !(f.name.ends_with('\'') && (f.self_dual || f.dual_is_mirror)));
+    }
+    if args.json {
+        return print_json(&rows);
+    }
+    print_text(&table_text(&rows))
+}
+
+/// The maps the options select, in catalogue order, each followed by its mirror image, dual and
+/// mirror image's dual when those are asked for.
+fn wanted_maps<'a>(catalogue: &'a Catalogue, args: &ListArgs) -> Vec<MapRef<'a>> {
     let mut wanted: Vec<MapRef> = Vec::new();
     let chiral = args.chiral || args.mirrors;
     for entry in &catalogue.entries {
@@ -81,6 +97,12 @@ pub fn run(args: ListArgs) -> Result<(), CliError> {
             }
         }
     }
+    wanted
+}
+
+/// The facts of each map, enumerated in parallel under a progress bar; the first failure in
+/// the list's order is the error.
+fn map_facts(wanted: &[MapRef]) -> Result<Vec<MapFacts>, CliError> {
     let bar = ProgressBar::new(wanted.len() as u64).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} maps enumerated ({eta})")
             .expect("constant template"),
@@ -95,30 +117,16 @@ pub fn run(args: ListArgs) -> Result<(), CliError> {
     for f in facts {
         rows.push(f.map_err(CliError::failure)?);
     }
-    // A self-dual map's dual is the map itself, and a dual that is the mirror image is already
-    // listed as the mirror image (or, without --mirrors, stands for the same mirror pair): drop
-    // those rows.
-    if args.duals {
-        rows.retain(|f| !(f.name.ends_with('\'') && (f.self_dual || f.dual_is_mirror)));
-    }
-    if args.json {
-        return print_json(&rows);
-    }
+    Ok(rows)
+}
+
+/// The table: a heading, one line per map, and the summary counting the rows shown.
+fn table_text(rows: &[MapFacts]) -> String {
     let mut table = format!(
         "{:<16} {:>5} {:>9} {:>6} {:>6} {:>6} {:>6}  notes\n",
         "name", "genus", "type", "petrie", "V", "E", "F"
     );
-    for f in &rows {
-        let mut notes = Vec::new();
-        if !f.reflexible {
-            notes.push("chiral");
-        }
-        if f.self_dual {
-            notes.push("self-dual");
-        }
-        if !f.reflexible && f.dual_is_mirror {
-            notes.push("dual=mirror");
-        }
+    for f in rows {
         table.push_str(&format!(
             "{:<16} {:>5} {:>9} {:>6} {:>6} {:>6} {:>6}  {}\n",
             f.name,
@@ -128,7 +136,7 @@ pub fn run(args: ListArgs) -> Result<(), CliError> {
             f.vertices,
             f.edges,
             f.faces,
-            notes.join(" ")
+            notes(f).join(" ")
         ));
     }
     let chiral_rows = rows.iter().filter(|f| !f.reflexible).count();
@@ -138,5 +146,20 @@ pub fn run(args: ListArgs) -> Result<(), CliError> {
         rows.len() - chiral_rows,
         chiral_rows
     ));
-    print_text(&table)
+    table
+}
+
+/// A row's notes: chiral, self-dual, dual=mirror.
+fn notes(f: &MapFacts) -> Vec<&'static str> {
+    let mut notes = Vec::new();
+    if !f.reflexible {
+        notes.push("chiral");
+    }
+    if f.self_dual {
+        notes.push("self-dual");
+    }
+    if !f.reflexible && f.dual_is_mirror {
+        notes.push("dual=mirror");
+    }
+    notes
 }
