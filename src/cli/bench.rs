@@ -378,55 +378,94 @@ fn run_enumerate(args: EnumerateArgs) -> Result<(), CliError> {
         .iter()
         .filter(|e| matches!(e.source, Source::Conder { .. }))
         .collect();
+    let regmap = time_regmap(&entries, args.slowest)?;
+    let peers = args
+        .peers
+        .iter()
+        .map(|p| time_peer(p, &entries, args.slowest, &regmap))
+        .collect();
+    let report = EnumerateReport {
+        presentations: entries.len(),
+        regmap_seconds: regmap.seconds,
+        regmap_cpu_seconds: regmap.cpu_seconds,
+        regmap_cosets_defined: regmap.cosets_defined,
+        regmap_peak_memory_mib: regmap.peak_memory_mib,
+        slowest: regmap.slowest,
+        peers,
+    };
+    if args.json {
+        return print_json(&report);
+    }
+    print_enumerate(&report)
+}
+
+/// regmap's own enumeration of the presentations, timed.
+struct RegmapTimes {
+    /// Wall-clock seconds of the whole loop.
+    seconds: f64,
+    /// CPU seconds of the loop (this thread, Linux).
+    cpu_seconds: Option<f64>,
+    /// Cosets defined over all presentations.
+    cosets_defined: usize,
+    /// Peak memory after the loop, before any peer ran.
+    peak_memory_mib: Option<f64>,
+    /// The slowest presentations: name, seconds and cosets defined, slowest first.
+    slowest: Vec<(String, f64, usize)>,
+}
+
+/// Enumerates every presentation once, timing the loop and each presentation.
+fn time_regmap(entries: &[&MapEntry], slowest: usize) -> Result<RegmapTimes, CliError> {
     let mut times = Vec::with_capacity(entries.len());
     let mut defined = 0;
     let cpu_start = thread_cpu_seconds();
     let start = Instant::now();
-    for e in &entries {
+    for e in entries {
         let t = Instant::now();
         let table = enumerate(3, &e.relators, EnumerationLimits::default())
             .map_err(|err| CliError::failure(format!("{}: {err}", e.name)))?;
         defined += table.defined;
         times.push((e.name.clone(), t.elapsed().as_secs_f64(), table.defined));
     }
-    let regmap_seconds = start.elapsed().as_secs_f64();
-    let regmap_cpu_seconds = thread_cpu_seconds()
+    let seconds = start.elapsed().as_secs_f64();
+    let cpu_seconds = thread_cpu_seconds()
         .zip(cpu_start)
         .map(|(end, start)| end - start);
     // Measured before the peers run, so their scripts do not count towards regmap's memory.
-    let regmap_peak_memory_mib = peak_memory_mib();
+    let peak_memory_mib = peak_memory_mib();
     times.sort_by(|a, b| b.1.total_cmp(&a.1));
-    times.truncate(args.slowest);
-    let peers = args
-        .peers
-        .iter()
-        .map(|p| {
-            let result = super::bench_peers::time_peer(p, &entries, args.slowest);
-            let seconds = result.as_ref().ok().map(|r| r.seconds);
-            let cpu_seconds = result.as_ref().ok().map(|r| r.cpu_seconds);
-            PeerTime {
-                peer: p.clone(),
-                seconds,
-                ratio_to_regmap: seconds.map(|s| s / regmap_seconds),
-                cpu_seconds,
-                cpu_ratio_to_regmap: cpu_seconds.zip(regmap_cpu_seconds).map(|(p, r)| p / r),
-                error: result.as_ref().err().cloned(),
-                slowest: result.map(|r| r.slowest).unwrap_or_default(),
-            }
-        })
-        .collect();
-    let report = EnumerateReport {
-        presentations: entries.len(),
-        regmap_seconds,
-        regmap_cpu_seconds,
-        regmap_cosets_defined: defined,
-        regmap_peak_memory_mib,
+    times.truncate(slowest);
+    Ok(RegmapTimes {
+        seconds,
+        cpu_seconds,
+        cosets_defined: defined,
+        peak_memory_mib,
         slowest: times,
-        peers,
-    };
-    if args.json {
-        return print_json(&report);
+    })
+}
+
+/// One peer on the same presentations, with its ratios to regmap's times (or why it did not run).
+fn time_peer(peer: &str, entries: &[&MapEntry], slowest: usize, regmap: &RegmapTimes) -> PeerTime {
+    let result = super::bench_peers::time_peer(peer, entries, slowest);
+    let seconds = result.as_ref().ok().map(|r| r.seconds);
+    let cpu_seconds = result.as_ref().ok().map(|r| r.cpu_seconds);
+    PeerTime {
+        peer: peer.to_string(),
+        seconds,
+        ratio_to_regmap: seconds.map(|s| s / regmap.seconds),
+        cpu_seconds,
+        cpu_ratio_to_regmap: cpu_seconds.zip(regmap.cpu_seconds).map(|(p, r)| p / r),
+        error: result.as_ref().err().cloned(),
+        slowest: result.map(|r| r.slowest).unwrap_or_default(),
     }
+}
+
+/// A number to `digits` places, or ? when it was not measured.
+fn cell(x: Option<f64>, digits: usize) -> String {
+    x.map_or("?".to_string(), |v| format!("{v:.digits$}"))
+}
+
+/// The enumeration benchmark as a table: regmap and each peer, then the slowest presentations.
+fn print_enumerate(report: &EnumerateReport) -> Result<(), CliError> {
     say!(
         "{} presentations (Conder's list, full groups over a, b, c)",
         report.presentations
@@ -439,8 +478,6 @@ fn run_enumerate(args: EnumerateArgs) -> Result<(), CliError> {
         "wall÷regmap",
         "cpu÷regmap"
     )?;
-    let cell =
-        |x: Option<f64>, digits: usize| x.map_or("?".to_string(), |v| format!("{v:.digits$}"));
     say!(
         "  {:<20} {:>9.3} {:>9} {:>13} {:>12}",
         "regmap",
@@ -468,6 +505,11 @@ fn run_enumerate(args: EnumerateArgs) -> Result<(), CliError> {
         report.regmap_cosets_defined,
         cell(report.regmap_peak_memory_mib, 0)
     )?;
+    print_slowest(report)
+}
+
+/// The slowest presentations for regmap, then for each peer that timed its own.
+fn print_slowest(report: &EnumerateReport) -> Result<(), CliError> {
     if !report.slowest.is_empty() {
         say!("  slowest for regmap:")?;
     }
