@@ -256,67 +256,84 @@ pub fn index_html(models: &[ModelRecord], unrealized: &[Unrealized]) -> String {
          </tr></thead>\n<tbody>\n",
     );
     for m in models {
-        let page = format!("models/{}/index.html", slug(&m.name));
-        let type_ = pq(m.p, m.q);
-        let colours = m.print.as_ref().map(|p| p.colours);
-        let _ = write!(
-            s,
-            "<tr data-name=\"{name}\" data-genus=\"{genus}\" data-type=\"{type_}\" data-v=\"{v}\" \
-             data-e=\"{e}\" data-f=\"{f}\" data-order=\"{order}\" data-petrie=\"{petrie}\" \
-             data-target=\"{target}\" data-colours=\"{colours}\" data-volume=\"{volume}\">",
-            name = escape(&m.name),
-            genus = m.genus,
-            v = m.vertices,
-            e = m.edges,
-            f = m.faces,
-            order = m.flags,
-            petrie = m.petrie,
-            target = escape(&m.target),
-            colours = colours.map_or(String::new(), |c| c.to_string()),
-            volume = m
-                .print
-                .as_ref()
-                .map_or(String::new(), |p| format!("{:.3}", p.volume)),
-        );
-        let thumbnail = match &m.print {
-            Some(_) => format!(
-                "<a href=\"{page}\"><img class=\"thumb\" src=\"models/{}/files/preview.png\" \
-                 alt=\"print preview of {}\"></a>",
-                slug(&m.name),
-                escape(&m.name)
-            ),
-            None => "<span class=\"none\">no print</span>".to_string(),
-        };
-        let (volume, size, checks) = match &m.print {
-            Some(p) => (
-                volume_text(p.volume),
-                size_text(p.size),
-                if p.passed {
-                    "<span class=\"pass\">pass</span>"
-                } else {
-                    "<span class=\"fail\">fail</span>"
-                },
-            ),
-            None => ("–".to_string(), "–".to_string(), "–"),
-        };
-        let _ = writeln!(
-            s,
-            "<td>{thumbnail}</td><td><a href=\"{page}\">{}</a></td><td>{}</td><td>{type_}</td>\
-             <td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
-             <td>{}</td><td>{volume}</td><td>{size}</td><td>{checks}</td></tr>",
-            escape(&m.name),
-            m.genus,
-            m.vertices,
-            m.edges,
-            m.faces,
-            m.flags,
-            m.petrie,
-            escape(&m.target),
-            escape(&h_text(m)),
-            colours.map_or("–".to_string(), |c| c.to_string()),
-        );
+        model_row(&mut s, m);
     }
     s.push_str("</tbody>\n</table>\n");
+    unrealized_section(&mut s, unrealized);
+    s.push_str("<script src=\"index.js\"></script>\n</body>\n</html>\n");
+    s
+}
+
+/// One row of the models table: its data- attributes for sorting and filtering, then its cells.
+fn model_row(s: &mut String, m: &ModelRecord) {
+    let page = format!("models/{}/index.html", slug(&m.name));
+    let type_ = pq(m.p, m.q);
+    let colours = m.print.as_ref().map(|p| p.colours);
+    let _ = write!(
+        s,
+        "<tr data-name=\"{name}\" data-genus=\"{genus}\" data-type=\"{type_}\" data-v=\"{v}\" \
+         data-e=\"{e}\" data-f=\"{f}\" data-order=\"{order}\" data-petrie=\"{petrie}\" \
+         data-target=\"{target}\" data-colours=\"{colours}\" data-volume=\"{volume}\">",
+        name = escape(&m.name),
+        genus = m.genus,
+        v = m.vertices,
+        e = m.edges,
+        f = m.faces,
+        order = m.flags,
+        petrie = m.petrie,
+        target = escape(&m.target),
+        colours = colours.map_or(String::new(), |c| c.to_string()),
+        volume = m
+            .print
+            .as_ref()
+            .map_or(String::new(), |p| format!("{:.3}", p.volume)),
+    );
+    let thumbnail = thumbnail(m, &page);
+    let (volume, size, checks) = match &m.print {
+        Some(p) => (
+            volume_text(p.volume),
+            size_text(p.size),
+            if p.passed {
+                "<span class=\"pass\">pass</span>"
+            } else {
+                "<span class=\"fail\">fail</span>"
+            },
+        ),
+        None => ("–".to_string(), "–".to_string(), "–"),
+    };
+    let _ = writeln!(
+        s,
+        "<td>{thumbnail}</td><td><a href=\"{page}\">{}</a></td><td>{}</td><td>{type_}</td>\
+         <td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
+         <td>{}</td><td>{volume}</td><td>{size}</td><td>{checks}</td></tr>",
+        escape(&m.name),
+        m.genus,
+        m.vertices,
+        m.edges,
+        m.faces,
+        m.flags,
+        m.petrie,
+        escape(&m.target),
+        escape(&h_text(m)),
+        colours.map_or("–".to_string(), |c| c.to_string()),
+    );
+}
+
+/// The print preview linked to the model's page, or a note that the model has no print.
+fn thumbnail(m: &ModelRecord, page: &str) -> String {
+    match &m.print {
+        Some(_) => format!(
+            "<a href=\"{page}\"><img class=\"thumb\" src=\"models/{}/files/preview.png\" \
+             alt=\"print preview of {}\"></a>",
+            slug(&m.name),
+            escape(&m.name)
+        ),
+        None => "<span class=\"none\">no print</span>".to_string(),
+    }
+}
+
+/// The heading and table of the maps tried and not realized, with the reason for each.
+fn unrealized_section(s: &mut String, unrealized: &[Unrealized]) {
     let _ = writeln!(
         s,
         "<h2 id=\"unrealized-heading\">Tried and not realized ({})</h2>",
@@ -343,8 +360,6 @@ pub fn index_html(models: &[ModelRecord], unrealized: &[Unrealized]) -> String {
         }
         s.push_str("</tbody>\n</table>\n");
     }
-    s.push_str("<script src=\"index.js\"></script>\n</body>\n</html>\n");
-    s
 }
 
 fn yes_no(b: bool) -> &'static str {
@@ -398,6 +413,28 @@ fn checks_table(print: &PrintRecord) -> String {
 pub fn model_html(m: &ModelRecord, files: &[FileLink], has_plane: bool) -> String {
     let type_ = pq(m.p, m.q);
     let mut s = page_head(&format!("{} {type_} — regmap gallery", m.name), "../../");
+    numbers_list(&mut s, m, &type_);
+    for n in &m.notes {
+        let _ = writeln!(s, "<p class=\"note\">{}</p>", escape(n));
+    }
+    views(&mut s, m, has_plane);
+    if let Some(p) = &m.print {
+        s.push_str("<h2>Watertightness</h2>\n");
+        s.push_str(&checks_table(p));
+    }
+    files_list(&mut s, files);
+    if m.glb.is_some() {
+        s.push_str(
+            "<script src=\"model.glb.js\"></script>\n<script src=\"../../viewer.js\"></script>\n\
+             <script>regmapView(document.getElementById('view'), window.regmapGlb);</script>\n",
+        );
+    }
+    s.push_str("</body>\n</html>\n");
+    s
+}
+
+/// The page's back link and heading, and the list of its numbers.
+fn numbers_list(s: &mut String, m: &ModelRecord, type_: &str) {
     let _ = write!(
         s,
         "<body>\n<p><a href=\"../../index.html\">← all models</a></p>\n\
@@ -433,9 +470,10 @@ pub fn model_html(m: &ModelRecord, files: &[FileLink], has_plane: bool) -> Strin
         );
     }
     s.push_str("</dl>\n");
-    for n in &m.notes {
-        let _ = writeln!(s, "<p class=\"note\">{}</p>", escape(n));
-    }
+}
+
+/// The figures: plane model, 3D view and print preview, as far as the model has them.
+fn views(s: &mut String, m: &ModelRecord, has_plane: bool) {
     s.push_str("<div class=\"views\">\n");
     if has_plane {
         let _ = writeln!(
@@ -460,10 +498,10 @@ pub fn model_html(m: &ModelRecord, files: &[FileLink], has_plane: bool) -> Strin
         );
     }
     s.push_str("</div>\n");
-    if let Some(p) = &m.print {
-        s.push_str("<h2>Watertightness</h2>\n");
-        s.push_str(&checks_table(p));
-    }
+}
+
+/// The links to the model's files, with their sizes.
+fn files_list(s: &mut String, files: &[FileLink]) {
     s.push_str("<h2>Files</h2>\n<ul id=\"files\">\n");
     for f in files {
         let _ = writeln!(
@@ -474,14 +512,6 @@ pub fn model_html(m: &ModelRecord, files: &[FileLink], has_plane: bool) -> Strin
         );
     }
     s.push_str("</ul>\n");
-    if m.glb.is_some() {
-        s.push_str(
-            "<script src=\"model.glb.js\"></script>\n<script src=\"../../viewer.js\"></script>\n\
-             <script>regmapView(document.getElementById('view'), window.regmapGlb);</script>\n",
-        );
-    }
-    s.push_str("</body>\n</html>\n");
-    s
 }
 
 #[cfg(test)]
