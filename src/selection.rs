@@ -17,7 +17,7 @@ use crate::clearance::{Clearance, FrameTouches};
 use crate::decorated::{DecoratedError, DecoratedSurface};
 use crate::fabricate::bodies::{FabricateError, Fabrication, fabricate, print_scale};
 use crate::fabricate::drain::Drainage;
-use crate::fabricate::package::{Timings, peak_memory_mib};
+use crate::fabricate::package::{Timings, elapsed_ms, peak_memory_mib};
 use crate::fabricate::profile::{Profile, Style};
 use crate::fabricate::report::FabricationReport;
 use crate::mapping::chiral::{Hand, chiral_candidates, in_hand};
@@ -279,10 +279,6 @@ impl SelectionError {
     }
 }
 
-fn ms(since: Instant) -> f64 {
-    since.elapsed().as_secs_f64() * 1e3
-}
-
 /// Builds and checks the print of a map: for genus ≥ 2 its layouts best first until one passes
 /// (those that cannot pass skipped), after the best the first layout found (one alignment on
 /// the first target: often the plainest); painted when no layout has room for a tiled style's
@@ -294,7 +290,7 @@ pub fn print_map(
     let mut timings = Timings::default();
     let started = Instant::now();
     let facts = MapFacts::of(request.map)?;
-    timings.group_ms = ms(started);
+    timings.group_ms = elapsed_ms(started);
     timings.peak_memory_mib.group = peak_memory_mib();
 
     let started = Instant::now();
@@ -326,7 +322,7 @@ pub fn print_map(
             DecoratedSurface::for_map(&facts.name, request.profile.tessellation.face_subdivision)?
         }
     };
-    printer.timings.surface_ms = ms(started);
+    printer.timings.surface_ms = elapsed_ms(started);
     printer.timings.peak_memory_mib.surface = peak_memory_mib();
 
     let kept = printer.print(&first)?;
@@ -458,12 +454,12 @@ impl Printer<'_> {
         let profile = self.request.profile;
         let started = Instant::now();
         let fabrication = fabricate(surface, profile, self.style)?;
-        self.timings.bodies_ms += ms(started);
+        self.timings.bodies_ms += elapsed_ms(started);
         self.timings.peak_memory_mib.bodies = peak_memory_mib();
         let started = Instant::now();
         (self.tell)(PrintEvent::Drainage(&fabrication.drainage));
         let checks = FabricationReport::of(&fabrication, profile);
-        self.timings.checks_ms += ms(started);
+        self.timings.checks_ms += elapsed_ms(started);
         self.timings.peak_memory_mib.checks = peak_memory_mib();
         Ok(Printed {
             fabrication,
@@ -548,7 +544,7 @@ impl Printer<'_> {
                 );
             }
         }
-        self.timings.surface_ms += ms(started);
+        self.timings.surface_ms += elapsed_ms(started);
     }
 }
 

@@ -149,6 +149,11 @@ fn write_file(
     out.flush()
 }
 
+/// Milliseconds since `since`: a stage's time in [`Timings`].
+pub fn elapsed_ms(since: std::time::Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
 /// Writes the model files and the reports; returns the final folder. `report.files` is filled
 /// in here.
 pub fn write_print(
@@ -219,7 +224,7 @@ pub fn write_print(
         a?;
         b?;
         c?;
-        report.timings.export_ms = export_started.elapsed().as_secs_f64() * 1e3;
+        report.timings.export_ms = elapsed_ms(export_started);
         report.timings.peak_memory_mib.export = peak_memory_mib();
         let mut files = Vec::new();
         let mut names: Vec<String> = fs::read_dir(&tmp)?

@@ -7,13 +7,13 @@ use super::certificate::Certificate;
 use super::complex::{Complex, sorted};
 use crate::decorated::{DecoratedError, DecoratedSurface};
 use crate::fabricate::bodies::{FabricateError, Fabrication, fabricate};
-use crate::fabricate::package::{Timings, peak_memory_mib};
+use crate::fabricate::package::{Timings, elapsed_ms, peak_memory_mib};
 use crate::fabricate::profile::{Profile, Style};
 use crate::fabricate::report::FabricationReport;
 use crate::mesh::TriMesh;
 use crate::regular::{MapFacts, RegularMap};
 use glam::DVec3;
-use std::collections::{BTreeSet, HashMap, VecDeque};
+use std::collections::{HashMap, VecDeque};
 use std::time::Instant;
 use thiserror::Error;
 
@@ -67,12 +67,24 @@ pub fn polyhedron_surface(
     colour_limit: usize,
 ) -> Result<DecoratedSurface, PolyhedronPrintError> {
     let name = map.map.name();
-    let face_of_triangle = faces_of(complex, certificate)
+    let found = Complex {
+        vertex_count: certificate.points.len(),
+        triangles: certificate.triangles.clone(),
+    };
+    let face_of_triangle = faces_of(complex, &found)
         .ok_or_else(|| PolyhedronPrintError::NotTheMapsFaces { map: name.clone() })?;
-    let polyhedron = certificate.real_polyhedron();
-    let positions: Vec<DVec3> = polyhedron.points.iter().map(|&p| DVec3::from(p)).collect();
-    let triangles = outward(&positions, oriented(&polyhedron.triangles))
+    let at_side = found.edge_triangles();
+    let triangles = oriented(&found.triangles, &at_side)
         .ok_or_else(|| PolyhedronPrintError::NotOrientable { map: name.clone() })?;
+    let polyhedron = certificate.real_polyhedron();
+    let mut mesh = TriMesh {
+        positions: polyhedron.points.iter().map(|&p| DVec3::from(p)).collect(),
+        triangles,
+    };
+    turn_outward(&mut mesh);
+    // Every side once, as a two-point edge (lower vertex first), in order.
+    let mut edges: Vec<Vec<u32>> = at_side.into_keys().map(|s| s.to_vec()).collect();
+    edges.sort_unstable();
     let (p, q) = map.map.pq();
     let mut surface = DecoratedSurface {
         name,
@@ -82,12 +94,9 @@ pub fn polyhedron_surface(
         colour_of_triangle: Vec::new(),
         face_of_triangle,
         palette: Vec::new(),
-        edges: sides(&triangles),
-        vertices: (0..positions.len() as u32).collect(),
-        mesh: TriMesh {
-            positions,
-            triangles,
-        },
+        edges,
+        vertices: (0..mesh.positions.len() as u32).collect(),
+        mesh,
     };
     surface.colour_faces(colour_limit);
     surface.validate()?;
@@ -95,12 +104,9 @@ pub fn polyhedron_surface(
 }
 
 /// The map face (face coset of the flag group, the complex's triangle number) of each of the
-/// certificate's triangles, through the relabelling that carries them onto the complex.
-fn faces_of(complex: &Complex, certificate: &Certificate) -> Option<Vec<u32>> {
-    let found = Complex {
-        vertex_count: certificate.points.len(),
-        triangles: certificate.triangles.clone(),
-    };
+/// certificate's triangles (`found`), through the relabelling that carries them onto the
+/// complex.
+fn faces_of(complex: &Complex, found: &Complex) -> Option<Vec<u32>> {
     let relabel = found.isomorphism_to(complex)?;
     let face: HashMap<[u32; 3], u32> = complex
         .triangles
@@ -108,7 +114,7 @@ fn faces_of(complex: &Complex, certificate: &Certificate) -> Option<Vec<u32>> {
         .enumerate()
         .map(|(f, &t)| (sorted(t), f as u32))
         .collect();
-    certificate
+    found
         .triangles
         .iter()
         .map(|t| face.get(&sorted(t.map(|v| relabel[v as usize]))).copied())
@@ -116,14 +122,12 @@ fn faces_of(complex: &Complex, certificate: &Certificate) -> Option<Vec<u32>> {
 }
 
 /// The triangles turned so that each side is walked one way by one triangle and the other way
-/// by the other (breadth first from the first triangle); None when no such turning exists.
-fn oriented(triangles: &[[u32; 3]]) -> Option<Vec<[u32; 3]>> {
-    let mut at_side: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
-    for (t, &[a, b, c]) in triangles.iter().enumerate() {
-        for [u, v] in [[a, b], [b, c], [c, a]] {
-            at_side.entry([u.min(v), u.max(v)]).or_default().push(t);
-        }
-    }
+/// by the other (breadth first from the first triangle), `at_side` giving the triangles at each
+/// side; None when no such turning exists.
+fn oriented(
+    triangles: &[[u32; 3]],
+    at_side: &HashMap<[u32; 2], Vec<u32>>,
+) -> Option<Vec<[u32; 3]>> {
     let mut turned: Vec<Option<[u32; 3]>> = vec![None; triangles.len()];
     for start in 0..triangles.len() {
         if turned[start].is_some() {
@@ -135,6 +139,7 @@ fn oriented(triangles: &[[u32; 3]]) -> Option<Vec<[u32; 3]>> {
             let [a, b, c] = turned[t]?;
             for [u, v] in [[a, b], [b, c], [c, a]] {
                 for &n in &at_side[&[u.min(v), u.max(v)]] {
+                    let n = n as usize;
                     // The neighbour must walk this side as v → u.
                     let want = agreeing(triangles[n], [v, u]);
                     match turned[n] {
@@ -158,34 +163,14 @@ fn agreeing(t: [u32; 3], side: [u32; 2]) -> [u32; 3] {
     if walks(t) { t } else { [t[0], t[2], t[1]] }
 }
 
-/// The oriented triangles turned so that the enclosed volume is positive (normals outward), as
-/// the fabrication's offsets expect.
-fn outward(positions: &[DVec3], triangles: Option<Vec<[u32; 3]>>) -> Option<Vec<[u32; 3]>> {
-    let mut triangles = triangles?;
-    let mesh = TriMesh {
-        positions: positions.to_vec(),
-        triangles: triangles.clone(),
-    };
+/// Turns a consistently oriented mesh over when its enclosed volume is negative, so that the
+/// normals point outward, as the fabrication's offsets expect.
+fn turn_outward(mesh: &mut TriMesh) {
     if mesh.volume() < 0.0 {
-        for t in &mut triangles {
+        for t in &mut mesh.triangles {
             t.swap(1, 2);
         }
     }
-    Some(triangles)
-}
-
-/// Every side of the triangles once, as a two-point edge (lower vertex first).
-fn sides(triangles: &[[u32; 3]]) -> Vec<Vec<u32>> {
-    let set: BTreeSet<[u32; 2]> = triangles
-        .iter()
-        .flat_map(|&[a, b, c]| [[a, b], [b, c], [c, a]])
-        .map(|[u, v]| [u.min(v), u.max(v)])
-        .collect();
-    set.into_iter().map(|s| s.to_vec()).collect()
-}
-
-fn ms(since: Instant) -> f64 {
-    since.elapsed().as_secs_f64() * 1e3
 }
 
 /// The print of a verified certificate's polyhedron with a profile (`style` overrides the
@@ -200,19 +185,19 @@ pub fn print_polyhedron(
     let mut timings = Timings::default();
     let started = Instant::now();
     let facts = map.facts();
-    timings.group_ms = ms(started);
+    timings.group_ms = elapsed_ms(started);
     timings.peak_memory_mib.group = peak_memory_mib();
     let started = Instant::now();
     let surface = polyhedron_surface(map, complex, certificate, profile.colours.limit as usize)?;
-    timings.surface_ms = ms(started);
+    timings.surface_ms = elapsed_ms(started);
     timings.peak_memory_mib.surface = peak_memory_mib();
     let started = Instant::now();
     let fabrication = fabricate(&surface, profile, style)?;
-    timings.bodies_ms = ms(started);
+    timings.bodies_ms = elapsed_ms(started);
     timings.peak_memory_mib.bodies = peak_memory_mib();
     let started = Instant::now();
     let checks = FabricationReport::of(&fabrication, profile);
-    timings.checks_ms = ms(started);
+    timings.checks_ms = elapsed_ms(started);
     timings.peak_memory_mib.checks = peak_memory_mib();
     Ok(PolyhedronPrint {
         facts,
