@@ -7,7 +7,7 @@
 
 use crate::decorated::DecoratedSurface;
 use crate::tolerance::DEGENERATE_SEGMENT;
-use glam::DVec3;
+use glam::{DVec3, IVec3};
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -119,6 +119,90 @@ fn point_segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     (p - (a + d * s)).length()
 }
 
+/// A grid key padding, as a fraction of the cell: piece ends and closest points are rounded by
+/// a few ulps, so a pair whose closest point lies on a cell boundary could fall one cell beside
+/// the piece that holds it; a pad far below any gap keeps it found (a candidate more costs only
+/// a distance, so the pad changes no result).
+const CELL_PAD: f64 = 1e-9;
+
+/// One straight piece of a map edge's polyline: (edge index, from, to) as mesh vertices.
+type Segment = (usize, u32, u32);
+
+/// The grid cells (of side `cell`) that come within `margin` of the segment [a, b], sorted
+/// once each: the segment is cut into pieces no longer than a cell and each piece's box,
+/// widened by the margin, is walked, so a long segment lands in the cells along it rather than
+/// in every cell of its bounding box.
+fn cells_near(a: DVec3, b: DVec3, cell: f64, margin: f64, out: &mut Vec<IVec3>) {
+    out.clear();
+    let key = |x: DVec3| (x / cell).floor().as_ivec3();
+    let pieces = ((b - a).length() / cell).ceil().max(1.0);
+    let pad = margin + CELL_PAD * cell;
+    for k in 0..pieces as usize {
+        let (x, y) = (
+            a.lerp(b, k as f64 / pieces),
+            a.lerp(b, (k + 1) as f64 / pieces),
+        );
+        let (lo, hi) = (key(x.min(y) - pad), key(x.max(y) + pad));
+        for x in lo.x..=hi.x {
+            for y in lo.y..=hi.y {
+                out.extend((lo.z..=hi.z).map(|z| IVec3::new(x, y, z)));
+            }
+        }
+    }
+    out.sort_unstable_by_key(|c| c.to_array());
+    out.dedup();
+}
+
+/// The closest pair of segments of edges without a common end that are at most `cell` apart:
+/// (distance, segment, segment, closest point on each), the first segment smaller; among equal
+/// distances the pair first in segment order.
+fn closest_within(
+    p: &[DVec3],
+    segments: &[Segment],
+    apart: &impl Fn(usize, usize) -> bool,
+    cell: f64,
+) -> Option<(f64, usize, usize, DVec3, DVec3)> {
+    let ends = |s: &Segment| (p[s.1 as usize], p[s.2 as usize]);
+    // The grid as (cell, segment) sorted by cell: looked up by bisection, which is faster here
+    // than hashing every cell (a tenth of a model build went to the hasher).
+    let mut grid: Vec<([i32; 3], usize)> = Vec::new();
+    let mut cells = Vec::new();
+    for (i, s) in segments.iter().enumerate() {
+        let (a, b) = ends(s);
+        cells_near(a, b, cell, 0.0, &mut cells);
+        grid.extend(cells.iter().map(|c| (c.to_array(), i)));
+    }
+    grid.sort_unstable();
+    // Pairs within `cell` of each other: the closest point of the second lies in a cell of its
+    // own and within `cell` of the first segment.
+    let mut best: Option<(f64, usize, usize, DVec3, DVec3)> = None;
+    let mut seen: Vec<usize> = Vec::new();
+    for (i, s) in segments.iter().enumerate() {
+        let (a, b) = ends(s);
+        cells_near(a, b, cell, cell, &mut cells);
+        seen.clear();
+        for c in &cells {
+            let c = c.to_array();
+            let start = grid.partition_point(|&(k, _)| k < c);
+            let here = grid[start..].iter().take_while(|&&(k, _)| k == c);
+            seen.extend(here.map(|&(_, j)| j).filter(|&j| j > i));
+        }
+        seen.sort_unstable();
+        seen.dedup();
+        for &j in &seen {
+            if !apart(s.0, segments[j].0) {
+                continue;
+            }
+            let (c, d) = ends(&segments[j]);
+            let (distance, x, y) = segment_distance(a, b, c, d);
+            if distance <= cell && best.is_none_or(|g| distance < g.0) {
+                best = Some((distance, i, j, x, y));
+            }
+        }
+    }
+    best
+}
+
 /// The smallest distance between two map edges with no common end vertex: segments are binned
 /// in a grid of cells as large as the distance sought, which doubles until a pair is found.
 pub fn edge_gap(surface: &DecoratedSurface) -> Option<EdgeGap> {
@@ -132,7 +216,7 @@ pub fn edge_gap(surface: &DecoratedSurface) -> Option<EdgeGap> {
         let (x, y) = (ends[a], ends[b]);
         !x.iter().any(|v| y.contains(v))
     };
-    let segments: Vec<(usize, u32, u32)> = surface
+    let segments: Vec<Segment> = surface
         .edges
         .iter()
         .enumerate()
@@ -142,57 +226,7 @@ pub fn edge_gap(surface: &DecoratedSurface) -> Option<EdgeGap> {
     let diagonal = DVec3::from_array(bb.size()).length();
     let mut cell = diagonal / 512.0;
     while cell <= 2.0 * diagonal {
-        let key = |x: DVec3| (x / cell).floor().as_ivec3();
-        // The grid as (cell, segment) sorted by cell: looked up by bisection, which is faster
-        // here than hashing every cell (a tenth of a model build went to the hasher).
-        let mut grid: Vec<((i32, i32, i32), usize)> = Vec::new();
-        for (i, &(_, a, b)) in segments.iter().enumerate() {
-            let (a, b) = (p[a as usize], p[b as usize]);
-            let (lo, hi) = (key(a.min(b)), key(a.max(b)));
-            for x in lo.x..=hi.x {
-                for y in lo.y..=hi.y {
-                    for z in lo.z..=hi.z {
-                        grid.push(((x, y, z), i));
-                    }
-                }
-            }
-        }
-        grid.sort_unstable();
-        let in_cell = |c: (i32, i32, i32)| {
-            let start = grid.partition_point(|&(k, _)| k < c);
-            grid[start..]
-                .iter()
-                .take_while(move |&&(k, _)| k == c)
-                .map(|&(_, i)| i)
-        };
-        // Pairs within `cell` of each other share a cell of the grid or neighbour one.
-        let mut best: Option<(f64, usize, usize, DVec3, DVec3)> = None;
-        for (i, &(k, u, v)) in segments.iter().enumerate() {
-            let (a, b) = (p[u as usize], p[v as usize]);
-            let (lo, hi) = (key(a.min(b) - cell), key(a.max(b) + cell));
-            let mut seen: Vec<usize> = Vec::new();
-            for x in lo.x..=hi.x {
-                for y in lo.y..=hi.y {
-                    for z in lo.z..=hi.z {
-                        seen.extend(in_cell((x, y, z)).filter(|&j| j > i));
-                    }
-                }
-            }
-            seen.sort_unstable();
-            seen.dedup();
-            for j in seen {
-                let (l, c, d) = segments[j];
-                if !apart(k, l) {
-                    continue;
-                }
-                let (c, d) = (p[c as usize], p[d as usize]);
-                let (distance, x, y) = segment_distance(a, b, c, d);
-                if distance <= cell && best.is_none_or(|g| distance < g.0) {
-                    best = Some((distance, i, j, x, y));
-                }
-            }
-        }
-        if let Some((distance, i, j, x, y)) = best {
+        if let Some((distance, i, j, x, y)) = closest_within(p, &segments, &apart, cell) {
             let nearer = |s: usize, x: DVec3| {
                 let (_, u, v) = segments[s];
                 if (p[u as usize] - x).length() < (p[v as usize] - x).length() {
@@ -591,8 +625,19 @@ mod tests {
         let edge0: Vec<u32> = (0..=40).collect();
         let edge1: Vec<u32> = std::iter::once(0).chain(start..start + 40).collect();
         let far_vertex = positions.len() as u32 - 1;
+        let vertices = vec![0, 40, start + 39, far_vertex];
+        edges_alone("lens", positions, vec![edge0, edge1], vertices)
+    }
+
+    /// A surface of map edges alone, with no triangles: what the clearances of edges read.
+    fn edges_alone(
+        name: &str,
+        positions: Vec<DVec3>,
+        edges: Vec<Vec<u32>>,
+        vertices: Vec<u32>,
+    ) -> DecoratedSurface {
         DecoratedSurface {
-            name: "lens".into(),
+            name: name.into(),
             genus: 0,
             p: 3,
             q: 3,
@@ -603,8 +648,8 @@ mod tests {
             face_of_triangle: Vec::new(),
             colour_of_triangle: Vec::new(),
             palette: Vec::new(),
-            edges: vec![edge0, edge1],
-            vertices: vec![0, 40, start + 39, far_vertex],
+            edges,
+            vertices,
         }
     }
 
@@ -636,6 +681,72 @@ mod tests {
         assert_eq!(touches.len(), 1, "{touches:?}");
         assert_eq!((touches[0].edge, touches[0].distance), (0, 3.5));
         assert!(lens_touches(4.0, 4.5, 1.0, 1.6, 2.4).balls.is_empty());
+    }
+
+    /// Map edges as polylines in space, with no triangles: each joins two of `pool` map
+    /// vertices through its own interior points.
+    fn wires(pool: &[[f64; 3]], edges: &[(usize, usize, Vec<[f64; 3]>)]) -> DecoratedSurface {
+        let mut positions: Vec<DVec3> = pool.iter().map(|&x| DVec3::from_array(x)).collect();
+        let mut lines = Vec::new();
+        for (a, b, inner) in edges {
+            let (a, b) = (*a % pool.len(), *b % pool.len());
+            let mut line = vec![a as u32];
+            for &x in inner {
+                line.push(positions.len() as u32);
+                positions.push(DVec3::from_array(x));
+            }
+            line.push(b as u32);
+            lines.push(line);
+        }
+        let vertices = (0..pool.len() as u32).collect();
+        edges_alone("wires", positions, lines, vertices)
+    }
+
+    /// Every pair of segments of edges without a common end, in segment order: the distance,
+    /// the two edges and the closest points' midpoint of the first closest pair.
+    fn all_pairs_gap(surface: &DecoratedSurface) -> Option<(f64, [usize; 2], [f64; 3])> {
+        let p = &surface.mesh.positions;
+        let segments: Vec<(usize, DVec3, DVec3, [u32; 2])> = surface
+            .edges
+            .iter()
+            .enumerate()
+            .flat_map(|(k, l)| {
+                let ends = [l[0], l[l.len() - 1]];
+                l.windows(2)
+                    .map(move |w| (k, p[w[0] as usize], p[w[1] as usize], ends))
+            })
+            .collect();
+        let mut best: Option<(f64, [usize; 2], [f64; 3])> = None;
+        for (i, &(k, a, b, x)) in segments.iter().enumerate() {
+            for &(l, c, d, y) in &segments[i + 1..] {
+                if x.iter().any(|v| y.contains(v)) {
+                    continue;
+                }
+                let (distance, u, w) = segment_distance(a, b, c, d);
+                if best.is_none_or(|g| distance < g.0) {
+                    best = Some((distance, [k.min(l), k.max(l)], ((u + w) / 2.0).to_array()));
+                }
+            }
+        }
+        best
+    }
+
+    proptest::proptest! {
+        /// The grid finds the closest pair that comparing every pair finds, long segments
+        /// (across the whole box) and short ones alike.
+        #[test]
+        fn the_edge_gap_is_the_closest_pair_of_all(
+            pool in proptest::collection::vec(proptest::array::uniform3(-50.0..50.0f64), 3..8),
+            edges in proptest::collection::vec(
+                (0..8usize, 0..8usize, proptest::collection::vec(
+                    proptest::array::uniform3(-50.0..50.0f64), 0..4)),
+                2..14,
+            ),
+        ) {
+            let surface = wires(&pool, &edges);
+            let grid = edge_gap(&surface).map(|g| (g.distance, g.edges, g.at));
+            proptest::prop_assert_eq!(grid, all_pairs_gap(&surface));
+        }
     }
 
     #[test]
