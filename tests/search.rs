@@ -284,6 +284,70 @@ fn the_census_prints_every_realized_model_of_its_shard_and_counts_the_passes() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A census whose limit per print no build can meet: every realized map's build is killed and
+/// recorded as timed out (no report read, not passed), the summary names them, and the census
+/// still writes every result.
+#[test]
+fn a_print_over_the_census_limit_is_killed_and_recorded_as_timed_out() {
+    let dir = std::env::temp_dir().join(format!("regmap-census-limit-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (file, census) = (dir.join("run.json"), dir.join("census.json"));
+    let out_dir = dir.to_str().unwrap();
+    assert!(
+        search(&["--shard", "2/4", "--out", out_dir], &file)
+            .status
+            .success()
+    );
+    let out = regmap(&[
+        "search",
+        "--merge",
+        file.to_str().unwrap(),
+        "--build",
+        "--print-seconds",
+        "0",
+        "--profile",
+        "preview",
+        "--out",
+        dir.to_str().unwrap(),
+        "--results",
+        census.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let all = results(&census);
+    let realized: Vec<&serde_json::Value> = all.iter().filter(|r| r["realized"] == true).collect();
+    assert!(!realized.is_empty(), "the shard realizes some genus-2 map");
+    for r in &realized {
+        let print = &r["print"];
+        assert_eq!(print["passed"], false, "{r}");
+        assert_eq!(print["failed"], serde_json::json!(["timed-out"]), "{r}");
+        assert!(
+            print["style"].is_null() && print["peak_mib"].is_null(),
+            "{r}"
+        );
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(&format!("timed-out {}", realized.len())),
+        "{text}"
+    );
+    let names: Vec<&str> = realized
+        .iter()
+        .map(|r| r["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        text.contains(&format!(
+            "killed at the limit per print: {}",
+            names.join(", ")
+        )),
+        "{text}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Chiral maps are in the run unless `--chiral=false` leaves them out: each result says whether
 /// its map is chiral, the summary counts reflexible and chiral maps apart by genus band, and
 /// naming a chiral map while leaving them out is refused.

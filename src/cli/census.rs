@@ -35,6 +35,8 @@ pub enum FailedCheck {
     Overlap,
     /// `regmap build` wrote no report: no space model, or the build failed before checking.
     NoReport,
+    /// `regmap build` ran longer than the census's limit per print and was killed.
+    TimedOut,
 }
 
 impl fmt::Display for FailedCheck {
@@ -156,6 +158,9 @@ pub struct CensusPlan<'a> {
     pub out: &'a Path,
     /// Worker threads, each running one child at a time.
     pub jobs: Option<usize>,
+    /// Wall-clock limit of one print: a build still running then is killed and recorded as
+    /// [`FailedCheck::TimedOut`].
+    pub print_seconds: f64,
 }
 
 /// Prints every realized map of `results` and records each outcome in its result.
@@ -181,27 +186,69 @@ pub fn print_realized(results: &mut [SearchResult], plan: &CensusPlan) -> Result
     Ok(())
 }
 
+/// How a child build ended.
+enum Ended {
+    /// It exited, with its standard error.
+    Exited(std::process::ExitStatus, Vec<u8>),
+    /// It ran past the limit and was killed.
+    TimedOut,
+}
+
+/// How often a running build is looked at: short beside the seconds a print takes, long
+/// enough that waiting costs no CPU worth measuring.
+const POLL: std::time::Duration = std::time::Duration::from_millis(50);
+
+/// Runs the command to its end or until `limit` seconds have passed, then kills it. Its
+/// standard output is dropped and its standard error read on a thread of its own, so a child
+/// that writes much never blocks on a full pipe.
+fn run_limited(command: &mut Command, limit: f64) -> std::io::Result<Ended> {
+    use std::io::Read as _;
+    use std::process::Stdio;
+    let clock = Instant::now();
+    let mut child = command
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()?;
+    let mut stderr = child.stderr.take().expect("stderr is piped");
+    let reader = std::thread::spawn(move || {
+        let mut text = Vec::new();
+        let _ = stderr.read_to_end(&mut text);
+        text
+    });
+    loop {
+        if let Some(status) = child.try_wait()? {
+            let text = reader.join().unwrap_or_default();
+            return Ok(Ended::Exited(status, text));
+        }
+        if clock.elapsed().as_secs_f64() > limit {
+            child.kill()?;
+            child.wait()?;
+            return Ok(Ended::TimedOut);
+        }
+        std::thread::sleep(POLL);
+    }
+}
+
 /// One print, by `regmap build` in a child process.
 fn print_one(exe: &PathBuf, name: &str, plan: &CensusPlan) -> PrintResult {
     let (clock, started) = (Instant::now(), SystemTime::now());
-    let output = Command::new(exe)
+    let mut command = Command::new(exe);
+    command
         .args(["build", name, "--profile", plan.profile])
         .arg("--out")
         .arg(plan.out)
-        .args(["--backend", &backend().to_string()])
-        .output();
+        .args(["--backend", &backend().to_string()]);
+    let ended = run_limited(&mut command, plan.print_seconds);
     let seconds = clock.elapsed().as_secs_f64();
-    let message = match &output {
-        Ok(o) if o.status.success() => None,
-        Ok(o) => String::from_utf8_lossy(&o.stderr)
-            .lines()
-            .last()
-            .map(str::to_string),
-        Err(e) => Some(format!("cannot run regmap build: {e}")),
+    let message = message_of(&ended, plan.print_seconds);
+    // A killed build may have left a report of an earlier stage: it is not this print's.
+    let report = match ended {
+        Ok(Ended::TimedOut) => Err(FailedCheck::TimedOut),
+        _ => fresh_report(&plan.out.join(name).join("report.json"), started)
+            .ok_or(FailedCheck::NoReport),
     };
-    let report = fresh_report(&plan.out.join(name).join("report.json"), started);
     match report {
-        Some(report) => PrintResult {
+        Ok(report) => PrintResult {
             passed: report.passed,
             style: Some(report.style.clone()),
             size_mm: Some(report.profile.print.size),
@@ -215,15 +262,29 @@ fn print_one(exe: &PathBuf, name: &str, plan: &CensusPlan) -> PrintResult {
                 .reduce(f64::max),
             message,
         },
-        None => PrintResult {
+        Err(failed) => PrintResult {
             passed: false,
             style: None,
             size_mm: None,
-            failed: vec![FailedCheck::NoReport],
+            failed: vec![failed],
             seconds,
             peak_mib: None,
             message,
         },
+    }
+}
+
+/// What a build that did not succeed said: the last line of its standard error, or why it
+/// ended without one.
+fn message_of(ended: &std::io::Result<Ended>, limit: f64) -> Option<String> {
+    match ended {
+        Ok(Ended::Exited(status, _)) if status.success() => None,
+        Ok(Ended::Exited(_, stderr)) => String::from_utf8_lossy(stderr)
+            .lines()
+            .last()
+            .map(str::to_string),
+        Ok(Ended::TimedOut) => Some(format!("killed after {limit} s, the limit per print")),
+        Err(e) => Some(format!("cannot run regmap build: {e}")),
     }
 }
 
@@ -287,6 +348,18 @@ pub fn summary(results: &[SearchResult]) -> String {
     if !counts.is_empty() {
         let list: Vec<String> = counts.iter().map(|(c, n)| format!("{c} {n}")).collect();
         let _ = writeln!(text, "failed checks: {}", list.join(", "));
+    }
+    let timed_out: Vec<&str> = printed
+        .iter()
+        .filter(|(_, p)| p.failed.contains(&FailedCheck::TimedOut))
+        .map(|(r, _)| r.name.as_str())
+        .collect();
+    if !timed_out.is_empty() {
+        let _ = writeln!(
+            text,
+            "killed at the limit per print: {}",
+            timed_out.join(", ")
+        );
     }
     text
 }

@@ -92,9 +92,22 @@ pub struct SearchArgs {
     /// The census's print profile (with --build).
     #[arg(long, default_value = regmap::fabricate::profile::DEFAULT_PROFILE, requires = "build")]
     profile: String,
+    /// The census's limit per print, wall-clock seconds (with --build): a build still running
+    /// then is killed and recorded as failed, `timed-out`, and the census goes on. The default
+    /// is 20 times the median print the issue asks for (15 s), far above any print that passes
+    /// in the census sample and below the 18 CPU-minutes C27.2′ ran before it was stopped.
+    #[arg(long, default_value_t = 300.0, requires = "build", value_parser = parse_seconds)]
+    print_seconds: f64,
     /// Print the results as JSON.
     #[arg(long)]
     json: bool,
+}
+
+fn parse_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(s) if s >= 0.0 && s.is_finite() => Ok(s),
+        _ => Err(format!("`{text}` is not a number of seconds")),
+    }
 }
 
 fn parse_shard(text: &str) -> Result<(usize, usize), String> {
@@ -236,6 +249,7 @@ pub fn run(args: SearchArgs) -> Result<(), CliError> {
             profile: &args.profile,
             out: &args.out.join("census"),
             jobs: args.jobs,
+            print_seconds: args.print_seconds,
         };
         super::census::print_realized(&mut results, &plan)?;
     }
