@@ -747,10 +747,16 @@ mod tests {
             smoothing: 2,
             ..Default::default()
         };
+        // the spherical bases to 120 flags (the icosahedron; hosohedra and dihedra to n = 30)
+        // and the tori to 192; tests/target_meshes.rs samples the larger ones
         let names: Vec<&str> = Catalogue::shipped()
             .entries
             .iter()
-            .filter(|e| e.genus == 0 || (e.genus == 1 && e.rotation_order <= 96))
+            .filter(|e| match e.genus {
+                0 => e.rotation_order <= 60,
+                1 => e.rotation_order <= 96,
+                _ => false,
+            })
             .map(|e| e.name.as_str())
             .collect();
         for name in names {

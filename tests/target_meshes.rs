@@ -1,11 +1,16 @@
 //! Every target up to genus 10 as a 3D mesh: closed, 2-manifold, consistently oriented, of the
 //! target's genus, with one connected patch per face of the target map, no degenerate triangle and
-//! no two triangles crossing (parry3d).
+//! no two triangles crossing (parry3d); and above genus 10, to 101, the largest target surface and
+//! a seeded sample of the rest, meshed and checked the same way.
 
+mod common;
+
+use common::sample;
 use regmap::catalog::Catalogue;
+use regmap::catalog::MapRef;
 use regmap::mesh::TriMesh;
 use regmap::mesh::inspect::self_intersections;
-use regmap::target::{TargetLimits, TargetSurface, targets};
+use regmap::target::{Chops, TargetLimits, TargetSurface, chopped_genus, targets};
 use regmap::target_mesh::{MeshParams, target_faces, target_mesh_of};
 use regmap::verify::topology::Fans;
 use std::collections::{BTreeMap, HashMap};
@@ -33,25 +38,7 @@ fn every_target_up_to_genus_10_is_a_closed_surface_with_its_faces() {
     };
     for ((base, chops), list) in by_surface {
         let surface = TargetSurface::named(catalogue, &base, &chops).unwrap();
-        let mesh = target_mesh_of(&surface, &params).unwrap();
-        Fans::new(mesh.positions.len(), &mesh.triangles, &[])
-            .unwrap_or_else(|err| panic!("{base}/{chops}: {err}"));
-        for t in &mesh.triangles {
-            let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
-            assert!(
-                (b - a).cross(c - a).length() > 1e-12,
-                "{base}/{chops}: degenerate"
-            );
-        }
-        let solid = TriMesh {
-            positions: mesh.positions.clone(),
-            triangles: mesh.triangles.clone(),
-        };
-        assert_eq!(
-            self_intersections(&solid),
-            0,
-            "{base}/{chops}: self-intersections"
-        );
+        let mesh = closed_mesh(&surface, &params);
         for target in list {
             assert_eq!(
                 mesh.euler_characteristic(),
@@ -93,6 +80,70 @@ fn every_target_up_to_genus_10_is_a_closed_surface_with_its_faces() {
             patches.dedup();
             assert_eq!(patches.len(), target.faces, "{}", target.id);
         }
+    }
+}
+
+/// The surface's mesh, checked closed, oriented, of the surface's genus, without degenerate or
+/// crossing triangles.
+fn closed_mesh(surface: &TargetSurface, params: &MeshParams) -> regmap::target_mesh::TargetMesh {
+    let label = format!("{}/{}", surface.base, surface.chops_text());
+    let mesh = target_mesh_of(surface, params).unwrap();
+    Fans::new(mesh.positions.len(), &mesh.triangles, &[])
+        .unwrap_or_else(|err| panic!("{label}: {err}"));
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+        assert!((b - a).cross(c - a).length() > 1e-12, "{label}: degenerate");
+    }
+    let solid = TriMesh {
+        positions: mesh.positions.clone(),
+        triangles: mesh.triangles.clone(),
+    };
+    assert_eq!(self_intersections(&solid), 0, "{label}: self-intersections");
+    assert_eq!(
+        mesh.euler_characteristic(),
+        2 - 2 * surface.expected_genus(),
+        "{label}"
+    );
+    assert!(mesh.signed_volume() > 0.0, "{label}: faces point inward");
+    mesh
+}
+
+/// Above genus 10 the library reaches genus 101: the surface of the most tiles and a seeded
+/// sample of the rest, each meshed as the targets' meshes are above.
+#[test]
+fn a_sample_of_target_surfaces_of_genus_11_to_101_mesh_closed_and_apart() {
+    let catalogue = Catalogue::shipped();
+    let bases = catalogue.entries.iter().filter(|e| e.genus <= 1);
+    let mut surfaces: Vec<(MapRef<'_>, Chops)> = bases
+        .flat_map(|entry| {
+            let map = MapRef {
+                entry,
+                dual: false,
+                mirror: false,
+            };
+            Chops::all().map(move |chops| (map, chops))
+        })
+        .filter(|&(map, chops)| (11..=101).contains(&chopped_genus(map, chops).1))
+        .collect();
+    assert!(surfaces.len() > 500, "{} surfaces", surfaces.len());
+    surfaces.sort_by_key(|&(map, chops)| {
+        (
+            std::cmp::Reverse(map.entry.rotation_order),
+            map.entry.name.clone(),
+            chops,
+        )
+    });
+    let mut chosen = vec![0];
+    chosen.extend(sample(6, surfaces.len(), 0x7a27));
+    let params = MeshParams {
+        resolution: 2,
+        smoothing: 2,
+        ..Default::default()
+    };
+    for i in chosen {
+        let (map, chops) = surfaces[i];
+        let surface = TargetSurface::build(map, chops).unwrap();
+        closed_mesh(&surface, &params);
     }
 }
 

@@ -10,19 +10,6 @@ fn expected(r: &RegularMap) -> ExpectedMap {
     ExpectedMap::of(r)
 }
 
-/// A small deterministic generator (xorshift), so the sample is the same on every run.
-fn sample(count: usize, len: usize, seed: u64) -> Vec<usize> {
-    let mut x = seed;
-    (0..count)
-        .map(|_| {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x % len as u64) as usize
-        })
-        .collect()
-}
-
 #[test]
 fn reference_surfaces_of_maps_and_duals_prove_them() {
     let cat = Catalogue::shipped();
@@ -57,7 +44,7 @@ fn write_reference(name: &str, dir: &std::path::Path) -> std::path::PathBuf {
 }
 
 mod common;
-use common::regmap;
+use common::{regmap, sample};
 
 #[test]
 fn verify_command_proves_the_right_map_and_rejects_the_wrong_one() {

@@ -8,10 +8,13 @@
 use super::{MapEntry, Source};
 use crate::group::Word;
 
-/// Largest n of the hosohedra {2,n} and dihedra {n,2}.
-pub const MAX_HOSOHEDRON: u32 = 24;
-/// Largest b of the torus maps {4,4}_(b,0), (b,b) and the like.
-pub const MAX_TORUS_B: u32 = 8;
+/// Largest n of the hosohedra {2,n} and dihedra {n,2}: doubled and chopped at its n faces (or
+/// edges), hosohedron-n is a target surface of genus n − 1, so genus 101 needs n = 102.
+pub const MAX_HOSOHEDRON: u32 = 102;
+/// Largest b of the torus maps {4,4}_(b,0), (b,b) and the like: {4,4}_(10,0) chopped at its 100
+/// faces and {3,6}_(10,0) at its 100 vertices are target surfaces of genus 101, and every torus
+/// map with b = 11 has more than 100 of each corner type.
+pub const MAX_TORUS_B: u32 = 10;
 
 /// A translation word for one lattice step of the plane tiling of type {p,q} (checked
 /// numerically: each is a pure translation by one step, in the named direction).

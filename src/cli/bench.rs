@@ -31,6 +31,9 @@ enum BenchKind {
     /// Search for a polyhedral realization of triangle maps, once per seed, from each map's
     /// straightened space model, and report what each run reached and how long it took.
     Polyhedral(super::bench_polyhedral::PolyhedralBenchArgs),
+    /// Build every target of each genus of a range, as the catalogue run does once per genus,
+    /// and report the seconds and counts of each genus.
+    Targets(super::bench_targets::TargetsBenchArgs),
 }
 
 #[derive(clap::Args)]
@@ -136,11 +139,12 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         BenchKind::Model(a) => run_model(a),
         BenchKind::Build(a) => run_build(a),
         BenchKind::Polyhedral(a) => super::bench_polyhedral::run(a),
+        BenchKind::Targets(a) => super::bench_targets::run(a),
     }
 }
 
 /// The median of some timings (the upper one of an even count).
-fn median(values: impl Iterator<Item = f64>) -> f64 {
+pub(super) fn median(values: impl Iterator<Item = f64>) -> f64 {
     let mut v: Vec<f64> = values.collect();
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]

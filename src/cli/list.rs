@@ -12,8 +12,8 @@ use regmap::regular::MapFacts;
 /// Names: Rg.i for Conder's reflexible maps of genus 2–101 (the i-th of genus g); Cg.i for his
 /// chiral maps (the i-th chiral entry of genus g in the list's order; shown with --chiral);
 /// tetrahedron, octahedron, cube, icosahedron, dodecahedron; hosohedron-n {2,n} and dihedron-n
-/// {n,2} for 2 ≤ n ≤ 24; T<p><q>-<b>-<c> for the torus maps {4,4}_(b,c), {3,6}_(b,c), {6,3}_(b,c)
-/// with c = 0 or c = b, 1 ≤ b ≤ 8. A trailing ' names the dual ({q,p}): R3.1'. A trailing ~ names
+/// {n,2} for 2 ≤ n ≤ 102; T<p><q>-<b>-<c> for the torus maps {4,4}_(b,c), {3,6}_(b,c), {6,3}_(b,c)
+/// with c = 0 or c = b, 1 ≤ b ≤ 10. A trailing ' names the dual ({q,p}): R3.1'. A trailing ~ names
 /// the mirror image of a chiral map (C7.1~; C7.1~' is its dual). With --duals each map that is
 /// not self-dual is followed by its dual; with --mirrors each chiral map by its mirror image.
 ///

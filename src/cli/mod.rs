@@ -12,6 +12,7 @@ mod align;
 mod bench;
 mod bench_peers;
 mod bench_polyhedral;
+mod bench_targets;
 mod build;
 mod census;
 mod check;

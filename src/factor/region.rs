@@ -105,6 +105,8 @@ struct CornerCycles {
     point: Vec<Vec<u32>>,
     /// `cycle[c][point]`: the 2k tiles around it in cyclic order.
     cycle: Vec<Vec<Vec<Element>>>,
+    /// `position[c][t]`: where tile t sits in the cycle of its point of corner c.
+    position: Vec<Vec<u32>>,
     /// Order k of each corner.
     order: Vec<usize>,
 }
@@ -114,6 +116,7 @@ impl CornerCycles {
         let n = surface.tiles();
         let corners = surface.polygon.corners.len();
         let mut point = vec![vec![u32::MAX; n]; corners];
+        let mut position = vec![vec![0; n]; corners];
         let mut cycle = vec![Vec::new(); corners];
         for c in 0..corners {
             for t in 0..n as Element {
@@ -122,8 +125,9 @@ impl CornerCycles {
                 }
                 let around = surface.tiles_around(t, c);
                 let id = cycle[c].len() as u32;
-                for &x in &around {
+                for (i, &x) in around.iter().enumerate() {
                     point[c][x as usize] = id;
+                    position[c][x as usize] = i as u32;
                 }
                 cycle[c].push(around);
             }
@@ -137,6 +141,7 @@ impl CornerCycles {
         CornerCycles {
             point,
             cycle,
+            position,
             order,
         }
     }
@@ -153,14 +158,47 @@ enum PointFate {
 
 /// The fate of one point, from the taken and blocked positions around it (blocked tiles can never
 /// join the region; open ones may).
+#[cfg(test)]
 fn point_fate(taken: &[bool], blocked: &[bool], k: usize) -> PointFate {
-    let len = taken.len();
-    let count = taken.iter().filter(|&&x| x).count();
-    if count == 0 {
+    point_fate_by(taken.len(), k, |i| taken[i], |i| blocked[i])
+}
+
+/// [`point_fate`] over positions 0..len read through `taken` and `blocked`, in one pass: the
+/// complement of the arc must be one gap between taken positions holding every blocked one.
+fn point_fate_by(
+    len: usize,
+    k: usize,
+    taken: impl Fn(usize) -> bool,
+    blocked: impl Fn(usize) -> bool,
+) -> PointFate {
+    let Some(start) = (0..len).find(|&i| taken(i)) else {
         return PointFate::Arc;
+    };
+    let (mut count, mut blocked_total, mut blocked_taken) = (0, 0, false);
+    let (mut longest_gap, mut blocked_gaps, mut blocked_gap) = (0, 0, 0);
+    let (mut gap, mut gap_blocked) = (0, false);
+    // from the position after `start` round to `start` itself, so the last gap is closed too
+    for step in 1..=len {
+        let i = (start + step) % len;
+        let is_blocked = blocked(i);
+        blocked_total += is_blocked as usize;
+        if !taken(i) {
+            gap += 1;
+            gap_blocked |= is_blocked;
+            continue;
+        }
+        count += 1;
+        blocked_taken |= is_blocked;
+        if gap > 0 {
+            longest_gap = longest_gap.max(gap);
+            if gap_blocked {
+                blocked_gaps += 1;
+                blocked_gap = gap;
+            }
+            (gap, gap_blocked) = (0, false);
+        }
     }
-    let blocked_count = blocked.iter().filter(|&&x| x).count();
-    let full = if blocked_count == 0 {
+    let full = if blocked_total == 0 {
         PointFate::FullCircle
     } else {
         PointFate::Impossible
@@ -168,28 +206,11 @@ fn point_fate(taken: &[bool], blocked: &[bool], k: usize) -> PointFate {
     if count > k {
         return full;
     }
-    // The complement of the arc is one gap between taken positions holding every blocked one.
-    let start = (0..len).find(|&i| taken[i]).expect("count > 0");
-    let mut best_gap = 0usize;
-    let mut i = 1;
-    while i <= len {
-        if taken[(start + i) % len] {
-            i += 1;
-            continue;
-        }
-        let mut gap = 0;
-        let mut holds_blocked = 0;
-        while i <= len && !taken[(start + i) % len] {
-            if blocked[(start + i) % len] {
-                holds_blocked += 1;
-            }
-            gap += 1;
-            i += 1;
-        }
-        if holds_blocked == blocked_count {
-            best_gap = best_gap.max(gap);
-        }
-    }
+    let best_gap = match (blocked_taken, blocked_gaps) {
+        (false, 0) => longest_gap,
+        (false, 1) => blocked_gap,
+        _ => 0,
+    };
     if best_gap > 0 && len - best_gap <= k {
         PointFate::Arc
     } else {
@@ -198,6 +219,7 @@ fn point_fate(taken: &[bool], blocked: &[bool], k: usize) -> PointFate {
 }
 
 /// Can the point still end convex (as an arc or as the full circle)?
+#[cfg(test)]
 fn arc_feasible(taken: &[bool], blocked: &[bool], k: usize) -> bool {
     point_fate(taken, blocked, k) != PointFate::Impossible
 }
@@ -219,12 +241,13 @@ struct Search<'a> {
     found: Vec<Region>,
     /// Taken tiles around each point of each corner.
     taken_at: Vec<Vec<u32>>,
+    /// Runs of consecutive taken tiles around each point of each corner: a point whose taken
+    /// tiles are one run of ≤ k is an arc whatever is blocked, so its 2k tiles need no scan.
+    runs_at: Vec<Vec<u32>>,
     /// Stamps of the reachability walk: per tile and per coset.
     seen: Vec<u32>,
     coset_seen: Vec<u32>,
     generation: u32,
-    scratch_taken: Vec<bool>,
-    scratch_blocked: Vec<bool>,
     scratch_cosets: Vec<u32>,
 }
 
@@ -233,6 +256,14 @@ impl Search<'_> {
         for c in 0..self.cycles.order.len() {
             let point = self.cycles.point[c][t as usize] as usize;
             self.taken_at[c][point] = (self.taken_at[c][point] as i32 + delta) as u32;
+            // t's neighbours around the point: with both untaken t is a run of its own, with
+            // one taken it lengthens a run, with both it joins two
+            let around = &self.cycles.cycle[c][point];
+            let (len, i) = (around.len(), self.cycles.position[c][t as usize] as usize);
+            let taken = |j: usize| self.state[around[j] as usize] == State::Taken;
+            let joined = taken((i + len - 1) % len) as i32 + taken((i + 1) % len) as i32;
+            let runs = &mut self.runs_at[c][point];
+            *runs = (*runs as i32 + delta * (1 - joined)) as u32;
         }
     }
 
@@ -247,8 +278,11 @@ impl Search<'_> {
     fn corners_feasible(&mut self, t: Element) -> bool {
         for c in 0..self.cycles.order.len() {
             let point = self.cycles.point[c][t as usize] as usize;
-            // one taken tile is an arc by itself: only points with two or more need a look
-            if self.taken_at[c][point] >= 2 && !self.point_feasible(c, point) {
+            // no taken tile, or one run of ≤ k, is an arc: only other points need a look
+            let taken = self.taken_at[c][point] as usize;
+            let one_arc =
+                taken == 0 || (self.runs_at[c][point] == 1 && taken <= self.cycles.order[c]);
+            if !one_arc && !self.point_feasible(c, point) {
                 return false;
             }
         }
@@ -257,16 +291,13 @@ impl Search<'_> {
 
     fn point_feasible(&mut self, c: usize, point: usize) -> bool {
         let k = self.cycles.order[c];
-        let mut taken = std::mem::take(&mut self.scratch_taken);
-        let mut blocked = std::mem::take(&mut self.scratch_blocked);
-        taken.clear();
-        blocked.clear();
         let around = &self.cycles.cycle[c][point];
-        for &x in around {
-            taken.push(self.state[x as usize] == State::Taken);
-            blocked.push(self.blocked(x));
-        }
-        let fate = point_fate(&taken, &blocked, k);
+        let fate = point_fate_by(
+            around.len(),
+            k,
+            |i| self.state[around[i] as usize] == State::Taken,
+            |i| self.blocked(around[i]),
+        );
         let mut feasible = fate != PointFate::Impossible;
         if fate == PointFate::FullCircle {
             // the full circle: the open tiles must lie in distinct untaken cosets
@@ -284,8 +315,6 @@ impl Search<'_> {
             feasible = cosets.len() == before;
             self.scratch_cosets = cosets;
         }
-        self.scratch_taken = taken;
-        self.scratch_blocked = blocked;
         feasible
     }
 
@@ -414,12 +443,18 @@ fn convex_at_every_corner(
     tiles: &[Element],
     inside: &[bool],
 ) -> Result<(), RegionDefect> {
+    // each point once, at the first of its tiles: a point of order k has up to 2k of them
+    let mut checked: Vec<Vec<bool>> = cycles.cycle.iter().map(|c| vec![false; c.len()]).collect();
     for &t in tiles {
         for (c, &order) in cycles.order.iter().enumerate() {
-            let around = &cycles.cycle[c][cycles.point[c][t as usize] as usize];
-            let taken: Vec<bool> = around.iter().map(|&x| inside[x as usize]).collect();
-            let blocked: Vec<bool> = taken.iter().map(|&x| !x).collect();
-            if !arc_feasible(&taken, &blocked, order) {
+            let point = cycles.point[c][t as usize] as usize;
+            if std::mem::replace(&mut checked[c][point], true) {
+                continue;
+            }
+            let around = &cycles.cycle[c][point];
+            let inside_at = |i: usize| inside[around[i] as usize];
+            let fate = point_fate_by(around.len(), order, inside_at, |i| !inside_at(i));
+            if fate == PointFate::Impossible {
                 return Err(RegionDefect::NotConvex { corner: c, tile: t });
             }
         }
@@ -492,11 +527,10 @@ pub fn regions_where(
         aborted: false,
         found: Vec::new(),
         taken_at: Vec::new(),
+        runs_at: Vec::new(),
         seen: vec![0; n],
         coset_seen: vec![0; cosets.classes],
         generation: 0,
-        scratch_taken: Vec::new(),
-        scratch_blocked: Vec::new(),
         scratch_cosets: Vec::new(),
     };
     search.taken_at = search
@@ -505,6 +539,7 @@ pub fn regions_where(
         .iter()
         .map(|c| vec![0; c.len()])
         .collect();
+    search.runs_at = search.taken_at.clone();
     if search.allowed[IDENTITY as usize] {
         let mut added = Vec::new();
         search.decide(&[IDENTITY], 0, &mut added);

@@ -747,34 +747,14 @@ impl NoModel {
 
 /// Every target of one genus with its surface, built once and shared by the maps of that genus.
 pub fn targets_of_genus(genus: i64) -> Vec<(TargetSurface, Target)> {
-    let catalogue = Catalogue::shipped();
     let limits = TargetLimits {
         min_genus: genus,
         max_genus: genus,
         ..Default::default()
     };
-    let (targets, _) = crate::target::targets(catalogue, &limits);
-    let mut surfaces: Vec<TargetSurface> = Vec::new();
-    let mut out = Vec::new();
-    for t in targets {
-        let index = match surfaces
-            .iter()
-            .position(|s| s.base == t.base && s.chops_text() == t.chops)
-        {
-            Some(i) => i,
-            None => {
-                let (surface, _) = match target_by_id(catalogue, &t.id, &limits) {
-                    Ok(x) => x,
-                    Err(_) => continue,
-                };
-                surfaces.push(surface);
-                surfaces.len() - 1
-            }
-        };
-        out.push((index, t));
-    }
-    out.into_iter()
-        .map(|(i, t)| (surfaces[i].clone(), t))
+    crate::target::surface_targets(Catalogue::shipped(), &limits)
+        .into_iter()
+        .flat_map(|(surface, found)| found.targets.into_iter().map(move |t| (surface.clone(), t)))
         .collect()
 }
 

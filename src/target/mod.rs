@@ -374,12 +374,16 @@ impl Default for TargetLimits {
         TargetLimits {
             min_genus: 2,
             max_genus: 101,
-            max_base_flags: 1000,
+            // {3,6}_(10,0), whose 100 vertices chopped give genus 101: the largest base below it
+            max_base_flags: 1200,
             max_tiles_per_face: 200,
             region: RegionLimits {
                 max_regions: 1,
-                // enough to decide every candidate up to genus 101 (the hardest take ~10⁷)
-                max_steps: 50_000_000,
+                // All but ten of the library's 12 908 candidates to genus 101 decide within
+                // 1.9·10⁶ steps; those ten (on T44-8-0, T44-10-0 and T63-5-5, 20–24 cone points)
+                // take 3.7·10⁶ to over 5·10⁷ and are listed undecided at this budget, so the
+                // targets of one genus build in seconds (`regmap bench targets`).
+                max_steps: 2_000_000,
                 deadline: None,
             },
             mirror_steps: 20_000,
@@ -603,6 +607,21 @@ fn letters(mut n: usize) -> String {
 /// then chop order, then the wheels of those genera; and the candidate subgroups that stayed
 /// undecided.
 pub fn targets(catalogue: &Catalogue, limits: &TargetLimits) -> (Vec<Target>, Vec<Undecided>) {
+    let mut targets = Vec::new();
+    let mut undecided = Vec::new();
+    for (_, r) in surface_targets(catalogue, limits) {
+        targets.extend(r.targets);
+        undecided.extend(r.undecided);
+    }
+    (targets, undecided)
+}
+
+/// Every target surface whose genus is within the limits, with its targets, in the order of
+/// [`targets`]: each surface is built once, for callers that need the surface beside its targets.
+pub fn surface_targets(
+    catalogue: &Catalogue,
+    limits: &TargetLimits,
+) -> Vec<(TargetSurface, SurfaceTargets)> {
     let jobs: Vec<(MapRef<'_>, Chops)> = catalogue
         .entries
         .iter()
@@ -629,21 +648,18 @@ pub fn targets(catalogue: &Catalogue, limits: &TargetLimits) -> (Vec<Target>, Ve
         .filter(|&(n, r)| (limits.min_genus..=limits.max_genus).contains(&((n * r) as i64)))
         .collect();
     let doubled = jobs.par_iter().map(|&(map, chops)| {
-        let ts = TargetSurface::build(map, chops).expect("finite base groups enumerate");
-        targets_on(&ts, limits)
+        TargetSurface::build(map, chops).expect("finite base groups enumerate")
     });
     let wheeled = wheels.par_iter().map(|&(spokes, rings)| {
-        let ts = TargetSurface::wheel(spokes, rings).expect("dihedral groups enumerate");
-        targets_on(&ts, limits)
+        TargetSurface::wheel(spokes, rings).expect("dihedral groups enumerate")
     });
-    let results: Vec<SurfaceTargets> = doubled.chain(wheeled).collect();
-    let mut targets = Vec::new();
-    let mut undecided = Vec::new();
-    for r in results {
-        targets.extend(r.targets);
-        undecided.extend(r.undecided);
-    }
-    (targets, undecided)
+    doubled
+        .chain(wheeled)
+        .map(|ts| {
+            let found = targets_on(&ts, limits);
+            (ts, found)
+        })
+        .collect()
 }
 
 /// A target's id, `<base>+d/<chops>/<|H_T|><letters>` for a doubled base (e.g.

@@ -47,3 +47,17 @@ pub fn stdout_of(args: &[&str]) -> String {
 pub fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&stdout_of(args)).expect("valid JSON")
 }
+
+/// `count` indices below `len` from a small deterministic generator (xorshift), so a seeded
+/// sample is the same on every run.
+pub fn sample(count: usize, len: usize, seed: u64) -> Vec<usize> {
+    let mut x = seed;
+    (0..count)
+        .map(|_| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x % len as u64) as usize
+        })
+        .collect()
+}
