@@ -2,6 +2,7 @@
 //! and against facts GAP computed (tests/data/gap-facts-genus2-30.tsv).
 
 use rayon::prelude::*;
+use regmap::catalog::small::{MAX_HOSOHEDRON, MAX_TORUS_B};
 use regmap::catalog::{Catalogue, MapEntry, MapRef, Source};
 use regmap::regular::RegularMap;
 use std::collections::HashMap;
@@ -85,8 +86,9 @@ fn small_maps_have_the_flags_of_their_construction_and_genus_0_or_1() {
         .iter()
         .filter(|e| !matches!(e.source, Source::Conder { .. }))
         .collect();
-    // 5 Platonic, 23 hosohedra, 23 dihedra, 3 types × 8 sizes × 2 shapes of torus maps.
-    assert_eq!(small.len(), 5 + 23 + 23 + 48);
+    // 5 Platonic, the hosohedra and dihedra from n = 2, 3 types × b sizes × 2 shapes of torus maps
+    let (n, b) = (MAX_HOSOHEDRON as usize, MAX_TORUS_B as usize);
+    assert_eq!(small.len(), 5 + 2 * (n - 1) + 3 * b * 2);
     for e in small {
         let f = RegularMap::build(map(e)).unwrap().facts();
         assert_eq!(f.flags as u64, 2 * e.rotation_order, "{}", e.name);
