@@ -23,11 +23,10 @@ use crate::fabricate::report::FabricationReport;
 use crate::mapping::chiral::{Hand, chiral_candidates, in_hand};
 use crate::mapping::model::{
     Attempt, AttemptError, BuiltModel, LayoutScore, ModelError, ModelOptions, NoModel,
-    TargetProgress, build_candidates, ranked_layouts, targets_of_genus,
+    TargetOnSurface, TargetProgress, build_candidates, ranked_layouts, targets_of_genus,
 };
 use crate::mapping::{MappingError, SpaceModel};
 use crate::regular::MapFacts;
-use crate::target::{Target, TargetSurface};
 use crate::tolerance::DIVISOR_FLOOR;
 use crate::verify::ExpectedMap;
 use std::time::Instant;
@@ -63,7 +62,7 @@ pub struct Ranked {
 pub fn build_ranked(
     map: MapRef,
     options: ModelOptions,
-    targets: &[(TargetSurface, Target)],
+    targets: &[TargetOnSurface],
     progress: &dyn Fn(TargetProgress),
 ) -> Result<Ranked, NoModel> {
     if map.is_chiral() {
@@ -91,7 +90,7 @@ pub fn build_ranked(
 fn chiral_in_hand(
     map: MapRef,
     options: ModelOptions,
-    targets: &[(TargetSurface, Target)],
+    targets: &[TargetOnSurface],
     progress: &dyn Fn(TargetProgress),
 ) -> Result<Ranked, NoModel> {
     let found = chiral_candidates(map, options, targets, progress)?;
@@ -157,7 +156,7 @@ fn rank_by_clearance<T: Sync>(map: MapRef, models: Vec<(BuiltModel, T)>) -> Vec<
 pub fn build_on_some_target(
     map: MapRef,
     options: ModelOptions,
-    targets: &[(TargetSurface, Target)],
+    targets: &[TargetOnSurface],
 ) -> Result<(BuiltModel, Vec<Attempt>), NoModel> {
     let mut ranked = build_ranked(map, options, targets, &|_| {})?;
     Ok((ranked.models.swap_remove(0), ranked.attempts))
@@ -339,9 +338,7 @@ pub fn print_map(
 
 /// The targets a print's models come from: None for a map of genus 0 or 1 (its own tiling);
 /// every target of its genus, or the one named.
-fn targets_for(
-    request: &PrintRequest,
-) -> Result<Option<Vec<(TargetSurface, Target)>>, SelectionError> {
+fn targets_for(request: &PrintRequest) -> Result<Option<Vec<TargetOnSurface>>, SelectionError> {
     let map = request.map;
     match map.genus() {
         genus @ (0 | 1) => match request.target {
@@ -472,7 +469,7 @@ impl Printer<'_> {
         &mut self,
         mut kept: Printed,
         layouts: Vec<Layout>,
-        targets: Option<&[(TargetSurface, Target)]>,
+        targets: Option<&[TargetOnSurface]>,
     ) -> Result<Printed, SelectionError> {
         let mut layouts = layouts.into_iter();
         let Some(first) = layouts.next() else {
@@ -520,7 +517,7 @@ impl Printer<'_> {
         &mut self,
         best: &BuiltModel,
         rest: &mut Vec<Layout>,
-        targets: &[(TargetSurface, Target)],
+        targets: &[TargetOnSurface],
     ) {
         let started = Instant::now();
         let first_found = ModelOptions {

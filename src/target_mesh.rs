@@ -748,7 +748,7 @@ mod tests {
             ..Default::default()
         };
         // the spherical bases to 120 flags (the icosahedron; hosohedra and dihedra to n = 30)
-        // and the tori to 192; tests/target_meshes.rs samples the larger ones
+        // and the tori to 192; tests/it/target_meshes.rs samples the larger ones
         let names: Vec<&str> = Catalogue::shipped()
             .entries
             .iter()

@@ -7,10 +7,9 @@ use rayon::prelude::*;
 use regmap::align::{FailureReason, SearchLimits};
 use regmap::allowance::with_work;
 use regmap::catalog::{Catalogue, MapRef};
-use regmap::mapping::model::{Failure, ModelOptions, targets_of_genus};
+use regmap::mapping::model::{Failure, ModelOptions, TargetOnSurface, targets_of_genus};
 use regmap::regular::MapFacts;
 use regmap::selection::build_on_some_target;
-use regmap::target::{Target, TargetSurface};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::io::{BufRead, Write};
@@ -184,7 +183,7 @@ fn try_map(
     map: MapRef,
     (limits, max_radius): (SearchLimits, f64),
     allowance: Allowance,
-    targets: &[(TargetSurface, Target)],
+    targets: &[TargetOnSurface],
 ) -> SearchResult {
     let clock = Instant::now();
     let (p, q) = map.pq();
@@ -352,7 +351,7 @@ fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliEr
         // The targets of each genus, built once for all its maps.
         let mut genera: Vec<u32> = all.iter().map(|m| m.genus()).collect();
         genera.dedup();
-        let targets: HashMap<u32, Vec<(TargetSurface, Target)>> = genera
+        let targets: HashMap<u32, Vec<TargetOnSurface>> = genera
             .par_iter()
             .map(|&g| (g, targets_of_genus(g as i64)))
             .collect();

@@ -11,23 +11,24 @@
 
 use super::SpaceModel;
 use super::model::{
-    Attempt, AttemptError, BuiltModel, ModelError, ModelOptions, NoModel, TargetProgress,
-    build_with,
+    Attempt, AttemptError, BuiltModel, ModelError, ModelOptions, NoModel, TargetOnSurface,
+    TargetProgress, build_with,
 };
 use crate::align::matching::{TargetIndex, dart_matches};
 use crate::allowance::past;
 use crate::catalog::{Catalogue, MapRef};
 use crate::chiral::ChiralMap;
-use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
+use crate::target::{TargetLimits, target_by_id};
 use crate::verify::{ExpectedMap, Verification, verify_in_space};
+use std::sync::Arc;
 
 /// The targets of `candidates` that a subgroup of the chiral map's G⁺ matches, in the order they
 /// are tried: fewest cone points first, then largest H, then by id.
 pub fn matched_targets<'t>(
     map: &ChiralMap<'_>,
-    candidates: &'t [(TargetSurface, Target)],
-) -> Vec<&'t (TargetSurface, Target)> {
-    let fitting: Vec<&(TargetSurface, Target)> = candidates
+    candidates: &'t [TargetOnSurface],
+) -> Vec<&'t TargetOnSurface> {
+    let fitting: Vec<&TargetOnSurface> = candidates
         .iter()
         .filter(|(_, t)| t.genus == map.map.genus() as i64 && map.darts().is_multiple_of(t.h_order))
         .collect();
@@ -38,7 +39,7 @@ pub fn matched_targets<'t>(
         .collect();
     matched.sort_unstable();
     matched.dedup();
-    let mut out: Vec<&(TargetSurface, Target)> = matched.into_iter().map(|i| fitting[i]).collect();
+    let mut out: Vec<&TargetOnSurface> = matched.into_iter().map(|i| fitting[i]).collect();
     out.sort_by(|a, b| {
         (
             a.1.cone_orders.len(),
@@ -71,14 +72,12 @@ pub fn build_chiral_on_target(
     target_id: &str,
     options: ModelOptions,
 ) -> Result<ChiralModel, NoModel> {
-    let one =
-        target_by_id(Catalogue::shipped(), target_id, &TargetLimits::default()).map_err(|e| {
-            NoModel {
-                error: ModelError::Target(e),
-                attempts: Vec::new(),
-            }
+    let (surface, target) = target_by_id(Catalogue::shipped(), target_id, &TargetLimits::default())
+        .map_err(|e| NoModel {
+            error: ModelError::Target(e),
+            attempts: Vec::new(),
         })?;
-    Ok(build_chiral(map, options, &[one], &|_| {})?.0)
+    Ok(build_chiral(map, options, &[(Arc::new(surface), target)], &|_| {})?.0)
 }
 
 /// The first model of a chiral map on its matched targets, with the targets that failed before
@@ -86,7 +85,7 @@ pub fn build_chiral_on_target(
 pub fn build_chiral(
     map: MapRef,
     options: ModelOptions,
-    candidates: &[(TargetSurface, Target)],
+    candidates: &[TargetOnSurface],
     progress: &dyn Fn(TargetProgress),
 ) -> Result<(ChiralModel, Vec<Attempt>), NoModel> {
     let first = ModelOptions {
@@ -113,7 +112,7 @@ pub struct ChiralCandidates {
 pub fn chiral_candidates(
     map: MapRef,
     options: ModelOptions,
-    candidates: &[(TargetSurface, Target)],
+    candidates: &[TargetOnSurface],
     progress: &dyn Fn(TargetProgress),
 ) -> Result<ChiralCandidates, NoModel> {
     let chiral = ChiralMap::build(map).map_err(|e| NoModel {

@@ -19,6 +19,7 @@ use crate::tolerance::{LENGTH_KEY, RADIUS_SLACK, SAME_SCORE};
 use crate::verify::{ExpectedMap, verify};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 use std::time::Instant;
 use thiserror::Error;
 
@@ -745,8 +746,13 @@ impl NoModel {
     }
 }
 
-/// Every target of one genus with its surface, built once and shared by the maps of that genus.
-pub fn targets_of_genus(genus: i64) -> Vec<(TargetSurface, Target)> {
+/// A target with its surface, which the surface's other targets share.
+pub type TargetOnSurface = (Arc<TargetSurface>, Target);
+
+/// Every target of one genus with its surface, built once and shared by the maps of that genus
+/// and by the surface's targets (one surface carries tens of targets, and holds its base's
+/// flag group and tiles, so a copy per target multiplied a catalogue run's memory).
+pub fn targets_of_genus(genus: i64) -> Vec<TargetOnSurface> {
     let limits = TargetLimits {
         min_genus: genus,
         max_genus: genus,
@@ -754,7 +760,13 @@ pub fn targets_of_genus(genus: i64) -> Vec<(TargetSurface, Target)> {
     };
     crate::target::surface_targets(Catalogue::shipped(), &limits)
         .into_iter()
-        .flat_map(|(surface, found)| found.targets.into_iter().map(move |t| (surface.clone(), t)))
+        .flat_map(|(surface, found)| {
+            let surface = Arc::new(surface);
+            found
+                .targets
+                .into_iter()
+                .map(move |t| (Arc::clone(&surface), t))
+        })
         .collect()
 }
 
@@ -794,7 +806,7 @@ pub struct TargetProgress<'a> {
 pub fn build_candidates(
     map: MapRef,
     options: ModelOptions,
-    candidates: &[(TargetSurface, Target)],
+    candidates: &[TargetOnSurface],
     progress: &dyn Fn(TargetProgress),
 ) -> Result<Candidates, NoModel> {
     let fitting = fitting_targets(map, candidates);
@@ -843,12 +855,9 @@ pub fn build_candidates(
 }
 
 /// The targets of the map's genus whose |H| divides |G⁺|, largest H first (then by id).
-fn fitting_targets<'t>(
-    map: MapRef,
-    candidates: &'t [(TargetSurface, Target)],
-) -> Vec<&'t (TargetSurface, Target)> {
+fn fitting_targets<'t>(map: MapRef, candidates: &'t [TargetOnSurface]) -> Vec<&'t TargetOnSurface> {
     let order = map.entry.rotation_order as usize;
-    let mut fitting: Vec<&(TargetSurface, Target)> = candidates
+    let mut fitting: Vec<&TargetOnSurface> = candidates
         .iter()
         .filter(|(_, t)| t.genus == map.genus() as i64 && order.is_multiple_of(t.h_order))
         .collect();
@@ -988,7 +997,7 @@ impl Sweep<'_, '_> {
     /// returns those worth a later sweep.
     fn first<'t>(
         &self,
-        fitting: &[&'t (TargetSurface, Target)],
+        fitting: &[&'t TargetOnSurface],
         mut screen: Screen,
         sweeps: &SweepOptions,
         tally: &mut Tally,
@@ -1103,7 +1112,7 @@ mod tests {
     fn first_model(
         map: MapRef,
         options: ModelOptions,
-        targets: &[(TargetSurface, Target)],
+        targets: &[TargetOnSurface],
     ) -> Option<BuiltModel> {
         let mut found = build_candidates(map, options, targets, &|_| {}).ok()?;
         Some(found.models.swap_remove(0).built)

@@ -7,8 +7,7 @@ use regmap::regular::RegularMap;
 use regmap::target::{TargetLimits, target_by_id};
 use std::collections::HashMap;
 
-mod common;
-use common::{json, regmap};
+use crate::common::{json, regmap};
 
 #[test]
 fn match_lists_the_seed_target_of_r5_6_with_its_structure() {

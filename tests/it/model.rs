@@ -1,7 +1,6 @@
 //! `regmap model` end to end: every model the command writes is proved by `regmap verify`.
 
-mod common;
-use common::regmap;
+use crate::common::regmap;
 
 #[test]
 fn models_written_by_the_command_are_proved_by_verify() {

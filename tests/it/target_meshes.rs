@@ -3,9 +3,7 @@
 //! no two triangles crossing (parry3d); and above genus 10, to 101, the largest target surface and
 //! a seeded sample of the rest, meshed and checked the same way.
 
-mod common;
-
-use common::sample;
+use crate::common::sample;
 use regmap::catalog::Catalogue;
 use regmap::catalog::MapRef;
 use regmap::mesh::TriMesh;

@@ -12,8 +12,7 @@ fn scratch(tag: &str) -> PathBuf {
     dir
 }
 
-mod common;
-use common::regmap_in as regmap;
+use crate::common::regmap_in as regmap;
 
 /// Element names of an XML document, failing on any syntax error.
 fn element_names(path: &Path) -> Vec<String> {

@@ -2,8 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-mod common;
-use common::outcome as regmap;
+use crate::common::outcome as regmap;
 
 fn scratch(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("regmap-check-cli-{tag}-{}", std::process::id()));

@@ -1,5 +1,5 @@
 //! What the end-to-end tests share: the `regmap` binary run as a user runs it.
-// Each test crate includes this module and uses only some of it.
+// Each test module uses only some of it.
 #![allow(dead_code)]
 
 use std::path::Path;

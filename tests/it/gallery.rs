@@ -13,8 +13,7 @@ use std::time::{Duration, Instant};
 const CHROMIUM: &str = "/usr/bin/chromium";
 const ELEMENT: &str = "element-6066-11e4-a52e-4f735466cecf";
 
-mod common;
-use common::regmap;
+use crate::common::regmap;
 
 /// The browser and its driver; the test is ignored by default, and once asked for, missing ones
 /// fail it, since CI (.ci/run) installs them.

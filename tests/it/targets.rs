@@ -1,7 +1,6 @@
 //! End to end: `regmap targets` lists the seed's worked targets, as text and as JSON.
 
-mod common;
-use common::stdout_of as regmap;
+use crate::common::stdout_of as regmap;
 
 #[test]
 fn json_lists_the_tetrus_with_its_signature() {

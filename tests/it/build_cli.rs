@@ -1,7 +1,6 @@
 //! `regmap build` as a user runs it.
 
-mod common;
-use common::outcome as regmap;
+use crate::common::outcome as regmap;
 
 #[test]
 fn build_writes_the_print_folder() {

@@ -43,8 +43,7 @@ fn write_reference(name: &str, dir: &std::path::Path) -> std::path::PathBuf {
     path
 }
 
-mod common;
-use common::{regmap, sample};
+use crate::common::{regmap, sample};
 
 #[test]
 fn verify_command_proves_the_right_map_and_rejects_the_wrong_one() {

@@ -1,7 +1,6 @@
 //! `regmap search` end to end: shards joined by `--merge` give the single run's results.
 
-mod common;
-use common::regmap;
+use crate::common::regmap;
 
 fn results(path: &std::path::Path) -> Vec<serde_json::Value> {
     let mut v: Vec<serde_json::Value> =

@@ -613,8 +613,6 @@ fn a_search_that_ends_in_a_certificate_is_fixed_by_its_seed() {
 
 // ---- Shipped certificates, re-checked by the verifier alone ----
 
-mod common;
-
 /// The certificates in tests/data, each with the map it claims to realize.
 const SHIPPED: &[(&str, &str)] = &[
     ("R3.1", "tests/data/polyhedral-R3.1.json"),
@@ -632,7 +630,7 @@ fn shipped_certificates_are_proved_by_the_verifier_alone() {
             certificate::verify(&cert, &complex).unwrap_or_else(|e| panic!("{file}: {e}"));
         assert_eq!(summary.triangles, complex.triangles.len(), "{file}");
         assert!(summary.min_distance > 0.0, "{file}: {summary:?}");
-        let (code, out, err) = common::outcome(&["verify-polyhedral", file, "--map", name]);
+        let (code, out, err) = crate::common::outcome(&["verify-polyhedral", file, "--map", name]);
         assert_eq!(code, 0, "{file}: {err}");
         assert!(out.contains("proved"), "{out}");
     }
@@ -673,7 +671,7 @@ fn verify_polyhedral_exits_2_with_the_reason_for_bad_input() {
         ),
     ];
     for (args, reason) in cases {
-        let (code, _, err) = common::outcome(args);
+        let (code, _, err) = crate::common::outcome(args);
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(reason), "{args:?}: {err}");
     }
@@ -791,7 +789,7 @@ fn polyhedral_print_exits_2_naming_a_bad_certificate() {
     ];
     for (file, map, reason) in cases {
         let args = ["polyhedral-print", file, "--map", map, "--out", out];
-        let (code, _, err) = common::outcome(&args);
+        let (code, _, err) = crate::common::outcome(&args);
         assert_eq!(code, 2, "{file}: {err}");
         assert!(err.contains(file) && err.contains(reason), "{file}: {err}");
     }
@@ -799,7 +797,7 @@ fn polyhedral_print_exits_2_naming_a_bad_certificate() {
     // A good certificate prints into OUT/NAME-polyhedron with the files of `regmap build`.
     let args = ["polyhedral-print", r32, "--map", "R3.2"];
     let (code, stdout, err) =
-        common::outcome(&[&args[..], &["--profile", "preview", "--out", out]].concat());
+        crate::common::outcome(&[&args[..], &["--profile", "preview", "--out", out]].concat());
     assert_eq!(code, 1, "the checks fail (see above): {err}");
     assert!(stdout.contains("realizes R3.2: proved"), "{stdout}");
     let folder = std::path::Path::new(out).join("R3.2-polyhedron");

@@ -130,7 +130,7 @@ struct GapFacts {
 }
 
 fn gap_facts() -> HashMap<String, GapFacts> {
-    let text = include_str!("data/gap-facts-genus2-30.tsv");
+    let text = include_str!("../data/gap-facts-genus2-30.tsv");
     text.lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("name"))
         .map(|l| {

@@ -2,8 +2,7 @@
 
 use std::process::Command;
 
-mod common;
-use common::{json, regmap};
+use crate::common::{json, regmap};
 
 #[test]
 fn list_json_has_the_promised_fields_and_respects_filters() {
