@@ -7,6 +7,7 @@ use crate::decorated::{Colour, DecoratedSurface, EDGE_COLOUR};
 use crate::fabricate::drain::{self, Cavity, DrainAction, Drainage};
 use crate::fabricate::manifold::{Manifold, ManifoldError};
 use crate::fabricate::profile::{CavityPolicy, Profile, Style};
+use crate::mesh::inspect::intersecting_pairs;
 use crate::mesh::{TriMesh, UnionFind};
 use crate::tolerance::{LARGEST_SCALE, ROUNDING};
 use glam::DVec3;
@@ -290,12 +291,15 @@ impl Placed {
         };
         // In millimetres now: normals at the scale of the offset they carry.
         let normals = surface.mesh.normals_at_scale(profile.shell.thickness / 2.0);
-        let layers = Layers::offset(
-            &surface.mesh,
-            &normals,
-            reach.outward.unwrap_or(0.0),
-            reach.inward,
-        );
+        let layers = match style {
+            Style::Painted => Layers::paint(&surface, &normals, reach.inward),
+            _ => Layers::offset(
+                &surface.mesh,
+                &normals,
+                reach.outward.unwrap_or(0.0),
+                reach.inward,
+            ),
+        };
         Ok(Placed {
             surface,
             reach,
@@ -949,6 +953,42 @@ impl Layers {
         }
     }
 
+    /// The layers with both moves halved at the corners of every tile triangle that crosses
+    /// another of its tile, until no tile crosses itself ([`MOST_HALVINGS`] at most): where a
+    /// map edge turns sharply, or the surface bends across it, the walls of a tile and its
+    /// bottom can cross even where no triangle turns over and no two sheets come close.
+    pub fn uncrossed(mut self, surface: &DecoratedSurface) -> Layers {
+        for _ in 0..MOST_HALVINGS {
+            let crossing: BTreeSet<u32> = (0..surface.face_count() as u32)
+                .into_par_iter()
+                .map(|f| crossing_corners(surface, &self, f))
+                .collect::<Vec<_>>()
+                .into_iter()
+                .flatten()
+                .collect();
+            if crossing.is_empty() {
+                break;
+            }
+            for v in crossing {
+                let (v, p) = (v as usize, surface.mesh.positions[v as usize]);
+                self.top[v] = (p + self.top[v]) / 2.0;
+                self.bottom[v] = (p + self.bottom[v]) / 2.0;
+            }
+        }
+        self
+    }
+
+    /// The layers of a painted print: the top on the surface, the bottom `inner` in as a skin
+    /// of paint is ([`paint_offset`]), its tiles uncrossed ([`Layers::uncrossed`]).
+    pub fn paint(surface: &DecoratedSurface, normals: &[DVec3], inner: f64) -> Layers {
+        let mesh = &surface.mesh;
+        Layers {
+            top: unfolded_offset(mesh, normals, 0.0),
+            bottom: paint_offset(mesh, normals, -inner),
+        }
+        .uncrossed(surface)
+    }
+
     /// The surface's triangles on the top layer.
     pub fn top_mesh(&self, mesh: &TriMesh) -> TriMesh {
         TriMesh {
@@ -966,6 +1006,18 @@ impl Layers {
     }
 }
 
+/// The surface vertices at the corners of the triangles of face `face`'s tile that cross
+/// another triangle of it.
+fn crossing_corners(surface: &DecoratedSurface, layers: &Layers, face: u32) -> Vec<u32> {
+    let (mesh, source) = tile_with_sources(surface, layers, face);
+    let n = source.len();
+    intersecting_pairs(&mesh)
+        .into_iter()
+        .flat_map(|(i, j)| [i, j])
+        .flat_map(|t| mesh.triangles[t as usize].map(|k| source[k as usize % n]))
+        .collect()
+}
+
 /// Whether a triangle of the mesh faces the other way with its corners moved to `layer`.
 fn turned_over(mesh: &TriMesh, layer: &[DVec3], triangle: [u32; 3]) -> bool {
     let [a, b, c] = triangle.map(|v| mesh.positions[v as usize]);
@@ -979,7 +1031,32 @@ const MOST_HALVINGS: usize = 12;
 /// The mesh moved by `distance` along the normals, halving the move at the corners of every
 /// triangle it turns over until none is.
 fn unfolded_offset(mesh: &TriMesh, normals: &[DVec3], distance: f64) -> Vec<DVec3> {
-    let mut reach = vec![distance; mesh.positions.len()];
+    unturned(mesh, normals, vec![distance; mesh.positions.len()])
+}
+
+/// The mesh moved by `distance` as a skin of paint is: along normals that do not point through
+/// the vertex's own triangles ([`facing_normals`]), each vertex at most [`MEDIAL_FRACTION`] of
+/// its medial radius, so that neither two sheets of the layer cross nor a bend tighter than the
+/// move folds through itself; then as [`unfolded_offset`]. The paint's depth matters to no
+/// check, so it may thin where the surface is tight.
+fn paint_offset(mesh: &TriMesh, normals: &[DVec3], distance: f64) -> Vec<DVec3> {
+    if distance == 0.0 {
+        return unfolded_offset(mesh, normals, distance);
+    }
+    let normals = &facing_normals(mesh, normals);
+    let moves: Vec<DVec3> = normals.iter().map(|&n| n * distance).collect();
+    let radii = medial_radii(mesh, &moves, distance.abs() / MEDIAL_FRACTION);
+    // A vertex whose radius is the cap keeps the whole distance, bit for bit.
+    let reach: Vec<f64> = radii
+        .iter()
+        .map(|&r| distance * (MEDIAL_FRACTION * r / distance.abs()).min(1.0))
+        .collect();
+    unturned(mesh, normals, reach)
+}
+
+/// The mesh moved by `reach` along the normals, vertex by vertex, halving the move at the
+/// corners of every triangle it turns over until none is.
+fn unturned(mesh: &TriMesh, normals: &[DVec3], mut reach: Vec<f64>) -> Vec<DVec3> {
     let moved = |reach: &[f64]| -> Vec<DVec3> {
         mesh.positions
             .iter()
@@ -989,7 +1066,7 @@ fn unfolded_offset(mesh: &TriMesh, normals: &[DVec3], distance: f64) -> Vec<DVec
             .collect()
     };
     let mut layer = moved(&reach);
-    if distance == 0.0 {
+    if reach.iter().all(|&d| d == 0.0) {
         return layer;
     }
     for _ in 0..MOST_HALVINGS {
@@ -1014,9 +1091,142 @@ fn unfolded_offset(mesh: &TriMesh, normals: &[DVec3], distance: f64) -> Vec<DVec
     layer
 }
 
+/// The normals, each turned to its vertex's own triangles where it points through one of them
+/// (n · facet ≤ 0): a normal smoothed over a fold of the surface tighter than its scale can
+/// point back through the surface, and a layer moved along it crosses the surface at once,
+/// whatever the distance. Where the triangles' own normal points through one of them too, the
+/// vertex does not move (zero).
+fn facing_normals(mesh: &TriMesh, normals: &[DVec3]) -> Vec<DVec3> {
+    let own = mesh.vertex_normals();
+    let mut facets: Vec<Vec<DVec3>> = vec![Vec::new(); mesh.positions.len()];
+    for t in 0..mesh.triangles.len() {
+        let [a, b, c] = mesh.corners(t);
+        let facet = (b - a).cross(c - a).normalize_or_zero();
+        for v in mesh.triangles[t] {
+            facets[v as usize].push(facet);
+        }
+    }
+    // A degenerate triangle (zero facet) has no side to cross.
+    let faces = |n: DVec3, f: &[DVec3]| f.iter().all(|&x| x == DVec3::ZERO || n.dot(x) > 0.0);
+    normals
+        .iter()
+        .zip(&own)
+        .zip(&facets)
+        .map(|((&n, &o), f)| {
+            if faces(n, f) {
+                n
+            } else if faces(o, f) {
+                o
+            } else {
+                DVec3::ZERO
+            }
+        })
+        .collect()
+}
+
+/// How far a layer may move a vertex, as a fraction of its medial radius (see
+/// [`medial_radii`]): where two sheets of the surface pass a gap g apart the radii are about
+/// g/2, so the layers of both keep half the gap between them, and a bend of radius R, which an
+/// offset by R folds, is offset by R/2 at most.
+const MEDIAL_FRACTION: f64 = 0.5;
+
+/// The mesh's triangles binned by their bounding boxes in a grid of cubes of side `cell`, as
+/// (cell, triangle) sorted by cell.
+fn triangle_grid(mesh: &TriMesh, cell: f64) -> Vec<([i32; 3], u32)> {
+    let key = |x: DVec3| (x / cell).floor().as_ivec3().to_array();
+    let mut grid = Vec::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let c = tri.map(|v| mesh.positions[v as usize]);
+        let (lo, hi) = (key(c[0].min(c[1]).min(c[2])), key(c[0].max(c[1]).max(c[2])));
+        for x in lo[0]..=hi[0] {
+            for y in lo[1]..=hi[1] {
+                grid.extend((lo[2]..=hi[2]).map(|z| ([x, y, z], t as u32)));
+            }
+        }
+    }
+    grid.sort_unstable();
+    grid
+}
+
+/// For each vertex, the radius of the largest ball that touches the surface there on the side
+/// it moves to (`moves`, each a vertex's full move) and holds no point of the surface that
+/// faces back into it: no corner, nor the point nearest the vertex, of a triangle not at it
+/// whose outward side looks along the move (another sheet, or the far wall of a bend tighter
+/// than the move). Capped at `cap`: a point farther than 2·cap cannot bring the radius under
+/// it, so only triangles that near are looked at, binned in a grid of that size.
+fn medial_radii(mesh: &TriMesh, moves: &[DVec3], cap: f64) -> Vec<f64> {
+    let cell = 2.0 * cap;
+    let key = |x: DVec3| (x / cell).floor().as_ivec3().to_array();
+    let grid = triangle_grid(mesh, cell);
+    let facets: Vec<DVec3> = (0..mesh.triangles.len())
+        .map(|t| {
+            let [a, b, c] = mesh.corners(t);
+            (b - a).cross(c - a)
+        })
+        .collect();
+    (0..mesh.positions.len())
+        .into_par_iter()
+        .map_init(Vec::new, |near: &mut Vec<u32>, v| {
+            let (p, u) = (mesh.positions[v], moves[v].normalize_or_zero());
+            near.clear();
+            let (lo, hi) = (key(p - cell), key(p + cell));
+            for x in lo[0]..=hi[0] {
+                for y in lo[1]..=hi[1] {
+                    for z in lo[2]..=hi[2] {
+                        let c = [x, y, z];
+                        let start = grid.partition_point(|&(k, _)| k < c);
+                        let here = grid[start..].iter().take_while(|&&(k, _)| k == c);
+                        near.extend(here.map(|&(_, t)| t));
+                    }
+                }
+            }
+            near.sort_unstable();
+            near.dedup();
+            // The ball of radius r on p + u·r holds q when |q − p|² < 2r (q − p)·u.
+            let radius = |q: DVec3| {
+                let (d, s) = ((q - p).length_squared(), (q - p).dot(u));
+                if s > 0.0 {
+                    d / (2.0 * s)
+                } else {
+                    f64::INFINITY
+                }
+            };
+            let mut r = cap;
+            for &t in near.iter() {
+                let tri = mesh.triangles[t as usize];
+                // Only surface facing back across the move bounds the ball: the vertex's own
+                // sheet faces away from it, and its points lean across a normal smoothed at a
+                // coarser scale than the mesh (a sliver's corner a hair away gave radii of a
+                // thousandth of the move, and tiles pinched that thin changed genus).
+                if tri.contains(&(v as u32)) || facets[t as usize].dot(u) <= 0.0 {
+                    continue;
+                }
+                let c = tri.map(|w| mesh.positions[w as usize]);
+                let nearest = drain::closest_point_on_triangle(p, c);
+                r = c
+                    .iter()
+                    .chain([&nearest])
+                    .map(|&q| radius(q))
+                    .fold(r, f64::min);
+            }
+            r
+        })
+        .collect()
+}
+
 /// The tile of one map face: its triangles cut out along the map's edges, between the layers'
 /// top and bottom (reversed), closed by side walls.
 pub fn tile(surface: &DecoratedSurface, layers: &Layers, face: u32) -> TriMesh {
+    tile_with_sources(surface, layers, face).0
+}
+
+/// The tile of one map face (see [`tile`]) with the surface vertex of each tile vertex: the
+/// first half of its vertices lie on the top layer, the second half on the bottom one.
+fn tile_with_sources(
+    surface: &DecoratedSurface,
+    layers: &Layers,
+    face: u32,
+) -> (TriMesh, Vec<u32>) {
     let mesh = &surface.mesh;
     let tris: Vec<usize> = (0..mesh.triangles.len())
         .filter(|&t| surface.face_of_triangle[t] == face)
@@ -1091,7 +1301,7 @@ pub fn tile(surface: &DecoratedSurface, layers: &Layers, face: u32) -> TriMesh {
             out.triangles.push([v, u + n, v + n]);
         }
     }
-    out
+    (out, source)
 }
 
 #[cfg(test)]
@@ -1246,6 +1456,148 @@ mod tests {
                     ((*q - *p) + *n * small).length() < 1e-12 * size,
                     "{}",
                     surface.name
+                );
+            }
+        }
+    }
+
+    /// A closed slab [0, 10]² × [0, g]: top and bottom an n × n grid of squares, the sides one
+    /// strip each, outward facing. Vertex k·(n+1)² + (n+1)·j + i is (i, j) on the bottom (k = 0)
+    /// or the top (k = 1).
+    fn thin_slab(n: u32, g: f64) -> TriMesh {
+        let side = n + 1;
+        let at = |k: u32, i: u32, j: u32| k * side * side + side * j + i;
+        let mut mesh = TriMesh::default();
+        for k in 0..2 {
+            for j in 0..side {
+                for i in 0..side {
+                    let step = 10.0 / n as f64;
+                    mesh.positions
+                        .push(DVec3::new(i as f64 * step, j as f64 * step, k as f64 * g));
+                }
+            }
+        }
+        for j in 0..n {
+            for i in 0..n {
+                let [a, b, c, d] = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+                let t = |(x, y): (u32, u32)| at(1, x, y);
+                let u = |(x, y): (u32, u32)| at(0, x, y);
+                mesh.triangles
+                    .extend([[t(a), t(b), t(c)], [t(a), t(c), t(d)]]);
+                mesh.triangles
+                    .extend([[u(a), u(c), u(b)], [u(a), u(d), u(c)]]);
+            }
+        }
+        // The boundary loop, counter-clockwise seen from above.
+        let mut ring: Vec<(u32, u32)> = (0..n).map(|i| (i, 0)).collect();
+        ring.extend((0..n).map(|j| (n, j)));
+        ring.extend((0..n).map(|i| (n - i, n)));
+        ring.extend((0..n).map(|j| (0, n - j)));
+        for (k, &(ui, uj)) in ring.iter().enumerate() {
+            let (vi, vj) = ring[(k + 1) % ring.len()];
+            let (ub, vb, ut, vt) = (at(0, ui, uj), at(0, vi, vj), at(1, ui, uj), at(1, vi, vj));
+            mesh.triangles.extend([[ub, vb, vt], [ub, vt, ut]]);
+        }
+        mesh
+    }
+
+    /// Painted inward four times as far as a slab is thick, the layer keeps the slab's two sheets
+    /// apart (each moves at most a quarter of the way), stays inside it and crosses nowhere: a
+    /// move as far as asked, or halved only where a triangle turns over, puts the top sheet
+    /// below the bottom one.
+    #[test]
+    fn offset_layers_of_close_sheets_do_not_cross() {
+        let (n, g) = (20, 0.1);
+        let mesh = thin_slab(n, g);
+        let layer = paint_offset(&mesh, &mesh.vertex_normals(), -4.0 * g);
+        let sheet = |k: u32| k * (n + 1) * (n + 1)..(k + 1) * (n + 1) * (n + 1);
+        let lowest_top = sheet(1)
+            .map(|v| layer[v as usize].z)
+            .fold(f64::INFINITY, f64::min);
+        let highest_bottom = sheet(0).map(|v| layer[v as usize].z).fold(0.0, f64::max);
+        assert!(
+            lowest_top > highest_bottom,
+            "{lowest_top} ≤ {highest_bottom}"
+        );
+        let slack = 1e-12;
+        for p in &layer {
+            let inside = p.cmpge(DVec3::splat(-slack)).all()
+                && p.cmple(DVec3::new(10.0, 10.0, g) + slack).all();
+            assert!(inside, "{p} is outside the slab");
+        }
+        let moved = TriMesh {
+            positions: layer,
+            triangles: mesh.triangles.clone(),
+        };
+        assert_eq!(crate::mesh::inspect::self_intersections(&moved), 0);
+    }
+
+    /// The mesh with some edges split a hair (`hair`) from their smaller end, no two in one
+    /// triangle: slivers as cutting a surface along the map's edges leaves them.
+    fn with_slivers(mesh: &TriMesh, hair: f64) -> TriMesh {
+        let mut out = mesh.clone();
+        let mut owner: HashMap<(u32, u32), usize> = HashMap::new();
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            for c in 0..3 {
+                owner.insert((tri[c], tri[(c + 1) % 3]), t);
+            }
+        }
+        let mut used = vec![false; mesh.triangles.len()];
+        for t in 0..mesh.triangles.len() {
+            let [a, b, _] = mesh.triangles[t];
+            let Some(&t2) = owner.get(&(b, a)) else {
+                continue;
+            };
+            if used[t] || used[t2] {
+                continue;
+            }
+            (used[t], used[t2]) = (true, true);
+            let (near, far) = (a.min(b), a.max(b));
+            let (p, w) = (mesh.positions[near as usize], mesh.positions[far as usize]);
+            let q = out.positions.len() as u32;
+            out.positions.push(p + (w - p).normalize() * hair);
+            // Each triangle of the edge becomes two, with q on the edge.
+            for k in [t, t2] {
+                let tri = out.triangles[k];
+                let c = (0..3)
+                    .find(|&c| [a, b].contains(&tri[c]) && [a, b].contains(&tri[(c + 1) % 3]))
+                    .unwrap();
+                let (u, v, x) = (tri[c], tri[(c + 1) % 3], tri[(c + 2) % 3]);
+                out.triangles[k] = [u, q, x];
+                out.triangles.push([q, v, x]);
+            }
+        }
+        out
+    }
+
+    /// On smooth surfaces of one sheet cut with slivers, the paint keeps its whole depth at
+    /// every vertex the plain offset moves the whole way: only surface facing back into the
+    /// paint's side bounds it. Counted, the corner of a sliver a hair away, leaning across the
+    /// normal smoothed at the offset's scale, cut the depth to a thousandth (R7.1 at the preview
+    /// scale), and tiles pinched that thin changed genus.
+    #[test]
+    fn paint_keeps_its_depth_on_one_smooth_sheet() {
+        for surface in small_surfaces() {
+            let size = longest_side(&surface.mesh);
+            let mesh = &with_slivers(&surface.mesh, 1e-4 * size);
+            let normals = mesh.normals_at_scale(0.1 * size);
+            for fraction in [0.005, 0.02] {
+                let depth = fraction * size;
+                let plain = unfolded_offset(mesh, &normals, -depth);
+                let paint = paint_offset(mesh, &normals, -depth);
+                let full = |layer: &[DVec3], v: usize| {
+                    ((layer[v] - mesh.positions[v]).length() - depth).abs() < 1e-9 * size
+                };
+                let short: Vec<usize> = (0..mesh.positions.len())
+                    .filter(|&v| full(&plain, v) && !full(&paint, v))
+                    .collect();
+                assert!(
+                    short.is_empty(),
+                    "{} at {fraction} of its size: {} of {} vertices painted short, first {:?}",
+                    surface.name,
+                    short.len(),
+                    mesh.positions.len(),
+                    short.first()
                 );
             }
         }

@@ -233,38 +233,43 @@ pub fn segment_distance(p: DVec3, q: DVec3, r: DVec3, s: DVec3) -> f64 {
     crate::clearance::segment_distance(p, q, r, s).0
 }
 
-/// Closest distance from a point to a triangle (Ericson 5.1.5).
-pub fn point_triangle_distance(x: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
+/// Closest distance from a point to a triangle.
+pub fn point_triangle_distance(x: DVec3, tri: [DVec3; 3]) -> f64 {
+    (x - closest_point_on_triangle(x, tri)).length()
+}
+
+/// The point of a triangle nearest a point (Ericson 5.1.5).
+pub fn closest_point_on_triangle(x: DVec3, [a, b, c]: [DVec3; 3]) -> DVec3 {
     let (ab, ac, ax) = (b - a, c - a, x - a);
     let (d1, d2) = (ab.dot(ax), ac.dot(ax));
     if d1 <= 0.0 && d2 <= 0.0 {
-        return ax.length();
+        return a;
     }
     let bx = x - b;
     let (d3, d4) = (ab.dot(bx), ac.dot(bx));
     if d3 >= 0.0 && d4 <= d3 {
-        return bx.length();
+        return b;
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return (x - (a + ab * (d1 / (d1 - d3)))).length();
+        return a + ab * (d1 / (d1 - d3));
     }
     let cx = x - c;
     let (d5, d6) = (ab.dot(cx), ac.dot(cx));
     if d6 >= 0.0 && d5 <= d6 {
-        return cx.length();
+        return c;
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return (x - (a + ac * (d2 / (d2 - d6)))).length();
+        return a + ac * (d2 / (d2 - d6));
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
         let t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return (x - (b + (c - b) * t)).length();
+        return b + (c - b) * t;
     }
     let denom = 1.0 / (va + vb + vc);
-    (x - (a + ab * (vb * denom) + ac * (vc * denom))).length()
+    a + ab * (vb * denom) + ac * (vc * denom)
 }
 
 /// Closest distance between segment pq and a triangle: zero where the segment passes through it.
