@@ -249,6 +249,13 @@ struct Search<'a> {
     coset_seen: Vec<u32>,
     generation: u32,
     scratch_cosets: Vec<u32>,
+    /// The reachability walk's stack, kept between walks so no walk allocates.
+    scratch_stack: Vec<Element>,
+    /// Stamps of the frontier being built (per tile), so building one is linear in its size.
+    in_frontier: Vec<u32>,
+    frontier_generation: u32,
+    /// Frontier and next-layer buffers, one pair per layer depth in use, reused across layers.
+    layer_buffers: Vec<(Vec<Element>, Vec<Element>)>,
 }
 
 impl Search<'_> {
@@ -375,20 +382,24 @@ impl Search<'_> {
         if !self.enough_cosets_reachable(added) {
             return;
         }
-        let mut frontier = Vec::new();
+        let (mut frontier, mut next) = self.layer_buffers.pop().unwrap_or_default();
+        frontier.clear();
+        next.clear();
+        self.frontier_generation += 1;
         for &t in added {
             for &s in &self.surface.polygon.sides {
                 let x = self.surface.group.right(t, s);
                 if self.state[x as usize] == State::Open
                     && self.allowed[x as usize]
-                    && !frontier.contains(&x)
+                    && self.in_frontier[x as usize] != self.frontier_generation
                 {
+                    self.in_frontier[x as usize] = self.frontier_generation;
                     frontier.push(x);
                 }
             }
         }
-        let mut next = Vec::new();
         self.decide(&frontier, 0, &mut next);
+        self.layer_buffers.push((frontier, next));
     }
 
     /// Can the region still grow to every coset? Only open tiles reachable from the last layer
@@ -400,11 +411,27 @@ impl Search<'_> {
         }
         self.generation += 1;
         let generation = self.generation;
-        let mut stack: Vec<Element> = added.to_vec();
+        let mut stack = std::mem::take(&mut self.scratch_stack);
+        stack.clear();
+        stack.extend_from_slice(added);
         let mut cosets = 0;
         for &t in added {
             self.seen[t as usize] = generation;
         }
+        let enough = self.walk_to_cosets(&mut stack, missing, &mut cosets);
+        self.scratch_stack = stack;
+        enough
+    }
+
+    /// The walk of [`Search::enough_cosets_reachable`] from the tiles on `stack`: true as soon
+    /// as `missing` untaken cosets have been seen.
+    fn walk_to_cosets(
+        &mut self,
+        stack: &mut Vec<Element>,
+        missing: usize,
+        cosets: &mut usize,
+    ) -> bool {
+        let generation = self.generation;
         while let Some(t) = stack.pop() {
             for &s in &self.surface.polygon.sides {
                 let x = self.surface.group.right(t, s);
@@ -418,8 +445,8 @@ impl Search<'_> {
                 let coset = self.coset_of[x as usize] as usize;
                 if self.coset_seen[coset] != generation {
                     self.coset_seen[coset] = generation;
-                    cosets += 1;
-                    if cosets >= missing {
+                    *cosets += 1;
+                    if *cosets >= missing {
                         return true;
                     }
                 }
@@ -532,6 +559,10 @@ pub fn regions_where(
         coset_seen: vec![0; cosets.classes],
         generation: 0,
         scratch_cosets: Vec::new(),
+        scratch_stack: Vec::new(),
+        in_frontier: vec![0; n],
+        frontier_generation: 0,
+        layer_buffers: Vec::new(),
     };
     search.taken_at = search
         .cycles
