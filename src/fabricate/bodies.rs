@@ -958,22 +958,22 @@ impl Layers {
     /// map edge turns sharply, or the surface bends across it, the walls of a tile and its
     /// bottom can cross even where no triangle turns over and no two sheets come close.
     pub fn uncrossed(mut self, surface: &DecoratedSurface) -> Layers {
+        let mut faces: Vec<u32> = (0..surface.face_count() as u32).collect();
         for _ in 0..MOST_HALVINGS {
-            let crossing: BTreeSet<u32> = (0..surface.face_count() as u32)
-                .into_par_iter()
-                .map(|f| crossing_corners(surface, &self, f))
-                .collect::<Vec<_>>()
-                .into_iter()
-                .flatten()
+            let crossing: BTreeSet<u32> = faces
+                .par_iter()
+                .flat_map_iter(|&f| crossing_corners(surface, &self, f))
                 .collect();
             if crossing.is_empty() {
                 break;
             }
-            for v in crossing {
+            for &v in &crossing {
                 let (v, p) = (v as usize, surface.mesh.positions[v as usize]);
                 self.top[v] = (p + self.top[v]) / 2.0;
                 self.bottom[v] = (p + self.bottom[v]) / 2.0;
             }
+            // A tile is made of its face's vertices only: the others are as they were checked.
+            faces = faces_at(surface, &crossing);
         }
         self
     }
@@ -1004,6 +1004,16 @@ impl Layers {
             triangles: mesh.triangles.clone(),
         }
     }
+}
+
+/// The faces with a triangle at one of the vertices, in order.
+fn faces_at(surface: &DecoratedSurface, vertices: &BTreeSet<u32>) -> Vec<u32> {
+    let at = surface.mesh.triangles.iter().enumerate();
+    let faces: BTreeSet<u32> = at
+        .filter(|(_, tri)| tri.iter().any(|v| vertices.contains(v)))
+        .map(|(t, _)| surface.face_of_triangle[t])
+        .collect();
+    faces.into_iter().collect()
 }
 
 /// The surface vertices at the corners of the triangles of face `face`'s tile that cross
@@ -1099,11 +1109,9 @@ fn unturned(mesh: &TriMesh, normals: &[DVec3], mut reach: Vec<f64>) -> Vec<DVec3
 fn facing_normals(mesh: &TriMesh, normals: &[DVec3]) -> Vec<DVec3> {
     let own = mesh.vertex_normals();
     let mut facets: Vec<Vec<DVec3>> = vec![Vec::new(); mesh.positions.len()];
-    for t in 0..mesh.triangles.len() {
-        let [a, b, c] = mesh.corners(t);
-        let facet = (b - a).cross(c - a).normalize_or_zero();
-        for v in mesh.triangles[t] {
-            facets[v as usize].push(facet);
+    for (tri, facet) in mesh.triangles.iter().zip(mesh.facets()) {
+        for &v in tri {
+            facets[v as usize].push(facet.normalize_or_zero());
         }
     }
     // A degenerate triangle (zero facet) has no side to cross.
@@ -1158,12 +1166,7 @@ fn medial_radii(mesh: &TriMesh, moves: &[DVec3], cap: f64) -> Vec<f64> {
     let cell = 2.0 * cap;
     let key = |x: DVec3| (x / cell).floor().as_ivec3().to_array();
     let grid = triangle_grid(mesh, cell);
-    let facets: Vec<DVec3> = (0..mesh.triangles.len())
-        .map(|t| {
-            let [a, b, c] = mesh.corners(t);
-            (b - a).cross(c - a)
-        })
-        .collect();
+    let facets = mesh.facets();
     (0..mesh.positions.len())
         .into_par_iter()
         .map_init(Vec::new, |near: &mut Vec<u32>, v| {

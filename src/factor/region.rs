@@ -414,24 +414,19 @@ impl Search<'_> {
         let mut stack = std::mem::take(&mut self.scratch_stack);
         stack.clear();
         stack.extend_from_slice(added);
-        let mut cosets = 0;
         for &t in added {
             self.seen[t as usize] = generation;
         }
-        let enough = self.walk_to_cosets(&mut stack, missing, &mut cosets);
+        let enough = self.walk_to_cosets(&mut stack, missing);
         self.scratch_stack = stack;
         enough
     }
 
     /// The walk of [`Search::enough_cosets_reachable`] from the tiles on `stack`: true as soon
     /// as `missing` untaken cosets have been seen.
-    fn walk_to_cosets(
-        &mut self,
-        stack: &mut Vec<Element>,
-        missing: usize,
-        cosets: &mut usize,
-    ) -> bool {
+    fn walk_to_cosets(&mut self, stack: &mut Vec<Element>, missing: usize) -> bool {
         let generation = self.generation;
+        let mut cosets = 0;
         while let Some(t) = stack.pop() {
             for &s in &self.surface.polygon.sides {
                 let x = self.surface.group.right(t, s);
@@ -445,8 +440,8 @@ impl Search<'_> {
                 let coset = self.coset_of[x as usize] as usize;
                 if self.coset_seen[coset] != generation {
                     self.coset_seen[coset] = generation;
-                    *cosets += 1;
-                    if *cosets >= missing {
+                    cosets += 1;
+                    if cosets >= missing {
                         return true;
                     }
                 }

@@ -134,14 +134,23 @@ impl TriMesh {
     /// Area-weighted vertex normals (unit length; zero for unused vertices).
     pub fn vertex_normals(&self) -> Vec<DVec3> {
         let mut normals = vec![DVec3::ZERO; self.positions.len()];
-        for t in 0..self.triangles.len() {
-            let [a, b, c] = self.corners(t);
-            let n = (b - a).cross(c - a);
-            for v in self.triangles[t] {
+        for (tri, n) in self.triangles.iter().zip(self.facets()) {
+            for &v in tri {
                 normals[v as usize] += n;
             }
         }
         normals.into_iter().map(|n| n.normalize_or_zero()).collect()
+    }
+
+    /// Each triangle's normal scaled by twice its area, (b − a) × (c − a): outward for an
+    /// outward mesh, zero for a degenerate triangle.
+    pub fn facets(&self) -> Vec<DVec3> {
+        (0..self.triangles.len())
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                (b - a).cross(c - a)
+            })
+            .collect()
     }
 
     /// Vertex normals at a length scale: the area-weighted normal of every triangle meeting a
@@ -157,12 +166,7 @@ impl TriMesh {
                 around[v as usize].push(t as u32);
             }
         }
-        let facet: Vec<DVec3> = (0..self.triangles.len())
-            .map(|t| {
-                let [a, b, c] = self.corners(t);
-                (b - a).cross(c - a)
-            })
-            .collect();
+        let facet = self.facets();
         let (mut seen_vertex, mut seen_triangle) =
             (vec![usize::MAX; n], vec![usize::MAX; facet.len()]);
         let mut normals = Vec::with_capacity(n);
