@@ -13,7 +13,7 @@ use crate::tolerance::{LARGEST_SCALE, ROUNDING};
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap, HashSet};
 use std::f64::consts::TAU;
 use thiserror::Error;
 
@@ -267,6 +267,7 @@ struct Placed {
     /// Vertex normals at the scale of the offset they carry.
     normals: Vec<DVec3>,
     layers: Layers,
+    tiles: TileCuts,
 }
 
 impl Placed {
@@ -291,8 +292,9 @@ impl Placed {
         };
         // In millimetres now: normals at the scale of the offset they carry.
         let normals = surface.mesh.normals_at_scale(profile.shell.thickness / 2.0);
+        let tiles = TileCuts::new(&surface);
         let layers = match style {
-            Style::Painted => Layers::paint(&surface, &normals, reach.inward),
+            Style::Painted => Layers::paint(&surface, &tiles, &normals, reach.inward),
             _ => Layers::offset(
                 &surface.mesh,
                 &normals,
@@ -307,6 +309,7 @@ impl Placed {
             touches,
             normals,
             layers,
+            tiles,
         })
     }
 
@@ -460,7 +463,7 @@ impl ColourInput {
         let tiles: Vec<Manifold> = faces
             .iter()
             .map(|&f| {
-                let tile = tile(surface, &placed.layers, f);
+                let tile = placed.tiles.tile(&placed.layers, f);
                 Manifold::from_mesh(&tile).map_err(manifold_err(format!("the tile of face {f}")))
             })
             .collect::<Result<_, _>>()?;
@@ -957,12 +960,12 @@ impl Layers {
     /// another of its tile, until no tile crosses itself ([`MOST_HALVINGS`] at most): where a
     /// map edge turns sharply, or the surface bends across it, the walls of a tile and its
     /// bottom can cross even where no triangle turns over and no two sheets come close.
-    pub fn uncrossed(mut self, surface: &DecoratedSurface) -> Layers {
+    pub fn uncrossed(mut self, surface: &DecoratedSurface, tiles: &TileCuts) -> Layers {
         let mut faces: Vec<u32> = (0..surface.face_count() as u32).collect();
         for _ in 0..MOST_HALVINGS {
             let crossing: BTreeSet<u32> = faces
                 .par_iter()
-                .flat_map_iter(|&f| crossing_corners(surface, &self, f))
+                .flat_map_iter(|&f| crossing_corners(tiles, &self, f))
                 .collect();
             if crossing.is_empty() {
                 break;
@@ -980,13 +983,18 @@ impl Layers {
 
     /// The layers of a painted print: the top on the surface, the bottom `inner` in as a skin
     /// of paint is ([`paint_offset`]), its tiles uncrossed ([`Layers::uncrossed`]).
-    pub fn paint(surface: &DecoratedSurface, normals: &[DVec3], inner: f64) -> Layers {
+    pub fn paint(
+        surface: &DecoratedSurface,
+        tiles: &TileCuts,
+        normals: &[DVec3],
+        inner: f64,
+    ) -> Layers {
         let mesh = &surface.mesh;
         Layers {
             top: unfolded_offset(mesh, normals, 0.0),
             bottom: paint_offset(mesh, normals, -inner),
         }
-        .uncrossed(surface)
+        .uncrossed(surface, tiles)
     }
 
     /// The surface's triangles on the top layer.
@@ -1018,8 +1026,8 @@ fn faces_at(surface: &DecoratedSurface, vertices: &BTreeSet<u32>) -> Vec<u32> {
 
 /// The surface vertices at the corners of the triangles of face `face`'s tile that cross
 /// another triangle of it.
-fn crossing_corners(surface: &DecoratedSurface, layers: &Layers, face: u32) -> Vec<u32> {
-    let (mesh, source) = tile_with_sources(surface, layers, face);
+fn crossing_corners(tiles: &TileCuts, layers: &Layers, face: u32) -> Vec<u32> {
+    let (mesh, source) = tiles.tile_with_sources(layers, face);
     let n = source.len();
     intersecting_pairs(&mesh)
         .into_iter()
@@ -1217,94 +1225,129 @@ fn medial_radii(mesh: &TriMesh, moves: &[DVec3], cap: f64) -> Vec<f64> {
         .collect()
 }
 
-/// The tile of one map face: its triangles cut out along the map's edges, between the layers'
-/// top and bottom (reversed), closed by side walls.
-pub fn tile(surface: &DecoratedSurface, layers: &Layers, face: u32) -> TriMesh {
-    tile_with_sources(surface, layers, face).0
+/// Every map face's tile before it is placed between two layers, planned once per surface: a
+/// tile's vertices and sides depend only on which triangles it holds and where the map's edges
+/// cut, so every layer pair (each halving of [`Layers::uncrossed`], say) reuses them.
+pub struct TileCuts {
+    plans: Vec<TilePlan>,
 }
 
-/// The tile of one map face (see [`tile`]) with the surface vertex of each tile vertex: the
-/// first half of its vertices lie on the top layer, the second half on the bottom one.
-fn tile_with_sources(
-    surface: &DecoratedSurface,
-    layers: &Layers,
-    face: u32,
-) -> (TriMesh, Vec<u32>) {
-    let mesh = &surface.mesh;
-    let tris: Vec<usize> = (0..mesh.triangles.len())
-        .filter(|&t| surface.face_of_triangle[t] == face)
-        .collect();
-    let mut cut: BTreeSet<(u32, u32)> = BTreeSet::new();
-    for line in &surface.edges {
-        for w in line.windows(2) {
-            cut.insert((w[0].min(w[1]), w[0].max(w[1])));
+/// One face's tile over its own vertices: their surface vertices, its triangles, and its
+/// boundary sides (each a pair of tile vertices, in the face's triangle order).
+struct TilePlan {
+    source: Vec<u32>,
+    triangles: Vec<[u32; 3]>,
+    boundary: Vec<(u32, u32)>,
+}
+
+impl TileCuts {
+    /// Plans the tile of every face: its triangles (in triangle order) cut along the mesh edges
+    /// the map's edges run on.
+    pub fn new(surface: &DecoratedSurface) -> TileCuts {
+        let mut triangles_of_face = vec![Vec::new(); surface.face_count()];
+        for (t, &f) in surface.face_of_triangle.iter().enumerate() {
+            triangles_of_face[f as usize].push(t);
         }
+        let cut: HashSet<(u32, u32)> = surface
+            .edges
+            .iter()
+            .flat_map(|line| line.windows(2).map(|w| (w[0].min(w[1]), w[0].max(w[1]))))
+            .collect();
+        let plans = triangles_of_face
+            .par_iter()
+            .map(|tris| TilePlan::new(&surface.mesh, tris, &cut))
+            .collect();
+        TileCuts { plans }
     }
-    // Corners (local triangle k, corner c) are one tile vertex when joined across uncut edges.
-    let mut owner: HashMap<(u32, u32), (usize, usize)> = HashMap::new(); // directed edge → (k, c)
-    for (k, &t) in tris.iter().enumerate() {
-        let tri = mesh.triangles[t];
-        for c in 0..3 {
-            owner.insert((tri[c], tri[(c + 1) % 3]), (k, c));
+
+    /// The tile of one map face: its triangles cut out along the map's edges, between the
+    /// layers' top and bottom (reversed), closed by side walls.
+    pub fn tile(&self, layers: &Layers, face: u32) -> TriMesh {
+        self.tile_with_sources(layers, face).0
+    }
+
+    /// The tile of one map face (see [`TileCuts::tile`]) with the surface vertex of each tile
+    /// vertex: the first half of its vertices lie on the top layer, the second half on the
+    /// bottom one.
+    fn tile_with_sources(&self, layers: &Layers, face: u32) -> (TriMesh, &[u32]) {
+        let plan = &self.plans[face as usize];
+        let (source, n) = (&plan.source, plan.source.len() as u32);
+        let mut out = TriMesh::default();
+        out.positions
+            .extend(source.iter().map(|&v| layers.top[v as usize]));
+        out.positions
+            .extend(source.iter().map(|&v| layers.bottom[v as usize]));
+        for &[a, b, c] in &plan.triangles {
+            out.triangles.push([a, b, c]);
+            out.triangles.push([a + n, c + n, b + n]);
         }
-    }
-    let mut uf = UnionFind::new(3 * tris.len());
-    let mut boundary = Vec::new();
-    // In triangle order, not the map's: the side walls come out in the same order every run.
-    let corners = tris.iter().enumerate().flat_map(|(k, &t)| {
-        let tri = mesh.triangles[t];
-        (0..3).map(move |c| ((tri[c], tri[(c + 1) % 3]), (k, c)))
-    });
-    for ((u, v), (k, c)) in corners {
-        let uncut = !cut.contains(&(u.min(v), u.max(v)));
-        match owner.get(&(v, u)) {
-            Some(&(k2, c2)) if uncut => {
-                // Triangle k runs u→v from corner c; triangle k2 runs v→u from corner c2.
-                uf.union(3 * k + c, 3 * k2 + (c2 + 1) % 3); // u
-                uf.union(3 * k + (c + 1) % 3, 3 * k2 + c2); // v
+        // Each side wall is split along the diagonal from the top of its end with the smaller
+        // surface vertex to the bottom of the other, as the tile across it splits it: the two
+        // walls then coincide, with no sliver between them where the wall is not flat.
+        for &(u, v) in &plan.boundary {
+            if source[u as usize] < source[v as usize] {
+                out.triangles.push([v, u, v + n]);
+                out.triangles.push([u, u + n, v + n]);
+            } else {
+                out.triangles.push([v, u, u + n]);
+                out.triangles.push([v, u + n, v + n]);
             }
-            _ => boundary.push((k, c)),
+        }
+        (out, source)
+    }
+}
+
+impl TilePlan {
+    /// The tile of the triangles `tris`: corners (local triangle k, corner c) are one tile
+    /// vertex when joined across edges that are not cut.
+    fn new(mesh: &TriMesh, tris: &[usize], cut: &HashSet<(u32, u32)>) -> TilePlan {
+        let mut owner: HashMap<(u32, u32), (usize, usize)> = HashMap::new(); // directed edge → (k, c)
+        for (k, &t) in tris.iter().enumerate() {
+            let tri = mesh.triangles[t];
+            for c in 0..3 {
+                owner.insert((tri[c], tri[(c + 1) % 3]), (k, c));
+            }
+        }
+        let mut uf = UnionFind::new(3 * tris.len());
+        let mut boundary = Vec::new();
+        // In triangle order, not the map's: the side walls come out in the same order every run.
+        let corners = tris.iter().enumerate().flat_map(|(k, &t)| {
+            let tri = mesh.triangles[t];
+            (0..3).map(move |c| ((tri[c], tri[(c + 1) % 3]), (k, c)))
+        });
+        for ((u, v), (k, c)) in corners {
+            let uncut = !cut.contains(&(u.min(v), u.max(v)));
+            match owner.get(&(v, u)) {
+                Some(&(k2, c2)) if uncut => {
+                    // Triangle k runs u→v from corner c; triangle k2 runs v→u from corner c2.
+                    uf.union(3 * k + c, 3 * k2 + (c2 + 1) % 3); // u
+                    uf.union(3 * k + (c + 1) % 3, 3 * k2 + c2); // v
+                }
+                _ => boundary.push((k, c)),
+            }
+        }
+        let mut index: HashMap<usize, u32> = HashMap::new();
+        let mut source: Vec<u32> = Vec::new();
+        let mut vertex = |corner: usize, uf: &mut UnionFind, k: usize, c: usize| {
+            let root = uf.find(corner);
+            *index.entry(root).or_insert_with(|| {
+                source.push(mesh.triangles[tris[k]][c]);
+                source.len() as u32 - 1
+            })
+        };
+        let triangles: Vec<[u32; 3]> = (0..tris.len())
+            .map(|k| [0, 1, 2].map(|c| vertex(3 * k + c, &mut uf, k, c)))
+            .collect();
+        let boundary = boundary
+            .into_iter()
+            .map(|(k, c)| (triangles[k][c], triangles[k][(c + 1) % 3]))
+            .collect();
+        TilePlan {
+            source,
+            triangles,
+            boundary,
         }
     }
-    let mut index: HashMap<usize, u32> = HashMap::new();
-    let mut source: Vec<u32> = Vec::new();
-    let mut vertex = |corner: usize, uf: &mut UnionFind, k: usize, c: usize| {
-        let root = uf.find(corner);
-        *index.entry(root).or_insert_with(|| {
-            source.push(mesh.triangles[tris[k]][c]);
-            source.len() as u32 - 1
-        })
-    };
-    let local: Vec<[u32; 3]> = (0..tris.len())
-        .map(|k| [0, 1, 2].map(|c| vertex(3 * k + c, &mut uf, k, c)))
-        .collect();
-    let boundary: Vec<(u32, u32)> = boundary
-        .into_iter()
-        .map(|(k, c)| (local[k][c], local[k][(c + 1) % 3]))
-        .collect();
-    let n = source.len() as u32;
-    let mut out = TriMesh::default();
-    out.positions
-        .extend(source.iter().map(|&v| layers.top[v as usize]));
-    out.positions
-        .extend(source.iter().map(|&v| layers.bottom[v as usize]));
-    for &[a, b, c] in &local {
-        out.triangles.push([a, b, c]);
-        out.triangles.push([a + n, c + n, b + n]);
-    }
-    // Each side wall is split along the diagonal from the top of its end with the smaller
-    // surface vertex to the bottom of the other, as the tile across it splits it: the two walls
-    // then coincide, with no sliver between them where the wall is not flat.
-    for (u, v) in boundary {
-        if source[u as usize] < source[v as usize] {
-            out.triangles.push([v, u, v + n]);
-            out.triangles.push([u, u + n, v + n]);
-        } else {
-            out.triangles.push([v, u, u + n]);
-            out.triangles.push([v, u + n, v + n]);
-        }
-    }
-    (out, source)
 }
 
 #[cfg(test)]
@@ -1415,7 +1458,7 @@ mod tests {
         let s = DecoratedSurface::cube(3);
         let layers = Layers::offset(&s.mesh, &s.mesh.vertex_normals(), 0.05, 0.05);
         for f in 0..6 {
-            let c = tile(&s, &layers, f).check();
+            let c = TileCuts::new(&s).tile(&layers, f).check();
             assert!(c.is_closed_manifold(), "{c:?}");
             assert_eq!(c.genera(), vec![Some(0)]);
             assert!(c.volume > 0.0);
@@ -1616,9 +1659,8 @@ mod tests {
             let normals = mesh.normals_at_scale(0.05 * size);
             let layers = Layers::offset(mesh, &normals, 0.0, 0.03 * size);
             let faces = surface.face_of_triangle.iter().max().map_or(0, |&f| f + 1);
-            let tiles: f64 = (0..faces)
-                .map(|f| tile(&surface, &layers, f).volume())
-                .sum();
+            let cuts = TileCuts::new(&surface);
+            let tiles: f64 = (0..faces).map(|f| cuts.tile(&layers, f).volume()).sum();
             let whole = mesh.volume();
             let parts = tiles + layers.bottom_mesh(mesh).volume();
             assert!(

@@ -91,7 +91,7 @@ pub enum RegionDefect {
     NotDisk(i64),
 }
 
-/// Tile state during the search.
+/// Tile state during the search (tiles outside the allowed ones are left from the start).
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum State {
     Open,
@@ -229,7 +229,8 @@ struct Search<'a> {
     accept: &'a dyn Fn(&[Element]) -> bool,
     cycles: CornerCycles,
     coset_of: Vec<u32>,
-    allowed: Vec<bool>,
+    /// `neighbours[t * sides + j]`: the tile across side j of tile t, read once per walk step.
+    neighbours: Vec<Element>,
     needed: usize,
     state: Vec<State>,
     coset_taken: Vec<bool>,
@@ -244,11 +245,12 @@ struct Search<'a> {
     /// Runs of consecutive taken tiles around each point of each corner: a point whose taken
     /// tiles are one run of ≤ k is an arc whatever is blocked, so its 2k tiles need no scan.
     runs_at: Vec<Vec<u32>>,
-    /// Stamps of the reachability walk: per tile and per coset.
+    /// Stamps of the reachability walk: per tile and per coset (also read by the full-circle
+    /// test); and of a leaf's check, per point of each corner.
     seen: Vec<u32>,
     coset_seen: Vec<u32>,
+    point_seen: Vec<Vec<u32>>,
     generation: u32,
-    scratch_cosets: Vec<u32>,
     /// The reachability walk's stack, kept between walks so no walk allocates.
     scratch_stack: Vec<Element>,
     /// Stamps of the frontier being built (per tile), so building one is linear in its size.
@@ -258,7 +260,70 @@ struct Search<'a> {
     layer_buffers: Vec<(Vec<Element>, Vec<Element>)>,
 }
 
-impl Search<'_> {
+impl<'a> Search<'a> {
+    /// A search with nothing taken yet: tiles outside `allowed` left from the start.
+    fn new(
+        surface: &'a Surface,
+        h: &Subgroup,
+        allowed: Option<&[bool]>,
+        limits: RegionLimits,
+        accept: &'a dyn Fn(&[Element]) -> bool,
+    ) -> Search<'a> {
+        let n = surface.tiles();
+        let cosets = surface.group.right_cosets(h);
+        let state = match allowed {
+            None => vec![State::Open; n],
+            Some(a) => a
+                .iter()
+                .map(|&ok| if ok { State::Open } else { State::Left })
+                .collect(),
+        };
+        let neighbours = (0..n as Element)
+            .flat_map(|t| {
+                surface
+                    .polygon
+                    .sides
+                    .iter()
+                    .map(move |&s| surface.group.right(t, s))
+            })
+            .collect();
+        let mut search = Search {
+            surface,
+            accept,
+            cycles: CornerCycles::new(surface),
+            coset_of: cosets.class_of,
+            neighbours,
+            needed: cosets.classes,
+            state,
+            coset_taken: vec![false; cosets.classes],
+            taken: 0,
+            order: Vec::new(),
+            limits,
+            steps: 0,
+            aborted: false,
+            found: Vec::new(),
+            taken_at: Vec::new(),
+            runs_at: Vec::new(),
+            seen: vec![0; n],
+            coset_seen: vec![0; cosets.classes],
+            point_seen: Vec::new(),
+            generation: 0,
+            scratch_stack: Vec::new(),
+            in_frontier: vec![0; n],
+            frontier_generation: 0,
+            layer_buffers: Vec::new(),
+        };
+        search.taken_at = search
+            .cycles
+            .cycle
+            .iter()
+            .map(|c| vec![0; c.len()])
+            .collect();
+        search.runs_at = search.taken_at.clone();
+        search.point_seen = search.taken_at.clone();
+        search
+    }
+
     fn count_taken(&mut self, t: Element, delta: i32) {
         for c in 0..self.cycles.order.len() {
             let point = self.cycles.point[c][t as usize] as usize;
@@ -277,8 +342,13 @@ impl Search<'_> {
     fn blocked(&self, t: Element) -> bool {
         let s = self.state[t as usize];
         s == State::Left
-            || !self.allowed[t as usize]
             || (s == State::Open && self.coset_taken[self.coset_of[t as usize] as usize])
+    }
+
+    /// The tiles across the sides of tile t.
+    fn neighbours(&self, t: Element) -> &[Element] {
+        let sides = self.surface.polygon.sides.len();
+        &self.neighbours[t as usize * sides..(t as usize + 1) * sides]
     }
 
     /// Every point at tile t can still become convex.
@@ -286,9 +356,12 @@ impl Search<'_> {
         for c in 0..self.cycles.order.len() {
             let point = self.cycles.point[c][t as usize] as usize;
             // no taken tile, or one run of ≤ k, is an arc: only other points need a look
-            let taken = self.taken_at[c][point] as usize;
-            let one_arc =
-                taken == 0 || (self.runs_at[c][point] == 1 && taken <= self.cycles.order[c]);
+            let (taken, k) = (self.taken_at[c][point] as usize, self.cycles.order[c]);
+            let one_arc = taken == 0 || (self.runs_at[c][point] == 1 && taken <= k);
+            // past k tiles only the full circle is left, which a tile left out there rules out
+            if taken > k && self.state[t as usize] == State::Left {
+                return false;
+            }
             if !one_arc && !self.point_feasible(c, point) {
                 return false;
             }
@@ -305,24 +378,19 @@ impl Search<'_> {
             |i| self.state[around[i] as usize] == State::Taken,
             |i| self.blocked(around[i]),
         );
-        let mut feasible = fate != PointFate::Impossible;
-        if fate == PointFate::FullCircle {
-            // the full circle: the open tiles must lie in distinct untaken cosets
-            let mut cosets = std::mem::take(&mut self.scratch_cosets);
-            cosets.clear();
-            cosets.extend(
-                around
-                    .iter()
-                    .filter(|&&x| self.state[x as usize] == State::Open)
-                    .map(|&x| self.coset_of[x as usize]),
-            );
-            let before = cosets.len();
-            cosets.sort_unstable();
-            cosets.dedup();
-            feasible = cosets.len() == before;
-            self.scratch_cosets = cosets;
+        if fate != PointFate::FullCircle {
+            return fate == PointFate::Arc;
         }
-        feasible
+        // the full circle: the open tiles must lie in distinct untaken cosets
+        self.generation += 1;
+        let around = &self.cycles.cycle[c][point];
+        around
+            .iter()
+            .filter(|&&x| self.state[x as usize] == State::Open)
+            .all(|&x| {
+                let coset = self.coset_of[x as usize] as usize;
+                std::mem::replace(&mut self.coset_seen[coset], self.generation) != self.generation
+            })
     }
 
     fn decide(&mut self, frontier: &[Element], i: usize, added: &mut Vec<Element>) {
@@ -387,10 +455,9 @@ impl Search<'_> {
         next.clear();
         self.frontier_generation += 1;
         for &t in added {
-            for &s in &self.surface.polygon.sides {
-                let x = self.surface.group.right(t, s);
+            for j in 0..self.surface.polygon.sides.len() {
+                let x = self.neighbours(t)[j];
                 if self.state[x as usize] == State::Open
-                    && self.allowed[x as usize]
                     && self.in_frontier[x as usize] != self.frontier_generation
                 {
                     self.in_frontier[x as usize] = self.frontier_generation;
@@ -410,52 +477,86 @@ impl Search<'_> {
             return true;
         }
         self.generation += 1;
-        let generation = self.generation;
         let mut stack = std::mem::take(&mut self.scratch_stack);
         stack.clear();
         stack.extend_from_slice(added);
         for &t in added {
-            self.seen[t as usize] = generation;
+            self.seen[t as usize] = self.generation;
         }
         let enough = self.walk_to_cosets(&mut stack, missing);
         self.scratch_stack = stack;
         enough
     }
 
+    /// Stamps tile x seen in this walk: true when it is an open tile of an untaken coset (the
+    /// walk goes on through it), whose coset is counted the first time.
+    fn visit(&mut self, x: usize, cosets: &mut usize) -> bool {
+        let generation = self.generation;
+        // a tile of a taken coset is stamped too, so it is looked at once
+        if std::mem::replace(&mut self.seen[x], generation) == generation
+            || self.state[x] != State::Open
+        {
+            return false;
+        }
+        let coset = self.coset_of[x] as usize;
+        if self.coset_taken[coset] {
+            return false;
+        }
+        if std::mem::replace(&mut self.coset_seen[coset], generation) != generation {
+            *cosets += 1;
+        }
+        true
+    }
+
     /// The walk of [`Search::enough_cosets_reachable`] from the tiles on `stack`: true as soon
     /// as `missing` untaken cosets have been seen.
     fn walk_to_cosets(&mut self, stack: &mut Vec<Element>, missing: usize) -> bool {
-        let generation = self.generation;
+        let sides = self.surface.polygon.sides.len();
         let mut cosets = 0;
         while let Some(t) = stack.pop() {
-            for &s in &self.surface.polygon.sides {
-                let x = self.surface.group.right(t, s);
-                if self.seen[x as usize] == generation
-                    || self.state[x as usize] != State::Open
-                    || self.blocked(x)
-                {
-                    continue;
-                }
-                self.seen[x as usize] = generation;
-                let coset = self.coset_of[x as usize] as usize;
-                if self.coset_seen[coset] != generation {
-                    self.coset_seen[coset] = generation;
-                    cosets += 1;
+            for j in 0..sides {
+                let x = self.neighbours[t as usize * sides + j];
+                if self.visit(x as usize, &mut cosets) {
                     if cosets >= missing {
                         return true;
                     }
+                    stack.push(x);
                 }
-                stack.push(x);
             }
         }
         false
     }
 
-    /// The finished region, checked from scratch: every corner convex and χ = 1.
-    fn is_disk(&self) -> bool {
-        let inside: Vec<bool> = self.state.iter().map(|&s| s == State::Taken).collect();
-        convex_at_every_corner(&self.cycles, &self.order, &inside).is_ok()
-            && region_euler_characteristic(self.surface, &self.cycles, &self.order, &inside) == 1
+    /// The finished region is convex at every corner and χ = 1, read from the counts kept per
+    /// point (so a leaf costs the region's size, not the surface's): with nothing open, a
+    /// point's taken tiles are one arc of ≤ k tiles or all 2k.
+    fn is_disk(&mut self) -> bool {
+        self.generation += 1;
+        let generation = self.generation;
+        let mut points = 0i64;
+        for &t in &self.order {
+            for c in 0..self.cycles.order.len() {
+                let point = self.cycles.point[c][t as usize] as usize;
+                if std::mem::replace(&mut self.point_seen[c][point], generation) == generation {
+                    continue;
+                }
+                points += 1;
+                let (taken, k) = (self.taken_at[c][point] as usize, self.cycles.order[c]);
+                let arc = self.runs_at[c][point] == 1 && taken <= k;
+                if !arc && taken != 2 * k {
+                    return false;
+                }
+            }
+        }
+        let tiles = self.order.len();
+        let shared = self
+            .order
+            .iter()
+            .flat_map(|&t| self.neighbours(t))
+            .filter(|&&x| self.state[x as usize] == State::Taken)
+            .count();
+        let edges = tiles * self.surface.polygon.sides.len() - shared / 2;
+        points - edges as i64 + tiles as i64 == 1
     }
 }
 
@@ -530,43 +631,8 @@ pub fn regions_where(
     limits: RegionLimits,
     accept: &dyn Fn(&[Element]) -> bool,
 ) -> RegionSearch {
-    let n = surface.tiles();
-    let cosets = surface.group.right_cosets(h);
-    let allowed = allowed.map_or_else(|| vec![true; n], |a| a.to_vec());
-    let mut search = Search {
-        surface,
-        accept,
-        cycles: CornerCycles::new(surface),
-        coset_of: cosets.class_of,
-        allowed,
-        needed: cosets.classes,
-        state: vec![State::Open; n],
-        coset_taken: vec![false; cosets.classes],
-        taken: 0,
-        order: Vec::new(),
-        limits,
-        steps: 0,
-        aborted: false,
-        found: Vec::new(),
-        taken_at: Vec::new(),
-        runs_at: Vec::new(),
-        seen: vec![0; n],
-        coset_seen: vec![0; cosets.classes],
-        generation: 0,
-        scratch_cosets: Vec::new(),
-        scratch_stack: Vec::new(),
-        in_frontier: vec![0; n],
-        frontier_generation: 0,
-        layer_buffers: Vec::new(),
-    };
-    search.taken_at = search
-        .cycles
-        .cycle
-        .iter()
-        .map(|c| vec![0; c.len()])
-        .collect();
-    search.runs_at = search.taken_at.clone();
-    if search.allowed[IDENTITY as usize] {
+    let mut search = Search::new(surface, h, allowed, limits, accept);
+    if search.state[IDENTITY as usize] == State::Open {
         let mut added = Vec::new();
         search.decide(&[IDENTITY], 0, &mut added);
     }
@@ -635,8 +701,81 @@ pub fn check_region(
 
 #[cfg(test)]
 mod tests {
-    use super::arc_feasible;
+    use super::*;
+    use crate::catalog::{Catalogue, MapRef};
     use proptest::prelude::*;
+
+    /// A connected set of `size` tiles grown from tile 0 by seeded random steps across sides.
+    fn random_connected_tiles(surface: &Surface, size: usize, seed: u64) -> Vec<Element> {
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut tiles = vec![IDENTITY];
+        while tiles.len() < size {
+            let t = tiles[(next() % tiles.len() as u64) as usize];
+            let sides = &surface.polygon.sides;
+            let x = surface
+                .group
+                .right(t, sides[(next() % sides.len() as u64) as usize]);
+            if !tiles.contains(&x) {
+                tiles.push(x);
+            }
+        }
+        tiles
+    }
+
+    /// The search's leaf check, read from the counts it keeps per point, agrees with the
+    /// from-scratch check (convex at every corner, χ = 1) on random connected tile sets of the
+    /// maps of genus 2 and 3, and both answers occur.
+    #[test]
+    fn the_leaf_check_from_counts_agrees_with_the_check_from_scratch() {
+        let (mut disks, mut others) = (0, 0);
+        let maps = Catalogue::shipped()
+            .entries
+            .iter()
+            .filter(|e| (2..=3).contains(&e.genus));
+        for (m, entry) in maps.enumerate() {
+            let map = MapRef {
+                entry,
+                dual: false,
+                mirror: false,
+            };
+            let surface = Surface::regular(map).unwrap();
+            let trivial = surface.group.subgroup(&[]);
+            for seed in 0..40u64 {
+                let size = 1 + (seed as usize * 7 + m) % 16;
+                let tiles = random_connected_tiles(&surface, size, seed + 1000 * m as u64);
+                let accept = |_: &[Element]| true;
+                let limits = RegionLimits::default();
+                let mut search = Search::new(&surface, &trivial, None, limits, &accept);
+                for &t in &tiles {
+                    search.state[t as usize] = State::Taken;
+                    search.count_taken(t, 1);
+                    search.order.push(t);
+                }
+                let inside: Vec<bool> = search.state.iter().map(|&s| s == State::Taken).collect();
+                let cycles = &search.cycles;
+                let from_scratch = convex_at_every_corner(cycles, &tiles, &inside).is_ok()
+                    && region_euler_characteristic(&surface, cycles, &tiles, &inside) == 1;
+                assert_eq!(
+                    search.is_disk(),
+                    from_scratch,
+                    "{} tiles {tiles:?}",
+                    entry.name
+                );
+                *if from_scratch {
+                    &mut disks
+                } else {
+                    &mut others
+                } += 1;
+            }
+        }
+        assert!(disks > 0 && others > 0, "{disks} disks, {others} others");
+    }
 
     /// Brute force: some way of taking open tiles leaves one arc of ≤ k tiles, or the full circle.
     fn completable(taken: &[bool], blocked: &[bool], k: usize) -> bool {

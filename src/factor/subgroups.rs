@@ -68,11 +68,48 @@ struct Closure<'a> {
     words: Vec<Vec<u8>>,
     stamp: Vec<u32>,
     generation: u32,
+    /// The group the whole pool generates, sorted: every closure lies in it, and one with more
+    /// than half its elements is all of it (a proper subgroup has index ≥ 2), so such a closure
+    /// stops there instead of walking the rest.
+    ambient: Vec<Element>,
 }
 
-impl Closure<'_> {
+impl<'a> Closure<'a> {
+    fn new(group: &'a Group, pool: &[Element]) -> Closure<'a> {
+        let n = group.order();
+        let mut closure = Closure {
+            group,
+            words: (0..n as Element).map(|x| group.word(x).0).collect(),
+            stamp: vec![0; n],
+            generation: 0,
+            ambient: (0..n as Element).collect(),
+        };
+        // grown one pool element at a time, each only when it is not yet inside
+        let mut generators = Vec::new();
+        let mut inside = vec![IDENTITY];
+        for &z in pool {
+            if inside.binary_search(&z).is_err() {
+                generators.push(z);
+                inside = closure.elements(&generators, n).expect("within the group");
+            }
+        }
+        closure.ambient = inside;
+        closure
+    }
+
     /// The elements of <generators>, sorted; None once it outgrows `max_order`.
     fn elements(&mut self, generators: &[Element], max_order: usize) -> Option<Vec<Element>> {
+        let half = self.ambient.len() / 2;
+        if max_order <= half {
+            return self.walk(generators, max_order);
+        }
+        let found = self.walk(generators, half);
+        // past half the ambient group, the closure is all of it
+        found.or_else(|| (self.ambient.len() <= max_order).then(|| self.ambient.clone()))
+    }
+
+    /// The elements of <generators>, sorted, if there are at most `bound`.
+    fn walk(&mut self, generators: &[Element], bound: usize) -> Option<Vec<Element>> {
         self.generation += 1;
         let gen_words: Vec<&[u8]> = generators
             .iter()
@@ -89,7 +126,7 @@ impl Closure<'_> {
                 if self.stamp[y as usize] != self.generation {
                     self.stamp[y as usize] = self.generation;
                     elements.push(y);
-                    if elements.len() > max_order {
+                    if elements.len() > bound {
                         return None;
                     }
                 }
@@ -121,12 +158,7 @@ pub fn subgroup_classes(
                 .collect()
         })
         .collect();
-    let mut closure = Closure {
-        group,
-        words: (0..n as Element).map(|x| group.word(x).0).collect(),
-        stamp: vec![0; n],
-        generation: 0,
-    };
+    let mut closure = Closure::new(group, pool);
     let mut seen: HashSet<Vec<Element>> = HashSet::new();
     let mut found: Vec<Found> = Vec::new();
     let enter = |generators: Vec<Element>,

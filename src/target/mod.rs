@@ -425,18 +425,22 @@ pub fn targets_on(ts: &TargetSurface, limits: &TargetLimits) -> SurfaceTargets {
     let conjugators: Vec<Word> = [A, B, C].iter().map(|&s| Word(vec![s])).collect();
     let classes = subgroup_classes(group, &pool, &conjugators, SubgroupLimits::default());
     let outer = ts.outer_wall();
+    // one region search per candidate, in parallel: a genus's targets often wait on one surface
+    // with many candidates, and collect keeps the classes' order
+    let outcomes: Vec<Option<Result<Target, Undecided>>> = classes
+        .par_iter()
+        .filter_map(|class| {
+            let signature = candidate_signature(ts, class, limits)?;
+            Some(target_of(ts, class, signature, &outer, limits))
+        })
+        .collect();
+    let candidates = outcomes.len();
     let mut targets = Vec::new();
     let mut undecided = Vec::new();
-    let mut candidates = 0;
-    for class in classes {
-        let Some(signature) = candidate_signature(ts, &class, limits) else {
-            continue;
-        };
-        candidates += 1;
-        match target_of(ts, &class, signature, &outer, limits) {
-            Some(Ok(t)) => targets.push(t),
-            Some(Err(u)) => undecided.push(u),
-            None => {}
+    for outcome in outcomes.into_iter().flatten() {
+        match outcome {
+            Ok(t) => targets.push(t),
+            Err(u) => undecided.push(u),
         }
     }
     assign_ids(&mut targets);
