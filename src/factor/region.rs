@@ -178,8 +178,8 @@ fn point_fate_by(
     let (mut longest_gap, mut blocked_gaps, mut blocked_gap) = (0, 0, 0);
     let (mut gap, mut gap_blocked) = (0, false);
     // from the position after `start` round to `start` itself, so the last gap is closed too
-    for step in 1..=len {
-        let i = (start + step) % len;
+    // (two ranges, not a remainder per position: a division costs more than the rest of a step)
+    for i in (start + 1..len).chain(0..=start) {
         let is_blocked = blocked(i);
         blocked_total += is_blocked as usize;
         if !taken(i) {
@@ -333,7 +333,9 @@ impl<'a> Search<'a> {
             let around = &self.cycles.cycle[c][point];
             let (len, i) = (around.len(), self.cycles.position[c][t as usize] as usize);
             let taken = |j: usize| self.state[around[j] as usize] == State::Taken;
-            let joined = taken((i + len - 1) % len) as i32 + taken((i + 1) % len) as i32;
+            let before = if i == 0 { len - 1 } else { i - 1 };
+            let after = if i + 1 == len { 0 } else { i + 1 };
+            let joined = taken(before) as i32 + taken(after) as i32;
             let runs = &mut self.runs_at[c][point];
             *runs = (*runs as i32 + delta * (1 - joined)) as u32;
         }
