@@ -53,8 +53,8 @@ impl BoundingBox {
 }
 
 impl TriMesh {
-    /// The closed box with opposite corners lo and hi, outward facing (a test fixture).
-    #[cfg(test)]
+    /// The closed box with opposite corners lo and hi, outward facing (a test fixture, public for
+    /// tests/backends.rs).
     pub fn cuboid(lo: DVec3, hi: DVec3) -> TriMesh {
         let p = |i: u32| {
             DVec3::new(

@@ -224,6 +224,11 @@ enum Op {
 }
 
 /// One backend's solid.
+#[allow(
+    clippy::large_enum_variant,
+    reason = "the C API's solid is a handle; boxing the default backend's would cost every solid \
+              an allocation for the optional backend's sake"
+)]
 enum Solid {
     Rust(rust::Solid),
     #[cfg(feature = "manifold-c")]
@@ -289,7 +294,7 @@ impl Manifold {
             #[cfg(feature = "manifold-c")]
             Backend::C => Solid::C(c::Solid::from_gl(gl)),
             #[cfg(not(feature = "manifold-c"))]
-            Backend::C => unreachable!("set_backend refuses a backend that is not built in"),
+            Backend::C => panic!("{}", BackendUnavailable(backend)),
         };
         let solid = Manifold(solid);
         solid.status()?;
@@ -303,7 +308,7 @@ impl Manifold {
             #[cfg(feature = "manifold-c")]
             Backend::C => c::Solid::reserve_ids(n),
             #[cfg(not(feature = "manifold-c"))]
-            Backend::C => unreachable!("set_backend refuses a backend that is not built in"),
+            Backend::C => panic!("{}", BackendUnavailable(backend)),
         }
     }
 
@@ -322,8 +327,9 @@ impl Manifold {
         Manifold::from_mesh_in(backend(), mesh)
     }
 
-    /// [`Manifold::from_mesh`] with a named backend rather than the process's.
-    fn from_mesh_in(backend: Backend, mesh: &TriMesh) -> Result<Manifold, ManifoldError> {
+    /// [`Manifold::from_mesh`] on a backend picked explicitly, not the process's (for comparing
+    /// backends). Panics when that backend is not built in.
+    pub fn from_mesh_in(backend: Backend, mesh: &TriMesh) -> Result<Manifold, ManifoldError> {
         Manifold::from_gl(backend, &MeshGl::of_mesh(mesh, 0..mesh.triangles.len()))
     }
 
@@ -337,8 +343,9 @@ impl Manifold {
         Manifold::from_labelled_mesh_in(backend(), mesh, labels)
     }
 
-    /// [`Manifold::from_labelled_mesh`] with a named backend rather than the process's.
-    fn from_labelled_mesh_in(
+    /// [`Manifold::from_labelled_mesh`] on a backend picked explicitly, not the process's (for
+    /// comparing backends). Panics when that backend is not built in.
+    pub fn from_labelled_mesh_in(
         backend: Backend,
         mesh: &TriMesh,
         labels: &[u32],
@@ -367,14 +374,15 @@ impl Manifold {
         Manifold::sphere_in(backend(), centre, radius, segments)
     }
 
-    /// [`Manifold::sphere`] with a named backend rather than the process's.
-    fn sphere_in(backend: Backend, centre: DVec3, radius: f64, segments: u32) -> Manifold {
+    /// [`Manifold::sphere`] on a backend picked explicitly, not the process's (for comparing
+    /// backends). Panics when that backend is not built in.
+    pub fn sphere_in(backend: Backend, centre: DVec3, radius: f64, segments: u32) -> Manifold {
         let ball = match backend {
             Backend::Rust => Solid::Rust(rust::Solid::sphere(radius, segments)),
             #[cfg(feature = "manifold-c")]
             Backend::C => Solid::C(c::Solid::sphere(radius, segments)),
             #[cfg(not(feature = "manifold-c"))]
-            Backend::C => unreachable!("set_backend refuses a backend that is not built in"),
+            Backend::C => panic!("{}", BackendUnavailable(backend)),
         };
         Manifold(ball).translate(centre)
     }
@@ -471,6 +479,3 @@ impl Manifold {
         on_solid!(&self.0, s => s.to_gl()).into_mesh_out()
     }
 }
-
-#[cfg(test)]
-mod tests;

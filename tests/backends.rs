@@ -1,6 +1,15 @@
-//! The wrapper's guarantees, checked on every backend this binary was built with.
+//! The Manifold wrapper's guarantees (`regmap::fabricate::manifold`), checked on every backend
+//! built in: the rust backend alone by default, and the C API too when built with
+//! `--features manifold-c`, as CI does. A small test binary of its own (not a module of
+//! `tests/it`, nor the library's unit tests): building it builds the `regmap` binary from the
+//! same build of the library, so CI checks both backends and gets the binary its fabrication
+//! sets run with one compile of the library.
 
-use super::*;
+use glam::DVec3;
+use regmap::fabricate::manifold::{
+    Backend, BackendUnavailable, Manifold, ManifoldError, backend, set_backend,
+};
+use regmap::mesh::TriMesh;
 
 fn cube_mesh(lo: f64, hi: f64) -> TriMesh {
     TriMesh::cuboid(DVec3::splat(lo), DVec3::splat(hi))
