@@ -65,7 +65,11 @@ fn check_isomorphism(source: &Group, h: &[Element], target: &Group, g: &[Element
 }
 
 fn aligned_and_rebuilt(map: &str, target: Option<&str>) -> serde_json::Value {
-    let dir = std::env::temp_dir().join(format!("regmap-align-{}", std::process::id()));
+    // A folder per call: the tests share one process, and two of them call this at once, so a
+    // folder named by the process alone was removed under the other's feet.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("regmap-align-{}-{call}", std::process::id()));
     let svg = dir.join(format!("{}.svg", map.replace('\'', "-dual")));
     let svg_arg = svg.to_string_lossy().into_owned();
     let mut args = vec!["align", map, "--json", "--svg", &svg_arg];
