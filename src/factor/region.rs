@@ -705,24 +705,17 @@ pub fn check_region(
 mod tests {
     use super::*;
     use crate::catalog::{Catalogue, MapRef};
+    use crate::polyhedral::search::Random;
     use proptest::prelude::*;
 
     /// A connected set of `size` tiles grown from tile 0 by seeded random steps across sides.
     fn random_connected_tiles(surface: &Surface, size: usize, seed: u64) -> Vec<Element> {
-        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut random = Random(seed);
         let mut tiles = vec![IDENTITY];
         while tiles.len() < size {
-            let t = tiles[(next() % tiles.len() as u64) as usize];
+            let t = tiles[random.below(tiles.len())];
             let sides = &surface.polygon.sides;
-            let x = surface
-                .group
-                .right(t, sides[(next() % sides.len() as u64) as usize]);
+            let x = surface.group.right(t, sides[random.below(sides.len())]);
             if !tiles.contains(&x) {
                 tiles.push(x);
             }

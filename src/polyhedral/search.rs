@@ -161,8 +161,9 @@ fn key(a: u32, b: u32) -> [u32; 2] {
     [a.min(b), a.max(b)]
 }
 
-/// A small seeded generator (SplitMix64): the search needs reproducible, not strong, numbers.
-struct Random(u64);
+/// A small seeded generator (SplitMix64): the search needs reproducible, not strong, numbers
+/// (the region search's tests draw their random tile sets from it too).
+pub(crate) struct Random(pub(crate) u64);
 
 impl Random {
     fn next(&mut self) -> u64 {
@@ -178,7 +179,8 @@ impl Random {
         (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    fn below(&mut self, n: usize) -> usize {
+    /// Uniform in 0..n.
+    pub(crate) fn below(&mut self, n: usize) -> usize {
         (self.next() % n as u64) as usize
     }
 
