@@ -120,7 +120,7 @@ impl<'a> Regions<'a> {
     }
 
     /// The cone order of the point at corner c of tile t (see [`cone_order`]).
-    fn cone_order(&self, t: Element, c: usize) -> u32 {
+    pub(super) fn cone_order(&self, t: Element, c: usize) -> u32 {
         let known = &self.cone_orders[c][self.orbits[c].class_of[t as usize] as usize];
         if known.get() == 0 {
             known.set(cone_order(self.surface, self.h, t, c));
@@ -332,26 +332,42 @@ pub fn star_vector(
     boundary: &Boundary,
     start: usize,
 ) -> Option<(Vec<Element>, Vec<u32>)> {
-    let group = &surface.group;
-    let cones: Vec<usize> = (0..boundary.vertices.len())
-        .filter(|&i| boundary.vertices[i].cone_order > 1)
-        .collect();
-    if cones.is_empty() {
+    let copies = star_copies(boundary, start);
+    if copies.is_empty() {
         return None;
     }
-    let mut seen = Vec::new();
-    let mut rotations = Vec::new();
-    let mut orders = Vec::new();
-    for j in 0..cones.len() {
-        let v = &boundary.vertices[cones[(start + j) % cones.len()]];
-        if seen.contains(&v.orbit) {
-            continue;
-        }
-        seen.push(v.orbit);
-        orders.push(v.cone_order);
-        rotations.push(rotation(surface, v.tile, v.corner, v.cone_order));
-    }
+    let group = &surface.group;
+    let orders: Vec<u32> = copies
+        .iter()
+        .map(|&i| boundary.vertices[i].cone_order)
+        .collect();
+    let rotations: Vec<Element> = copies
+        .iter()
+        .map(|&i| {
+            let v = &boundary.vertices[i];
+            rotation(surface, v.tile, v.corner, v.cone_order)
+        })
+        .collect();
     let product = rotations.iter().fold(0, |x, &y| group.mul(x, y));
     let generated = group.subgroup(&rotations).order() == h.order();
     (product == 0 && generated).then_some((rotations, orders))
+}
+
+/// The boundary vertices [`star_vector`] turns about: the first copy of each cone point in
+/// counter-clockwise boundary order from boundary cone vertex `start`.
+pub fn star_copies(boundary: &Boundary, start: usize) -> Vec<usize> {
+    let cones: Vec<usize> = (0..boundary.vertices.len())
+        .filter(|&i| boundary.vertices[i].cone_order > 1)
+        .collect();
+    let mut seen = Vec::new();
+    let mut copies = Vec::new();
+    for j in 0..cones.len() {
+        let i = cones[(start + j) % cones.len()];
+        let v = &boundary.vertices[i];
+        if !seen.contains(&v.orbit) {
+            seen.push(v.orbit);
+            copies.push(i);
+        }
+    }
+    copies
 }

@@ -13,8 +13,10 @@
 use super::chain::{Chain, Regions, chain, star_vector};
 use super::cut::{CutLimits, cut_chains};
 use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align_on};
+use super::transport::own_vectors;
 use crate::allowance::{past, spend};
 use crate::factor::{RegionLimits, regions_where};
+use crate::geometry::Triangle;
 use crate::group::isomorphism::extend;
 use crate::group::{Element, Group, Subgroup};
 use crate::surface::Surface;
@@ -519,6 +521,94 @@ pub fn braid_to(
     }
 }
 
+/// [`braid_to`] onto whichever of the map's vectors `vs` (each with its orders) the walk meets
+/// first, in one walk for all: the walk's result, and which vector it met.
+pub fn braid_to_any(
+    source: &Group,
+    h: &[Element],
+    h_orders: &[u32],
+    target: &Group,
+    vs: &[(&[Element], &[u32])],
+    limits: WalkLimits,
+) -> (BraidSearch, Option<usize>) {
+    let mut sorted_h = h_orders.to_vec();
+    sorted_h.sort_unstable();
+    // The vectors by their orders, each with its neighbouring products' orders (kept by an
+    // isomorphism: a cheap test before extend).
+    let mut by_orders: HashMap<&[u32], Vec<(usize, Vec<u32>)>> = HashMap::new();
+    for (j, &(v, orders)) in vs.iter().enumerate() {
+        let mut sorted = orders.to_vec();
+        sorted.sort_unstable();
+        if v.len() == h.len() && sorted == sorted_h {
+            let pairs = v
+                .windows(2)
+                .map(|p| target.product_order(p[0], p[1]))
+                .collect();
+            by_orders.entry(orders).or_default().push((j, pairs));
+        }
+    }
+    if by_orders.is_empty() {
+        let walk = BraidSearch {
+            found: None,
+            states: 0,
+            exhausted: true,
+        };
+        return (walk, None);
+    }
+    let met = std::cell::Cell::new(None);
+    let meets = |group: &dyn Fn(Element, Element) -> u32,
+                 w: &[Element],
+                 elements: &[Element],
+                 orders: &[u32]| {
+        let Some(candidates) = by_orders.get(orders) else {
+            return false;
+        };
+        candidates.iter().any(|(j, pairs)| {
+            let hit = w
+                .windows(2)
+                .zip(pairs)
+                .all(|(p, &m)| group(p[0], p[1]) == m)
+                && extend(source, elements, target, vs[*j].0).is_ok();
+            if hit {
+                met.set(Some(*j));
+            }
+            hit
+        })
+    };
+    let walk = match Cayley::of(source, h) {
+        Some(table) => {
+            let start: Vec<Element> = h.iter().map(|x| table.number[x]).collect();
+            let order = |x, y| table.product_order(x, y);
+            let mut walk = walk_orbit_until(
+                &UpToConjugacy::new(&table),
+                &start,
+                h_orders,
+                limits,
+                |w, orders| {
+                    let elements: Vec<Element> =
+                        w.iter().map(|&i| table.elements[i as usize]).collect();
+                    meets(&order, w, &elements, orders)
+                },
+            );
+            // The walk found a conjugate of the braided vector: report the braided vector itself.
+            if let Some((w, orders, braid)) = &mut walk.found {
+                (*w, *orders) = (h.to_vec(), h_orders.to_vec());
+                for &mv in braid.iter() {
+                    braid_move(source, w, orders, mv.unsigned_abs() as usize - 1, mv < 0);
+                }
+            }
+            walk
+        }
+        None => {
+            let order = |x, y| source.product_order(x, y);
+            walk_orbit_until(source, h, h_orders, limits, |w, orders| {
+                meets(&order, w, w, orders)
+            })
+        }
+    };
+    (walk, met.get())
+}
+
 /// How far a braid walk goes: at most `states` vectors, and not past the deadline (read every
 /// 4096 states; the walk then stops neither found nor exhausted).
 #[derive(Clone, Copy, Debug)]
@@ -550,6 +640,23 @@ pub(super) fn walk_orbit<C: Conjugation>(
     limits: WalkLimits,
     extends: impl Fn(&[Element]) -> bool,
 ) -> BraidSearch {
+    walk_orbit_until(group, h, h_orders, limits, |w, orders| {
+        orders == v_orders
+            && w.windows(2)
+                .zip(v_pair_orders)
+                .all(|(p, &m)| group.product_order(p[0], p[1]) == m)
+            && extends(w)
+    })
+}
+
+/// Breadth first over the braid orbit of `h` until `accept` takes a vector (with its orders).
+fn walk_orbit_until<C: Conjugation>(
+    group: &C,
+    h: &[Element],
+    h_orders: &[u32],
+    limits: WalkLimits,
+    mut accept: impl FnMut(&[Element], &[u32]) -> bool,
+) -> BraidSearch {
     let (max_states, deadline) = (limits.states, limits.deadline);
     let n = h.len();
     // States flat, n entries each, with the move that reached them; a new vector is copied only
@@ -577,12 +684,7 @@ pub(super) fn walk_orbit<C: Conjugation>(
             &vectors[head * n..(head + 1) * n],
             &all_orders[head * n..(head + 1) * n],
         );
-        if orders == v_orders
-            && w.windows(2)
-                .zip(v_pair_orders)
-                .all(|(p, &m)| group.product_order(p[0], p[1]) == m)
-            && extends(w)
-        {
+        if accept(w, orders) {
             let mut braid = Vec::new();
             let mut at = head;
             while came_from[at].0 != usize::MAX {
@@ -908,31 +1010,72 @@ fn inequivalence_detail(classes: usize) -> String {
 }
 
 /// The map's proof vectors for each class of H_S met, computed once per map and shared by all
-/// the targets matched to the same class.
+/// the targets matched to the same class: its placed own vectors (`align::transport`), mirror
+/// images included, or where none could be placed, the standard vectors of its regions.
 pub struct MapProofs<'a> {
     surface: &'a Surface,
+    triangle: Triangle,
     /// Per class (its sorted elements): the vectors, each with its class profile.
-    by_class: HashMap<Vec<Element>, Vec<(ChainVector, ClassProfile)>>,
+    by_class: HashMap<Vec<Element>, Vec<(ProofVector, ClassProfile)>>,
 }
 
+/// A vector of H_S a proof compares with: its rotations and their orders.
+struct ProofVector {
+    rotations: Vec<Element>,
+    orders: Vec<u32>,
+}
+
+/// Cut chains of a class read for its placed own vectors in a proof: one standard vector per
+/// orientation of the action suffices, the rest only shorten the walks.
+const PROOF_CHAINS: usize = 1;
+
 impl<'a> MapProofs<'a> {
-    /// An empty cache of the map's vectors for `surface`.
-    pub fn new(surface: &'a Surface) -> Self {
+    /// An empty cache of the map's vectors for `surface`, the map's flag surface of a {p, q}
+    /// map.
+    pub fn new(surface: &'a Surface, p: u32, q: u32) -> Self {
         MapProofs {
             surface,
+            triangle: Triangle::new(p, q),
             by_class: HashMap::new(),
         }
     }
 
-    fn vectors(&mut self, h_s: &Subgroup, limits: &DriverLimits) -> &[(ChainVector, ClassProfile)] {
+    fn vectors(&mut self, h_s: &Subgroup, limits: &DriverLimits) -> &[(ProofVector, ClassProfile)] {
         let mut key = h_s.elements.clone();
         key.sort_unstable();
-        let surface = self.surface;
+        let (surface, triangle) = (self.surface, &self.triangle);
         self.by_class.entry(key).or_insert_with(|| {
-            proof_vectors(surface, h_s, None, limits)
+            let tiles = MapTiles::flags(&surface.group);
+            let cut = CutLimits {
+                max_regions: PROOF_CHAINS,
+                max_steps: limits.region_steps,
+                deadline: limits.search.deadline,
+            };
+            let placed: Vec<ProofVector> = own_vectors(surface, &tiles, triangle, h_s, cut)
+                .into_iter()
+                .map(|v| ProofVector {
+                    rotations: v.rotations,
+                    orders: v.orders,
+                })
+                .collect();
+            let vectors = if placed.is_empty() {
+                proof_vectors(surface, h_s, None, limits)
+                    .into_iter()
+                    .map(|v| ProofVector {
+                        rotations: v.rotations,
+                        orders: v.orders,
+                    })
+                    .collect()
+            } else {
+                placed
+            };
+            vectors
                 .into_iter()
                 .map(|v| {
-                    let profile = class_profile(&surface.group, h_s, &v.rotations);
+                    // A mirror image's rotations lie in a conjugate of H_S: classes in the
+                    // subgroup the vector generates.
+                    let generated = surface.group.subgroup(&v.rotations);
+                    let profile = class_profile(&surface.group, &generated, &v.rotations);
                     (v, profile)
                 })
                 .collect()
@@ -942,7 +1085,10 @@ impl<'a> MapProofs<'a> {
 
 /// Whether the braid orbits prove that H acts differently on the map and on the target, for
 /// every matching class of H_S — then no alignment exists and no search is needed. Returns the
-/// reason when proven.
+/// reason when proven. A class differs when the target's vector's orbit, walked to its end, meets
+/// none of the class's vectors (they include both orientations of the map's action where they
+/// could be placed: braids never reverse orientation, and the map may carry the target's action
+/// only mirrored).
 pub fn actions_differ(
     map: &mut MapProofs,
     subgroups: &[Subgroup],
@@ -961,23 +1107,29 @@ pub fn actions_differ(
     let map_group = &map.surface.group;
     let target_classes = class_profile(&ts.surface.group, &target.subgroup, &h0.rotations);
     let mut differs = |h_s: &Subgroup| {
-        map.vectors(h_s, limits).iter().any(|(mv, profile)| {
-            // Braids replace entries by conjugates in H and isomorphisms keep classes, so
-            // vectors whose entries' classes differ lie in different orbits: no walk needed.
-            if *profile != target_classes {
-                return true;
-            }
-            let walk = braid_to(
-                &ts.surface.group,
-                &h0.rotations,
-                &h0.orders,
-                map_group,
-                &mv.rotations,
-                &mv.orders,
-                limits.walk(),
-            );
-            walk.found.is_none() && walk.exhausted
-        })
+        let vectors = map.vectors(h_s, limits);
+        if vectors.is_empty() {
+            return false;
+        }
+        // Braids replace entries by conjugates in H and isomorphisms keep classes, so vectors
+        // whose entries' classes differ lie in different orbits: no walk needed.
+        let aims: Vec<(&[Element], &[u32])> = vectors
+            .iter()
+            .filter(|(_, profile)| *profile == target_classes)
+            .map(|(v, _)| (&v.rotations[..], &v.orders[..]))
+            .collect();
+        if aims.is_empty() {
+            return true;
+        }
+        let (walk, _) = braid_to_any(
+            &ts.surface.group,
+            &h0.rotations,
+            &h0.orders,
+            map_group,
+            &aims,
+            limits.walk(),
+        );
+        walk.found.is_none() && walk.exhausted
     };
     (!subgroups.is_empty() && subgroups.iter().all(&mut differs))
         .then(|| inequivalence_detail(subgroups.len()))

@@ -6,6 +6,7 @@ pub mod cut;
 pub mod driver;
 pub mod matching;
 pub mod search;
+pub mod transport;
 
 pub use search::{
     AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, Tiling, align, align_in,

@@ -125,6 +125,27 @@ pub struct Alignment {
     pub isomorphism: Isomorphism,
     /// How far the search had got when this alignment was found.
     pub stats: SearchStats,
+    /// How the cone points were found: searched for, or transported along a braid.
+    pub found_by: FoundBy,
+}
+
+/// How an alignment's cone points were found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FoundBy {
+    /// The depth-first search over tiling corners (this module).
+    Search,
+    /// The map's own chain moved along a braid ([`super::transport`]).
+    Transport,
+}
+
+impl std::fmt::Display for FoundBy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            FoundBy::Search => "search",
+            FoundBy::Transport => "transport",
+        })
+    }
 }
 
 impl Alignment {
@@ -411,7 +432,7 @@ pub(super) fn corners_reached(
 }
 
 /// The counter-clockwise rotation by 2π/m about a corner, as an isometry and as π of it.
-fn corner_rotation(
+pub(super) fn corner_rotation(
     tiles: &MapTiles,
     geometry: Geometry,
     c: &CornerPoint,
@@ -514,7 +535,7 @@ impl ImageIndex {
 }
 
 /// The fixed point inside the disk of an elliptic orientation-preserving isometry, if it is one.
-fn elliptic_fixed_point(y: &Isometry) -> Option<Complex> {
+pub(super) fn elliptic_fixed_point(y: &Isometry) -> Option<Complex> {
     if y.is_reflection() || y.geometry != Geometry::Hyperbolic {
         return None;
     }
@@ -617,7 +638,7 @@ impl ConvexChain {
 
 /// Whether the polygon (Poincaré disk) is convex, simple and counter-clockwise, as its Klein
 /// image is.
-fn is_convex(polygon: &[Complex]) -> bool {
+pub(super) fn is_convex(polygon: &[Complex]) -> bool {
     let klein: Vec<(f64, f64)> = polygon.iter().map(|&z| klein(z)).collect();
     let n = klein.len();
     if n < 3 {
@@ -838,6 +859,7 @@ pub fn align_many(
                     polygon: polygon.iter().map(|z| [z.re, z.im]).collect(),
                     isomorphism,
                     stats: at,
+                    found_by: FoundBy::Search,
                 }
             })
             .collect());
@@ -986,14 +1008,8 @@ impl Search<'_> {
             .map(|c| self.candidates[c.0].point)
             .chain(std::iter::once(fixed))
             .collect();
-        let mut prefix = Isometry::identity(geometry);
-        let mut primed = Vec::new();
-        for (chosen, &point) in self.chosen.iter().zip(&points[1..n - 1]) {
-            prefix = prefix.compose(&chosen.1);
-            primed.push(prefix.apply(point));
-        }
-        let mut polygon = points.clone();
-        polygon.extend(primed.iter().rev());
+        let rotations: Vec<Isometry> = self.chosen.iter().map(|c| c.1).collect();
+        let polygon = chain_polygon(geometry, &points, &rotations);
         if !is_convex(&polygon) {
             self.stats.not_convex += 1;
             return;
@@ -1014,10 +1030,26 @@ impl Search<'_> {
                     .zip(&self.target.orders)
                     .map(|(c, &m)| {
                         let corner = &self.candidates[c.0];
-                        self.placed(corner.point, m, corner.kind, c.2, c.1)
+                        placed_cone(
+                            self.tiles,
+                            self.triangle.geometry,
+                            corner.point,
+                            m,
+                            corner.kind,
+                            c.2,
+                            c.1,
+                        )
                     })
                     .collect();
-                cones.push(self.placed(fixed, m, corner.kind, element, y));
+                cones.push(placed_cone(
+                    self.tiles,
+                    self.triangle.geometry,
+                    fixed,
+                    m,
+                    corner.kind,
+                    element,
+                    y,
+                ));
                 if self.found.is_empty() {
                     let more = self.stats.nodes.max(MORE_ALIGNMENTS_NODES);
                     self.node_cap = self.stats.nodes.saturating_add(more);
@@ -1028,47 +1060,75 @@ impl Search<'_> {
         }
     }
 
-    fn placed(
-        &self,
-        z: Complex,
-        m: u32,
-        kind: Corner,
-        e: Element,
-        rotation: Isometry,
-    ) -> PlacedCone {
-        PlacedCone {
-            position: [z.re, z.im],
-            distance: self.triangle.geometry.distance(Complex::ZERO, z),
-            order: m,
-            corner: kind.letter(),
-            image: if self.tiles.is_chiral() {
-                crate::chiral::column_word(&self.group.word(e))
-            } else {
-                self.group.word(e).to_string()
-            },
-            element: e,
-            rotation,
-        }
-    }
-
     /// The tiling corner at a point (by point location), if the point is one.
     fn corner_at(&self, z: Complex) -> Option<CornerPoint> {
-        let location = locate(self.triangle, z)?;
-        let orders = [self.triangle.p, self.triangle.q, 2];
-        let corners = self.triangle.corners();
-        let geometry = self.triangle.geometry;
-        let kind = Corner::ALL
-            .into_iter()
-            .find(|k| geometry.distance(location.base_point, corners[k.index()]) < 1e-6)?;
-        Some(CornerPoint {
-            point: z,
-            kind,
-            order: orders[kind.index()],
-            flag: self.tiles.walk(0, &location.word.0),
-            transform: location.transform,
-            distance: geometry.distance(Complex::ZERO, z),
-        })
+        corner_at(self.tiles, self.triangle, z)
     }
+}
+
+/// The chain polygon B₁ … B_n B′_(n−1) … B′₂ of cone points B_k with rotations y_k, where
+/// B′_k = (y₁⋯y_(k−1))(B_k); only y₁ … y_(n−2) are read.
+pub(super) fn chain_polygon(
+    geometry: Geometry,
+    points: &[Complex],
+    rotations: &[Isometry],
+) -> Vec<Complex> {
+    let n = points.len();
+    let mut prefix = Isometry::identity(geometry);
+    let mut primed = Vec::new();
+    for (y, &point) in rotations.iter().zip(&points[1..n.saturating_sub(1)]) {
+        prefix = prefix.compose(y);
+        primed.push(prefix.apply(point));
+    }
+    let mut polygon = points.to_vec();
+    polygon.extend(primed.iter().rev());
+    polygon
+}
+
+/// A cone point as an alignment reports it: at z, of order m on a corner of `kind`, turned by
+/// `rotation`, whose image in the map's group is e.
+pub(super) fn placed_cone(
+    tiles: &MapTiles,
+    geometry: Geometry,
+    z: Complex,
+    m: u32,
+    kind: Corner,
+    e: Element,
+    rotation: Isometry,
+) -> PlacedCone {
+    let group = tiles.rotations();
+    PlacedCone {
+        position: [z.re, z.im],
+        distance: geometry.distance(Complex::ZERO, z),
+        order: m,
+        corner: kind.letter(),
+        image: if tiles.is_chiral() {
+            crate::chiral::column_word(&group.word(e))
+        } else {
+            group.word(e).to_string()
+        },
+        element: e,
+        rotation,
+    }
+}
+
+/// The tiling corner at a point (by point location), if the point is one; its `point` is z.
+pub(super) fn corner_at(tiles: &MapTiles, triangle: &Triangle, z: Complex) -> Option<CornerPoint> {
+    let location = locate(triangle, z)?;
+    let orders = [triangle.p, triangle.q, 2];
+    let corners = triangle.corners();
+    let geometry = triangle.geometry;
+    let kind = Corner::ALL
+        .into_iter()
+        .find(|k| geometry.distance(location.base_point, corners[k.index()]) < 1e-6)?;
+    Some(CornerPoint {
+        point: z,
+        kind,
+        order: orders[kind.index()],
+        flag: tiles.walk(0, &location.word.0),
+        transform: location.transform,
+        distance: geometry.distance(Complex::ZERO, z),
+    })
 }
 
 #[cfg(test)]

@@ -202,6 +202,7 @@ use crate::align::driver::{
 };
 use crate::align::matching::{TargetIndex, genus_zero_classes, matches};
 use crate::catalog::MapRef;
+use crate::group::Subgroup;
 use crate::surface::Surface;
 
 /// Aligns a map on its matches (one target when given) and checks the proof and the tiling.
@@ -651,4 +652,107 @@ fn braid_walks_up_to_conjugacy_reach_the_same_vectors_in_fewer_states() {
         compared += 1;
     });
     assert!(compared > 10, "only {compared} walks compared");
+}
+
+/// The own vectors of every genus-0 subgroup H of the maps up to genus `max_genus` (and their
+/// duals): per map, its surface, and per class its subgroup and placed vectors.
+fn own_vectors_up_to(
+    max_genus: u32,
+    mut each: impl FnMut(MapRef, &Surface, &Subgroup, &[super::transport::OwnVector]),
+) {
+    use super::cut::CutLimits;
+    use super::transport::own_vectors;
+    use crate::geometry::Triangle;
+    use crate::tiles::MapTiles;
+    for map in maps_up_to(max_genus) {
+        let surface = Surface::regular(map).unwrap();
+        let (p, q) = map.pq();
+        let triangle = Triangle::new(p, q);
+        let tiles = MapTiles::flags(&surface.group);
+        let whole = surface.tiles() / 2;
+        for (class, _) in genus_zero_classes(&surface, whole) {
+            let limits = CutLimits {
+                max_regions: 1,
+                ..Default::default()
+            };
+            let own = own_vectors(&surface, &tiles, &triangle, &class.subgroup, limits);
+            each(map, &surface, &class.subgroup, &own);
+        }
+    }
+}
+
+#[test]
+fn every_own_vector_is_a_standard_vector_of_its_subgroup_or_of_its_mirror_image() {
+    let mut vectors = 0;
+    own_vectors_up_to(3, |map, surface, h, own| {
+        let g = &surface.group;
+        assert!(
+            !own.is_empty(),
+            "{}: |H| = {}: no own vector",
+            map.name(),
+            h.order()
+        );
+        for v in own {
+            assert_eq!(v.rotations.iter().fold(0, |x, &y| g.mul(x, y)), 0);
+            assert_eq!(
+                g.subgroup(&v.rotations).order(),
+                h.order(),
+                "{}",
+                map.name()
+            );
+            // In H_S, or for a mirror image in its conjugate by the mirror a.
+            let a = g.eval(&Word(vec![0]));
+            let mirrored = |x: Element| g.mul(g.mul(a, x), a);
+            let direct = v.rotations.iter().all(|&x| h.contains(x));
+            let mirror = v.rotations.iter().all(|&x| h.contains(mirrored(x)));
+            assert!(direct || mirror, "{}", map.name());
+            for (&x, &m) in v.rotations.iter().zip(&v.orders) {
+                assert_eq!(g.element_order(x), m);
+            }
+            vectors += 1;
+        }
+    });
+    assert!(vectors > 500, "only {vectors} vectors");
+}
+
+/// A map's own vector braided at random is a target vector whose alignment is the own one's
+/// points moved back: it must close and give the isomorphism whenever its polygon is convex.
+#[test]
+fn own_vectors_braided_at_random_are_transported_back_into_alignments() {
+    use super::transport::{TransportFailure, transported};
+    use crate::geometry::Triangle;
+    use crate::tiles::MapTiles;
+    let (mut tried, mut aligned) = (0, 0);
+    let mut seed = 2026u64;
+    own_vectors_up_to(3, |map, surface, h, own| {
+        let (p, q) = map.pq();
+        let triangle = Triangle::new(p, q);
+        let tiles = MapTiles::flags(&surface.group);
+        let v = &own[(seed % own.len() as u64) as usize];
+        let (mut w, mut orders) = (v.rotations.clone(), v.orders.clone());
+        for _ in 0..(seed >> 40) % 6 {
+            random_braid_move(&surface.group, &mut w, &mut orders, &mut seed);
+        }
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+        let cone = ConeVector {
+            group: &surface.group,
+            rotations: w,
+            orders,
+        };
+        let walk = WalkLimits::states(20_000);
+        tried += 1;
+        match transported(&tiles, &triangle, (surface, own), &cone, walk) {
+            Ok(a) => {
+                let images: Vec<_> = a.cones.iter().map(|c| c.element).collect();
+                let phi = extend(&surface.group, &cone.rotations, &surface.group, &images).unwrap();
+                assert_eq!(phi.order(), h.order());
+                assert_eq!(a.overlapping_samples(20).0, 0, "{}", map.name());
+                aligned += 1;
+            }
+            Err(TransportFailure::NotConvex) => {}
+            Err(e) => panic!("{}: |H| = {}: {e}", map.name(), h.order()),
+        }
+    });
+    assert!(tried > 100, "only {tried} tried");
+    assert!(aligned * 10 >= tried * 9, "{aligned} of {tried} aligned");
 }

@@ -4,14 +4,17 @@
 use super::{MappingError, MappingInput, SpaceModel, map_onto_target};
 use crate::align::chain::{Chain, chain};
 use crate::align::cut::{CutLimits, cut_chains};
+use crate::align::driver::WalkLimits;
 use crate::align::driver::{DriverLimits, MapProofs, actions_differ, chain_vectors};
 use crate::align::matching::{TargetIndex, matches};
 use crate::align::search::{Corner, align_many};
+use crate::align::transport::{OwnVector, own_vectors, transported};
 use crate::align::{Alignment, FailureReason, SearchLimits, Tiling};
 use crate::allowance::{past, spend};
 use crate::catalog::{Catalogue, MapRef};
+use crate::geometry::Triangle;
 use crate::group::{Element, Subgroup};
-use crate::surface::Surface;
+use crate::surface::{Polygon, Surface};
 use crate::target::{Target, TargetLimits, TargetSurface, target_by_id};
 use crate::target_mesh::{MeshParams, TargetMesh, TargetMesher};
 use crate::tiles::MapGroups;
@@ -166,10 +169,44 @@ pub fn build_with(
     target: &Target,
     options: ModelOptions,
 ) -> Result<BuiltModel, ModelError> {
+    let subgroups = matching_subgroups(map, target)?;
+    build_matched(map, surface, target, &subgroups, options)
+}
+
+/// The classes of genus-0 subgroups H_S of the map's G⁺ that match the target (none for a
+/// chiral map, whose alignments are searched, never transported).
+fn matching_subgroups(map: MapRef, target: &Target) -> Result<Vec<Subgroup>, ModelError> {
+    if map.is_chiral() {
+        return Ok(Vec::new());
+    }
+    let surface = Surface::regular(map)?;
+    let index = TargetIndex::new(vec![target.clone()]);
+    Ok(matches(&surface, &index)
+        .into_iter()
+        .map(|m| m.subgroup)
+        .collect())
+}
+
+/// [`build_with`] where the matching classes of H_S are known: alignments are transported from
+/// the map's own chains of `subgroups` first (`align::transport`), then searched.
+fn build_matched(
+    map: MapRef,
+    surface: &TargetSurface,
+    target: &Target,
+    subgroups: &[Subgroup],
+    options: ModelOptions,
+) -> Result<BuiltModel, ModelError> {
     // Where no rotation product closes about a corner within the radius, or every alignment
     // found maps badly, the cone points may lie farther out: R29.10's on the doubled
     // dodecahedron close only beyond 4.5 and map whole at 5.5.
-    let prepared = Prepared::new(map, surface, target, options.search)?;
+    let prepared = Prepared::new(
+        map,
+        surface,
+        target,
+        subgroups,
+        options.search,
+        options.alignments,
+    )?;
     let mut radius = options.search.radius;
     loop {
         let at = ModelOptions {
@@ -234,7 +271,91 @@ struct Prepared<'a> {
     groups: MapGroups<'a>,
     expected: ExpectedMap,
     regions: Vec<Vec<u32>>,
+    /// Per region (the first [`TRANSPORTED_REGIONS`]), its alignment transported from one of
+    /// the map's own chains, if any: found once, whatever the search radius.
+    moved: Vec<Option<Alignment>>,
     times: StageTimes,
+}
+
+/// A reflexible map's placed own vectors of the classes of H_S that match one target (a chiral
+/// map has no Coxeter surface to read them from, docs/design.md §15).
+struct OwnVectors {
+    /// The map's flag group as a surface of triangles.
+    surface: Surface,
+    vectors: Vec<OwnVector>,
+}
+
+/// Cut chains of each matching class of H_S read for transport (besides the Dirichlet stars):
+/// more give more parts of the braid orbit to aim at, for a little more work per walk state.
+const OWN_CHAINS: usize = 2;
+
+/// Target regions whose vectors are transported: each costs a braid walk.
+const TRANSPORTED_REGIONS: usize = 4;
+
+/// Vectors visited by each braid walk of a transport (as many as the driver's proofs visit).
+const TRANSPORT_STATES: usize = 200_000;
+
+impl OwnVectors {
+    fn of(groups: &MapGroups, subgroups: &[Subgroup], limits: SearchLimits) -> Option<OwnVectors> {
+        let MapGroups::Flags(regular) = groups else {
+            return None;
+        };
+        if subgroups.is_empty() {
+            return None;
+        }
+        let (p, q) = regular.map.pq();
+        let triangle = Triangle::new(p, q);
+        let tiles = groups.tiles();
+        let group = regular.group.clone();
+        let polygon = Polygon::triangle(&group);
+        let surface = Surface::new(group, polygon);
+        let cut = CutLimits {
+            max_regions: OWN_CHAINS,
+            deadline: limits.deadline,
+            ..Default::default()
+        };
+        let vectors = subgroups
+            .iter()
+            .flat_map(|h_s| own_vectors(&surface, &tiles, &triangle, h_s, cut))
+            .collect();
+        Some(OwnVectors { surface, vectors })
+    }
+
+    /// Per region (the first [`TRANSPORTED_REGIONS`]; None where it reads as no chain or no
+    /// transport reached it), its vector's alignment transported from one of these vectors.
+    fn transport(
+        &self,
+        groups: &MapGroups,
+        surface: &TargetSurface,
+        target: &Target,
+        regions: &[Vec<Element>],
+        (p, q): (u32, u32),
+        limits: SearchLimits,
+    ) -> Vec<Option<Alignment>> {
+        let tiles = groups.tiles();
+        let triangle = Triangle::new(p, q);
+        let walk = WalkLimits {
+            states: TRANSPORT_STATES,
+            deadline: limits.deadline,
+        };
+        let transport = |region: &Vec<Element>| {
+            let ch = chain(&surface.surface, &target.subgroup, region).ok()?;
+            let vector = ch.cone_vector(&surface.surface);
+            transported(
+                &tiles,
+                &triangle,
+                (&self.surface, &self.vectors),
+                &vector,
+                walk,
+            )
+            .ok()
+        };
+        regions
+            .iter()
+            .take(TRANSPORTED_REGIONS)
+            .map(transport)
+            .collect()
+    }
 }
 
 impl<'a> Prepared<'a> {
@@ -242,48 +363,44 @@ impl<'a> Prepared<'a> {
         map: MapRef<'a>,
         surface: &'a TargetSurface,
         target: &'a Target,
+        subgroups: &[Subgroup],
         limits: SearchLimits,
+        wanted: usize,
     ) -> Result<Prepared<'a>, ModelError> {
         let mut times = StageTimes::default();
         let clock = Instant::now();
         let groups = MapGroups::build(map)?;
         let expected = groups.expected()?;
         times.groups = clock.elapsed().as_secs_f64();
+        // The stored region's vector transported first: where one alignment is wanted and it
+        // transports, the other regions need not be enumerated at all.
         let clock = Instant::now();
-        let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
-        let region_limits = DriverLimits {
-            regions: CHAIN_REGIONS + 1,
-            region_steps: 2_000_000,
-            search: SearchLimits {
-                deadline: limits.deadline,
-                ..DriverLimits::default().search
-            },
-            ..Default::default()
+        let own = OwnVectors::of(&groups, subgroups, limits);
+        let transport = |regions: &[Vec<Element>]| match &own {
+            Some(own) => own.transport(&groups, surface, target, regions, map.pq(), limits),
+            None => vec![None; regions.len()],
         };
-        // The stored region first, then other convex chain regions on the outer wall, then
-        // chain regions cut along paths through the quotient (convex or not, on either wall):
-        // their cone vectors reach other parts of the braid orbit. A cone vector seen once is
-        // tried once.
-        let mut regions: Vec<Vec<u32>> = chain_vectors(
-            &surface.surface,
-            &target.subgroup,
-            Some(&target.region_tiles),
-            Some(&outer),
-            &region_limits,
-        )
-        .into_iter()
-        .map(|v| v.region)
-        .collect();
-        let cut_limits = CutLimits {
-            deadline: limits.deadline,
-            ..Default::default()
+        let stored = vec![target.region_tiles.clone()];
+        let mut moved = transport(&stored);
+        times.align += clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        let regions = if wanted <= 1 && moved[0].is_some() {
+            stored
+        } else {
+            target_regions(surface, target, limits)
         };
-        for (region, _) in cut_chains(&surface.surface, &target.subgroup, cut_limits) {
-            if !regions.contains(&region) {
-                regions.push(region);
-            }
-        }
         times.regions = clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        if regions.first() != Some(&target.region_tiles) {
+            moved.clear();
+        }
+        let more = regions
+            .len()
+            .min(TRANSPORTED_REGIONS)
+            .saturating_sub(moved.len());
+        let from = moved.len();
+        moved.extend(transport(&regions[from..from + more]));
+        times.align += clock.elapsed().as_secs_f64();
         Ok(Prepared {
             map,
             surface,
@@ -291,9 +408,51 @@ impl<'a> Prepared<'a> {
             groups,
             expected,
             regions,
+            moved,
             times,
         })
     }
+}
+
+/// The target's chain regions to align: the stored region first, then other convex chain
+/// regions on the outer wall, then chain regions cut along paths through the quotient (convex or
+/// not, on either wall), whose cone vectors reach other parts of the braid orbit. A cone vector
+/// seen once is tried once.
+fn target_regions(
+    surface: &TargetSurface,
+    target: &Target,
+    limits: SearchLimits,
+) -> Vec<Vec<Element>> {
+    let outer: Vec<bool> = surface.wall.iter().map(|&w| w == 0).collect();
+    let region_limits = DriverLimits {
+        regions: CHAIN_REGIONS + 1,
+        region_steps: 2_000_000,
+        search: SearchLimits {
+            deadline: limits.deadline,
+            ..DriverLimits::default().search
+        },
+        ..Default::default()
+    };
+    let mut regions: Vec<Vec<u32>> = chain_vectors(
+        &surface.surface,
+        &target.subgroup,
+        Some(&target.region_tiles),
+        Some(&outer),
+        &region_limits,
+    )
+    .into_iter()
+    .map(|v| v.region)
+    .collect();
+    let cut_limits = CutLimits {
+        deadline: limits.deadline,
+        ..Default::default()
+    };
+    for (region, _) in cut_chains(&surface.surface, &target.subgroup, cut_limits) {
+        if !regions.contains(&region) {
+            regions.push(region);
+        }
+    }
+    regions
 }
 
 /// One try at one search radius: every region aligned on one tiling, then the distinct
@@ -372,7 +531,7 @@ fn align_regions(
     let mut last_reason = None;
     let mut node_limited = false;
     let mut found = Vec::new();
-    for region in &prepared.regions {
+    for (k, region) in prepared.regions.iter().enumerate() {
         if found.len() >= options.candidates.max(1) {
             break;
         }
@@ -384,6 +543,17 @@ fn align_regions(
             continue;
         };
         let vector = ch.cone_vector(&surface.surface);
+        if let Some(alignment) = prepared.moved.get(k).cloned().flatten() {
+            found.push(FoundAlignment {
+                region: region.clone(),
+                chain: ch.clone(),
+                alignment,
+            });
+            // Where one alignment is asked for, the transported one is it: no search.
+            if options.alignments <= 1 {
+                continue;
+            }
+        }
         match align_many(tiling, &tiles, &vector, limits, options.alignments) {
             Ok(all) => {
                 node_limited |= all.iter().any(|a| a.stats.node_limited);
@@ -819,7 +989,7 @@ pub fn build_candidates(
     let index = TargetIndex::new(fitting.iter().map(|(_, t)| t.clone()).collect());
     let screen = Screen {
         found: matches(&surface, &index),
-        proofs: MapProofs::new(&surface),
+        proofs: MapProofs::new(&surface, map.pq().0, map.pq().1),
         // The budget bounds the braid walks and region enumerations of the proofs too.
         driver: DriverLimits {
             search: SearchLimits {
@@ -874,8 +1044,14 @@ struct Screen<'s> {
 }
 
 impl Screen<'_> {
-    /// Why target `i` (of the fitting ones) cannot align, if the screen can tell.
-    fn rules_out(&mut self, i: usize, ts: &TargetSurface, t: &Target) -> Option<AttemptError> {
+    /// The matching classes of H_S of target `i` (of the fitting ones), or why it cannot align
+    /// where the screen can tell.
+    fn screen(
+        &mut self,
+        i: usize,
+        ts: &TargetSurface,
+        t: &Target,
+    ) -> Result<Vec<Subgroup>, AttemptError> {
         let subgroups: Vec<Subgroup> = self
             .found
             .iter()
@@ -883,10 +1059,12 @@ impl Screen<'_> {
             .map(|m| m.subgroup.clone())
             .collect();
         if subgroups.is_empty() {
-            return Some(AttemptError::NoSubgroup);
+            return Err(AttemptError::NoSubgroup);
         }
-        actions_differ(&mut self.proofs, &subgroups, ts, t, &self.driver)
-            .map(AttemptError::ActionsDiffer)
+        match actions_differ(&mut self.proofs, &subgroups, ts, t, &self.driver) {
+            Some(why) => Err(AttemptError::ActionsDiffer(why)),
+            None => Ok(subgroups),
+        }
     }
 }
 
@@ -1015,16 +1193,19 @@ impl Sweep<'_, '_> {
                 continue;
             }
             self.announce(t, i);
-            if let Some(why) = screen.rules_out(i, ts, t) {
-                tally.fail(t, why);
-                continue;
-            }
-            match build_with(self.map, ts, t, shorter) {
+            let subgroups = match screen.screen(i, ts, t) {
+                Ok(subgroups) => subgroups,
+                Err(why) => {
+                    tally.fail(t, why);
+                    continue;
+                }
+            };
+            match build_matched(self.map, ts, t, &subgroups, shorter) {
                 Ok(model) => {
                     // The first target to give a model gets the full search where the shorter
                     // one stopped at its limit: more alignments to choose its layout from.
                     let model = if tally.built.is_empty() && more_nodes && model.node_limited {
-                        build_with(self.map, ts, t, options).unwrap_or(model)
+                        build_matched(self.map, ts, t, &subgroups, options).unwrap_or(model)
                     } else {
                         model
                     };
@@ -1073,7 +1254,8 @@ impl Sweep<'_, '_> {
                 break;
             }
             self.announce(t, i);
-            match build_with(self.map, ts, t, options) {
+            // No transport: the first sweep tried it, and neither nodes nor radius change it.
+            match build_matched(self.map, ts, t, &[], options) {
                 Ok(model) => {
                     tally.failures.remove(at);
                     tally.built.push(Candidate {
@@ -1219,18 +1401,40 @@ mod tests {
 
     /// R29.10 and its dual: their cone points on the doubled dodecahedron close only beyond the
     /// usual radius, so they fail there and are proved once the search reaches farther.
+    /// R14.5's C2 × C2 on the doubled 15-dihedron has 17 cone points, too many for the search
+    /// within the catalogue run's budget; the transported alignment maps and is proved.
     #[test]
-    fn r29_10_and_its_dual_need_and_get_a_wider_search() {
+    fn a_transported_alignment_with_many_cone_points_is_proved_from_its_mesh() {
+        let map = Catalogue::shipped().find("R14.5").unwrap();
+        let options = ModelOptions {
+            alignments: 1,
+            ..Default::default()
+        };
+        let built = build_on_target(map, "dihedron-15+d/N/4a", options).unwrap();
+        assert_eq!(
+            built.alignment.found_by,
+            crate::align::search::FoundBy::Transport
+        );
+        assert!(built.chain.orders.len() > 8, "{:?}", built.chain.orders);
+        proved_angles(map, &built);
+    }
+
+    /// The search placed R29.10's cone points on the doubled dodecahedron only beyond 4.5 and
+    /// mapped them at 5.5; transported, they map at the usual radius.
+    #[test]
+    fn r29_10_and_its_dual_are_transported_where_the_search_needed_a_wider_radius() {
         for name in ["R29.10", "R29.10'"] {
             let map = Catalogue::shipped().find(name).unwrap();
-            let options = |max_radius| ModelOptions {
+            let options = ModelOptions {
                 alignments: 1,
-                max_radius,
+                max_radius: SearchLimits::default().radius,
                 ..Default::default()
             };
-            let usual = SearchLimits::default().radius;
-            assert!(build_on_target(map, "dodecahedron+d/O/120a", options(usual)).is_err());
-            let built = build_on_target(map, "dodecahedron+d/O/120a", options(5.5)).unwrap();
+            let built = build_on_target(map, "dodecahedron+d/O/120a", options).unwrap();
+            assert_eq!(
+                built.alignment.found_by,
+                crate::align::search::FoundBy::Transport
+            );
             proved_angles(map, &built);
         }
     }
