@@ -82,7 +82,10 @@ fn a_work_allowance_gives_the_same_results_on_any_machine() {
             .zip(["1", "2"])
             .map(|(file, jobs)| {
                 s.spawn(move || {
-                    let mut args = vec!["search", "--genus-max", "3", "--work", "300000"];
+                    // Small enough that some maps of genus 2–3 run out of it (2 at 5000 units
+                    // since alignments are transported; at 300 000 none did any more), and large
+                    // enough that most realize.
+                    let mut args = vec!["search", "--genus-max", "3", "--work", "5000"];
                     args.extend_from_slice(&["--jobs", jobs, "--results", file.to_str().unwrap()]);
                     regmap(&args)
                 })
