@@ -465,60 +465,7 @@ pub fn braid_to(
     v_orders: &[u32],
     limits: WalkLimits,
 ) -> BraidSearch {
-    let n = h.len();
-    if n != v.len() {
-        return BraidSearch {
-            found: None,
-            states: 0,
-            exhausted: true,
-        };
-    }
-    let mut sorted_h = h_orders.to_vec();
-    let mut sorted_v = v_orders.to_vec();
-    sorted_h.sort_unstable();
-    sorted_v.sort_unstable();
-    if sorted_h != sorted_v {
-        return BraidSearch {
-            found: None,
-            states: 0,
-            exhausted: true,
-        };
-    }
-    // An isomorphism keeps the orders of neighbouring products: a cheap test before extend.
-    let v_pair_orders: Vec<u32> = v
-        .windows(2)
-        .map(|p| target.product_order(p[0], p[1]))
-        .collect();
-    let check = |w: &[Element]| extend(source, w, target, v).is_ok();
-    match Cayley::of(source, h) {
-        Some(table) => {
-            let start: Vec<Element> = h.iter().map(|x| table.number[x]).collect();
-            let mut walk = walk_orbit(
-                &UpToConjugacy::new(&table),
-                &start,
-                h_orders,
-                v_orders,
-                &v_pair_orders,
-                limits,
-                |w: &[Element]| {
-                    check(
-                        &w.iter()
-                            .map(|&i| table.elements[i as usize])
-                            .collect::<Vec<_>>(),
-                    )
-                },
-            );
-            // The walk found a conjugate of the braided vector: report the braided vector itself.
-            if let Some((w, orders, braid)) = &mut walk.found {
-                (*w, *orders) = (h.to_vec(), h_orders.to_vec());
-                for &mv in braid.iter() {
-                    braid_move(source, w, orders, mv.unsigned_abs() as usize - 1, mv < 0);
-                }
-            }
-            walk
-        }
-        None => walk_orbit(source, h, h_orders, v_orders, &v_pair_orders, limits, check),
-    }
+    braid_to_any(source, h, h_orders, target, &[(v, v_orders)], limits).0
 }
 
 /// [`braid_to`] onto whichever of the map's vectors `vs` (each with its orders) the walk meets
@@ -630,7 +577,9 @@ impl WalkLimits {
 }
 
 /// Breadth first over the braid orbit of `h` until `extends` accepts a vector whose orders and
-/// neighbouring products' orders are the map's.
+/// neighbouring products' orders are the map's (the tests compare walks in a group and in its
+/// tables with it).
+#[cfg(test)]
 pub(super) fn walk_orbit<C: Conjugation>(
     group: &C,
     h: &[Element],
