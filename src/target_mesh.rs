@@ -639,11 +639,14 @@ impl<'a> TargetMesher<'a> {
     pub fn new(surface: &'a TargetSurface) -> Result<TargetMesher<'a>, TargetError> {
         let shape = match surface.shape {
             Shape::Doubled(chops) => {
+                if surface.base_genus > 1 {
+                    return Err(TargetError::RecursiveMesh(surface.base.clone()));
+                }
                 let base = crate::catalog::Catalogue::shipped().find(&surface.base)?;
                 let base_map = crate::regular::RegularMap::build(base)?;
                 let (p, q) = base.pq();
                 let embedding = crate::embed::embed(&base_map.group, p, q, &base.relators())
-                    .map_err(|e| TargetError::NotABase(e.to_string()))?;
+                    .map_err(TargetError::Embed)?;
                 let chopped = [Chops::M, Chops::N, Chops::O].map(|c| chops.contains(c));
                 Prepared::Doubled(Box::new((base_map.group, embedding, chopped)))
             }

@@ -41,6 +41,21 @@ impl TargetIndex {
         TargetIndex::new(target::targets(catalogue, &limits).0)
     }
 
+    /// The targets of one genus on the surfaces doubled from `bases` (recursive targets where
+    /// a base has genus ≥ 2), instead of the library's.
+    pub fn on_bases(bases: &[MapRef<'_>], genus: i64) -> TargetIndex {
+        let limits = TargetLimits {
+            min_genus: genus,
+            max_genus: genus,
+            ..TargetLimits::default()
+        };
+        let targets = target::doubled_surface_targets(bases.iter().copied(), &limits)
+            .into_iter()
+            .flat_map(|(_, on)| on.targets)
+            .collect();
+        TargetIndex::new(targets)
+    }
+
     /// The targets whose H_T has this order, signature and fingerprint.
     pub fn lookup(&self, order: usize, cone_orders: &[u32], fp: &Fingerprint) -> &[usize] {
         self.by_key

@@ -31,6 +31,10 @@ pub struct AlignArgs {
     /// Only this target (an id from `regmap match NAME`).
     #[arg(long)]
     target: Option<String>,
+    /// Align on the targets doubled from these bases (repeatable) instead of the library's: a
+    /// reflexible map of genus ≥ 2 gives recursive targets, as `regmap match --base` lists.
+    #[arg(long = "base", value_name = "NAME")]
+    bases: Vec<String>,
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
@@ -85,7 +89,7 @@ pub fn run(args: AlignArgs) -> Result<(), CliError> {
         MapGroups::Flags(_) => Some(Surface::regular(map)?),
         MapGroups::Darts(..) => None,
     };
-    let index = TargetIndex::of_genus(catalogue, map.genus() as i64);
+    let index = super::target_index(catalogue, &args.bases, map.genus() as i64)?;
     let found = matched_targets(&groups, surface.as_ref(), &index);
     check_matched(map, &index, &found, args.target.as_deref())?;
     let attempts = align_on_matches(

@@ -2,9 +2,10 @@
 //! genus-0 subgroups up in the index of targets of its genus.
 
 use super::{CliError, print_json, print_text};
-use regmap::align::matching::{TargetIndex, dart_matches, matches_of};
+use regmap::align::matching::{dart_matches, matches};
 use regmap::catalog::Catalogue;
 use regmap::chiral::ChiralMap;
+use regmap::surface::Surface;
 use std::fmt::Write as _;
 
 /// List the targets a map could be drawn on: target id, |H|, signature, structure of H.
@@ -20,19 +21,22 @@ pub struct MatchArgs {
     /// Print a JSON array instead of a table.
     #[arg(long)]
     json: bool,
+    /// Match against the targets doubled from these bases (repeatable) instead of the library's:
+    /// a reflexible map of genus ≥ 2 gives recursive targets (`R5.4+d/M/16a`), which align but
+    /// have no 3D mesh yet.
+    #[arg(long = "base", value_name = "NAME")]
+    bases: Vec<String>,
 }
 
 pub fn run(args: MatchArgs) -> Result<(), CliError> {
     let catalogue = Catalogue::shipped();
     let map = catalogue.find(&args.name)?;
-    let (index, found) = if map.is_chiral() {
+    let index = super::target_index(catalogue, &args.bases, map.genus() as i64)?;
+    let found = if map.is_chiral() {
         let chiral = ChiralMap::build(map).map_err(|e| CliError::failure(e.to_string()))?;
-        let index = TargetIndex::of_genus(catalogue, map.genus() as i64);
-        let found = dart_matches(&chiral, &index);
-        (index, found)
+        dart_matches(&chiral, &index)
     } else {
-        let (_, index, found) = matches_of(catalogue, map)?;
-        (index, found)
+        matches(&Surface::regular(map)?, &index)
     };
     if args.json {
         return print_json(&found);

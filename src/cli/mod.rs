@@ -212,3 +212,35 @@ pub fn showing_targets<T>(
     spinner.finish_and_clear();
     out
 }
+
+/// The targets of one genus a map is matched with: the library's, or with `--base` those
+/// doubled from the named bases (recursive targets where a base has genus ≥ 2).
+pub fn target_index(
+    catalogue: &regmap::catalog::Catalogue,
+    bases: &[String],
+    genus: i64,
+) -> Result<regmap::align::matching::TargetIndex, CliError> {
+    use regmap::align::matching::TargetIndex;
+    if bases.is_empty() {
+        return Ok(TargetIndex::of_genus(catalogue, genus));
+    }
+    Ok(TargetIndex::on_bases(&base_maps(catalogue, bases)?, genus))
+}
+
+/// The maps `--base` names, each reflexible (a chiral map has no reflections to double).
+pub fn base_maps<'c>(
+    catalogue: &'c regmap::catalog::Catalogue,
+    names: &[String],
+) -> Result<Vec<regmap::catalog::MapRef<'c>>, CliError> {
+    let mut maps = Vec::new();
+    for name in names {
+        let map = catalogue.find(name)?;
+        if map.is_chiral() {
+            return Err(CliError::input(format!(
+                "--base {name}: a chiral map has no reflections to double; give a reflexible map"
+            )));
+        }
+        maps.push(map);
+    }
+    Ok(maps)
+}

@@ -34,6 +34,10 @@ pub struct TargetsArgs {
     /// Print a JSON array instead of a table.
     #[arg(long)]
     json: bool,
+    /// Only the targets doubled from these bases (repeatable): a genus-0 or genus-1 map, or a
+    /// reflexible map of genus ≥ 2, whose recursive targets align but have no 3D mesh yet.
+    #[arg(long = "base", value_name = "NAME")]
+    bases: Vec<String>,
 }
 
 pub fn run(args: TargetsArgs) -> Result<(), CliError> {
@@ -48,7 +52,11 @@ pub fn run(args: TargetsArgs) -> Result<(), CliError> {
         limits.max_genus = g;
     }
     limits.region.max_steps = args.region_steps;
-    let (targets, undecided) = target::targets(Catalogue::shipped(), &limits);
+    let (targets, undecided) = if args.bases.is_empty() {
+        target::targets(Catalogue::shipped(), &limits)
+    } else {
+        on_bases(&args.bases, &limits)?
+    };
     if !undecided.is_empty() {
         eprintln!(
             "regmap: {} candidate subgroups left undecided (region search out of steps; raise \
@@ -104,4 +112,18 @@ fn short_signature(orders: &[u32]) -> String {
         i += run;
     }
     format!("(0; {})", parts.join(", "))
+}
+
+/// The targets doubled from the named bases, and the candidates left undecided.
+fn on_bases(
+    bases: &[String],
+    limits: &TargetLimits,
+) -> Result<(Vec<target::Target>, Vec<target::Undecided>), CliError> {
+    let maps = super::base_maps(Catalogue::shipped(), bases)?;
+    let (mut targets, mut undecided) = (Vec::new(), Vec::new());
+    for (_, on) in target::doubled_surface_targets(maps, limits) {
+        targets.extend(on.targets);
+        undecided.extend(on.undecided);
+    }
+    Ok((targets, undecided))
 }

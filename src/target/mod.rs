@@ -120,7 +120,8 @@ pub struct TargetSurface {
     pub base: String,
     /// Whether the base is doubled and chopped, or a wheel.
     pub shape: Shape,
-    /// Genus of the base map (0 or 1).
+    /// Genus of the base map: 0 or 1, or ≥ 2 for a recursive target (a map doubled whose own
+    /// space model would carry it).
     pub base_genus: u32,
     /// Points chopped in total (faces for M, vertices for N, edges for O).
     pub chopped_points: usize,
@@ -265,7 +266,8 @@ impl TargetSurface {
         }
         let chops = Chops::parse(chops).ok_or_else(|| TargetError::BadId(chops.to_string()))?;
         let map = catalogue.find(base)?;
-        if map.genus() > 1 {
+        // A chiral map has no reflections a, b, c to double with d.
+        if map.is_chiral() {
             return Err(TargetError::NotABase(base.to_string()));
         }
         Ok(TargetSurface::build(map, chops)?)
@@ -626,27 +628,16 @@ pub fn surface_targets(
     catalogue: &Catalogue,
     limits: &TargetLimits,
 ) -> Vec<(TargetSurface, SurfaceTargets)> {
-    let jobs: Vec<(MapRef<'_>, Chops)> = catalogue
+    let bases = catalogue
         .entries
         .iter()
-        .filter(|e| e.genus <= 1 && 2 * e.rotation_order as usize <= limits.max_base_flags)
-        .flat_map(|entry| {
-            Chops::all().map(move |chops| {
-                (
-                    MapRef {
-                        entry,
-                        dual: false,
-                        mirror: false,
-                    },
-                    chops,
-                )
-            })
-        })
-        .filter(|&(map, chops)| {
-            let (_, genus) = chopped_genus(map, chops);
-            (limits.min_genus..=limits.max_genus).contains(&genus)
-        })
-        .collect();
+        .filter(|e| e.genus <= 1)
+        .map(|entry| MapRef {
+            entry,
+            dual: false,
+            mirror: false,
+        });
+    let jobs = doubled_jobs(bases, limits);
     let wheels: Vec<(u32, u32)> = (1..=MAX_WHEEL_RINGS)
         .flat_map(|rings| (2..=most_spokes(rings)).map(move |spokes| (spokes, rings)))
         .filter(|&(n, r)| (limits.min_genus..=limits.max_genus).contains(&((n * r) as i64)))
@@ -660,6 +651,42 @@ pub fn surface_targets(
     doubled
         .chain(wheeled)
         .map(|ts| {
+            let found = targets_on(&ts, limits);
+            (ts, found)
+        })
+        .collect()
+}
+
+/// Every chop set of every base (at most `limits.max_base_flags` flags) whose double has a genus
+/// within the limits.
+fn doubled_jobs<'c>(
+    bases: impl Iterator<Item = MapRef<'c>>,
+    limits: &TargetLimits,
+) -> Vec<(MapRef<'c>, Chops)> {
+    bases
+        .filter(|m| 2 * m.entry.rotation_order as usize <= limits.max_base_flags)
+        .flat_map(|map| Chops::all().map(move |chops| (map, chops)))
+        .filter(|&(map, chops)| {
+            let (_, genus) = chopped_genus(map, chops);
+            (limits.min_genus..=limits.max_genus).contains(&genus)
+        })
+        .collect()
+}
+
+/// The target surfaces doubled from the given bases, with their targets: every chop set of each
+/// reflexible base (chiral ones skipped) whose genus 2g + k − 1 is within the limits. A base of
+/// genus ≥ 2, a map whose own space model would carry the target, gives the recursive targets
+/// of #27 §2: their faces are read like every other target's, but their 3D mesh is not built
+/// yet ([`TargetError::RecursiveMesh`]).
+pub fn doubled_surface_targets<'c>(
+    bases: impl IntoIterator<Item = MapRef<'c>>,
+    limits: &TargetLimits,
+) -> Vec<(TargetSurface, SurfaceTargets)> {
+    let bases = bases.into_iter().filter(|m| !m.is_chiral());
+    doubled_jobs(bases, limits)
+        .par_iter()
+        .map(|&(map, chops)| {
+            let ts = TargetSurface::build(map, chops).expect("finite base groups enumerate");
             let found = targets_on(&ts, limits);
             (ts, found)
         })
@@ -743,9 +770,18 @@ pub enum TargetError {
     /// The base map's name is not in the catalogue.
     #[error(transparent)]
     Catalogue(#[from] crate::catalog::CatalogueError),
-    /// The base is in the catalogue but its genus is not 0 or 1.
-    #[error("{0} is not a genus-0 or genus-1 map")]
+    /// The base is a chiral map: it has no reflections to double with d.
+    #[error("{0} is chiral: only a reflexible map is doubled into a target")]
     NotABase(String),
+    /// The base has genus ≥ 2 (a recursive target): its targets are read like any other's, but
+    /// its 3D mesh, from the base's own space model, is not built yet.
+    #[error(
+        "{0} has genus ≥ 2: its targets align, but a mesh from its space model is not built yet"
+    )]
+    RecursiveMesh(String),
+    /// A genus-0 or genus-1 base did not embed as a sphere or torus.
+    #[error(transparent)]
+    Embed(crate::embed::EmbedError),
     /// The base map's group could not be enumerated.
     #[error(transparent)]
     Enumeration(#[from] EnumerationError),

@@ -126,7 +126,7 @@ fn ids_rebuild_their_targets() {
         Err(TargetError::BadId(_))
     ));
     assert!(matches!(
-        target_by_id(cat, "R3.1+d/M/24a", &limits),
+        target_by_id(cat, "C7.1+d/M/24a", &limits),
         Err(TargetError::NotABase(_))
     ));
 }
@@ -272,7 +272,15 @@ fn every_target_up_to_genus_20_is_a_face_transitive_map_of_its_signature() {
     ids.dedup();
     assert_eq!(ids.len(), all.len(), "ids are unique");
     for t in &all {
-        let ts = target_surface(&t.base, &t.chops);
+        check_target(&target_surface(&t.base, &t.chops), t);
+    }
+}
+
+/// A target is a face-transitive map of its signature on its surface: the genus 2g + k − 1,
+/// |H_T| faces of |A_T| tiles, H_T (rebuilt from its words) even, swapping the walls, with a
+/// genus-0 quotient, and A_T a convex region on the outer wall.
+fn check_target(ts: &TargetSurface, t: &Target) {
+    {
         assert_eq!(t.genus, ts.expected_genus(), "{}", t.id);
         assert_eq!(t.h_order * t.tiles_per_face, t.group_order, "{}", t.id);
         assert!(
@@ -309,6 +317,62 @@ fn every_target_up_to_genus_20_is_a_face_transitive_map_of_its_signature() {
             .unwrap_or_else(|e| panic!("{}: {e}", t.id));
         assert_eq!(factor::signature(&ts.surface, &h).to_string(), t.signature);
     }
+}
+
+/// Recursive targets (#27 §2): every reflexible map of genus 2 and every dual, doubled with each
+/// chop set up to genus 12, has genus 2g + k − 1, and each of its targets is a face-transitive
+/// map of its signature whose id rebuilds it; asking for its mesh says that it is recursive.
+#[test]
+fn recursive_targets_on_genus_2_bases_are_face_transitive_maps_of_their_signature() {
+    let cat = Catalogue::shipped();
+    let bases: Vec<MapRef> = cat
+        .entries
+        .iter()
+        .filter(|e| e.genus == 2 && e.listed_reflexible)
+        .flat_map(|entry| {
+            [false, true].map(|dual| MapRef {
+                entry,
+                dual,
+                mirror: false,
+            })
+        })
+        .collect();
+    let limits = TargetLimits {
+        max_genus: 12,
+        ..TargetLimits::default()
+    };
+    let found = doubled_surface_targets(bases.iter().copied(), &limits);
+    let mut targets = 0;
+    for (ts, on) in &found {
+        assert_eq!(ts.surface.genus(), ts.expected_genus(), "{}", ts.base);
+        assert!(ts.expected_genus() <= 12, "{}", ts.base);
+        assert!(on.undecided.is_empty(), "{}: {:?}", ts.base, on.undecided);
+        for t in &on.targets {
+            check_target(ts, t);
+            targets += 1;
+        }
+        if let Some(t) = on.targets.first() {
+            let (again, rebuilt) = target_by_id(cat, &t.id, &limits).unwrap();
+            assert_eq!(rebuilt.key, t.key, "{}", t.id);
+            assert!(matches!(
+                crate::target_mesh::TargetMesher::new(&again),
+                Err(TargetError::RecursiveMesh(_))
+            ));
+        }
+    }
+    // Every genus-2 map has a corner type with at most 9 points (R2.1, with the most, has 6
+    // vertices), so each base has a surface within genus 4 + 9 − 1 = 12.
+    let mut with_surface: Vec<String> = found.iter().map(|(ts, _)| ts.base.clone()).collect();
+    with_surface.dedup();
+    assert_eq!(
+        with_surface,
+        bases.iter().map(|m| m.name()).collect::<Vec<_>>()
+    );
+    assert!(
+        targets > found.len(),
+        "{targets} targets on {} surfaces",
+        found.len()
+    );
 }
 
 /// Candidates counted with GAP 4.12: ConjugacyClassesSubgroups of G_T⁺ merged under conjugation

@@ -43,3 +43,38 @@ fn the_table_lists_the_seed_target_of_r5_6() {
     assert!(line.contains("(0; 2^5)"), "{line}");
     assert!(line.ends_with("16 × 2"), "{line}");
 }
+
+/// Recursive targets (#27 §2) from the command line: every target `regmap match --base`
+/// offers a map is one `regmap targets --base` lists on that base in the map's genus, and
+/// `regmap align --base` proves one; `regmap model` on it says its mesh is not built yet.
+#[test]
+fn recursive_targets_are_listed_matched_and_aligned() {
+    use crate::common::{json, outcome};
+    // The catalogue run gives up on R27.1's library targets; R4.4′ has a space model.
+    let (map, base, genus) = ("R27.1", "R4.4'", "27");
+    // One text field of every object of a JSON array.
+    let field = |v: &serde_json::Value, name: &str| -> Vec<String> {
+        let list = v.as_array().expect("an array");
+        list.iter()
+            .map(|t| t[name].as_str().expect("a text field").to_string())
+            .collect()
+    };
+    let ids = field(
+        &json(&["targets", "--base", base, "--genus", genus, "--json"]),
+        "id",
+    );
+    assert!(!ids.is_empty());
+    assert!(ids.iter().all(|id| id.starts_with("R4.4'+d/")), "{ids:?}");
+    let matched = field(&json(&["match", map, "--base", base, "--json"]), "target");
+    assert!(!matched.is_empty());
+    assert!(matched.iter().all(|id| ids.contains(id)), "{matched:?}");
+    let svg = std::env::temp_dir().join(format!("regmap-recursive-{}.svg", std::process::id()));
+    let svg = svg.to_str().expect("a UTF-8 path");
+    let aligned = json(&["align", map, "--base", base, "--json", "--svg", svg]);
+    let _ = std::fs::remove_file(svg);
+    let target = aligned["target"].as_str().expect("an aligned target");
+    assert!(matched.iter().any(|m| m == target), "{target}");
+    let (code, _, err) = outcome(&["model", map, "--target", target, "--out", "/nonexistent"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("not built yet"), "{err}");
+}
