@@ -130,7 +130,7 @@ pub struct Alignment {
 }
 
 /// How an alignment's cone points were found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum FoundBy {
     /// The depth-first search over tiling corners (this module).

@@ -4,6 +4,7 @@
 use super::{CliError, print_json, print_text, write_atomically};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
+use regmap::align::search::FoundBy;
 use regmap::align::{FailureReason, SearchLimits};
 use regmap::allowance::with_work;
 use regmap::catalog::{Catalogue, MapRef};
@@ -142,6 +143,21 @@ pub struct SearchResult {
     /// The print of the model, when the run was a census (`--build`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub print: Option<super::census::PrintResult>,
+    /// How the realized model's target was aligned (realized maps only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alignment: Option<AlignmentRecord>,
+}
+
+/// The alignment of a realized map's target, for the table by cone count (#27 §3: alignment
+/// time should not grow with the number of cone points).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct AlignmentRecord {
+    /// Cone points of the target's signature.
+    pub cone_points: usize,
+    /// Seconds the model's alignment took on that target (transports and searches).
+    pub seconds: f64,
+    /// Whether the cone points were searched for or transported.
+    pub found_by: FoundBy,
 }
 
 /// The genus bands the summaries count by.
@@ -205,16 +221,23 @@ fn try_map(
         Allowance::Work(units) => with_work(units, || build_on_some_target(map, options, targets)),
         _ => build_on_some_target(map, options, targets),
     };
-    let (realized, target, reason, failure) = match outcome {
+    let (realized, target, reason, failure, alignment) = match outcome {
         // The mapping keeps only models its file-level proof accepts.
-        Ok((built, _)) => (true, Some(built.target.id), None, None),
+        Ok((built, _)) => {
+            let alignment = AlignmentRecord {
+                cone_points: built.target.cone_orders.len(),
+                seconds: built.times.align,
+                found_by: built.alignment.found_by,
+            };
+            (true, Some(built.target.id), None, None, Some(alignment))
+        }
         Err(no) => {
             let reason = if no.out_of_time() {
                 format!("{}: {}", no.error, FailureReason::OutOfTime)
             } else {
                 no.error.to_string()
             };
-            (false, None, Some(reason), Some(no.failure()))
+            (false, None, Some(reason), Some(no.failure()), None)
         }
     };
     SearchResult {
@@ -229,6 +252,7 @@ fn try_map(
         seconds: clock.elapsed().as_secs_f64(),
         chiral: map.is_chiral(),
         print: None,
+        alignment,
     }
 }
 
@@ -443,6 +467,7 @@ fn summary(results: &[SearchResult], results_path: &Path) -> Result<(), CliError
     }
     text += &realized_by_band(results);
     text += &failures_by_band(results);
+    text += &alignments_by_cones(results);
     text += &super::census::summary(results);
     let _ = writeln!(text, "results → {}", results_path.display());
     print_text(&text)
@@ -478,6 +503,51 @@ fn realized_by_band(results: &[SearchResult]) -> String {
         );
     }
     text
+}
+
+/// Cone-point counts the alignment table groups by (the last band open above).
+const CONE_BANDS: [(usize, usize); 6] =
+    [(3, 4), (5, 6), (7, 9), (10, 14), (15, 24), (25, usize::MAX)];
+
+/// The realized maps by their target's number of cone points: how many, the median seconds of
+/// their alignment, and how many were transported; one row per band that has any.
+fn alignments_by_cones(results: &[SearchResult]) -> String {
+    use std::fmt::Write as _;
+    let mut text = String::new();
+    for (lo, hi) in CONE_BANDS {
+        let mut band: Vec<&AlignmentRecord> = results
+            .iter()
+            .filter_map(|r| r.alignment.as_ref())
+            .filter(|a| (lo..=hi).contains(&a.cone_points))
+            .collect();
+        if band.is_empty() {
+            continue;
+        }
+        band.sort_by(|a, b| a.seconds.total_cmp(&b.seconds));
+        let median = band[band.len() / 2].seconds;
+        let moved = band
+            .iter()
+            .filter(|a| a.found_by == FoundBy::Transport)
+            .count();
+        let cones = if hi == usize::MAX {
+            format!("{lo}+")
+        } else {
+            format!("{lo}–{hi}")
+        };
+        let _ = writeln!(
+            text,
+            "{cones:>15}  {:>8}  {median:>14.3}  {moved:>11}",
+            band.len()
+        );
+    }
+    if text.is_empty() {
+        return text;
+    }
+    let head = format!(
+        "{:>15}  {:>8}  {:>14}  {:>11}\n",
+        "cone points", "realized", "median align s", "transported"
+    );
+    head + &text
 }
 
 /// The unrealized maps by genus band and failure: a table, one row per band that has any.

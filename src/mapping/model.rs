@@ -464,7 +464,8 @@ fn build_at_radius(prepared: &Prepared, options: ModelOptions) -> Result<BuiltMo
     // One tiling for every region's search: building it is most of a failed search's time.
     let tiling = Tiling::of(&prepared.groups.tiles(), p, q, options.search.radius);
     let aligned = align_regions(prepared, &tiling, options)?;
-    times.align = clock.elapsed().as_secs_f64();
+    // Added to the transports' seconds, which the preparation counted.
+    times.align += clock.elapsed().as_secs_f64();
     let mut found = aligned.found;
     // A map edge can run so close along mesh edges that the cut breaks its curve; a finer grid
     // moves the mesh off it. Retried only when the resolution was not asked for.

@@ -6,7 +6,16 @@ fn results(path: &std::path::Path) -> Vec<serde_json::Value> {
     let mut v: Vec<serde_json::Value> =
         serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
     for r in &mut v {
-        r.as_object_mut().unwrap().remove("seconds");
+        let seconds = r.as_object_mut().unwrap().remove("seconds");
+        // A realized map records its alignment: the target's cone points, how the points were
+        // found, and seconds within the map's own.
+        assert_eq!(r["realized"] == true, r["alignment"].is_object(), "{r}");
+        if let Some(a) = r["alignment"].as_object_mut() {
+            assert!(a["cone_points"].as_u64().unwrap() >= 3, "{a:?}");
+            assert!(["search", "transport"].contains(&a["found_by"].as_str().unwrap()));
+            let align = a.remove("seconds").unwrap().as_f64().unwrap();
+            assert!(align <= seconds.unwrap().as_f64().unwrap(), "{a:?}");
+        }
     }
     v
 }
