@@ -761,7 +761,6 @@ pub fn align_on_target(
     let start = Instant::now();
     let tg = &ts.surface.group;
     let sg = map.tiles.rotations();
-    let target_vectors = target_vectors(ts, target, limits);
     let mut failure = TargetFailure {
         target: target.id.clone(),
         reason: FailureReason::NoCandidatePoint,
@@ -777,6 +776,14 @@ pub fn align_on_target(
         proven_inequivalent: false,
         seconds: 0.0,
     };
+    // Past the deadline a target is not even prepared: reading its regions can take seconds,
+    // and a map with hundreds of targets ran minutes beyond its deadline that way.
+    if past(limits.search.deadline) {
+        failure.reason = FailureReason::OutOfTime;
+        failure.detail = "the deadline passed before this target".to_string();
+        return Err(Box::new(failure));
+    }
+    let target_vectors = target_vectors(ts, target, limits);
     if target_vectors.is_empty() {
         failure.reason = FailureReason::RelationsNeverClosed;
         failure.detail = "the target's region gave no cone vector".to_string();

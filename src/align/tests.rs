@@ -205,6 +205,31 @@ use crate::catalog::MapRef;
 use crate::group::Subgroup;
 use crate::surface::Surface;
 
+/// A deadline that has passed stops the driver before it prepares any target: every matched
+/// target of the maps of genus 2–3 fails as out of time, with no search run.
+#[test]
+fn the_driver_prepares_no_target_after_its_deadline() {
+    let cat = Catalogue::shipped();
+    let mut tried = 0;
+    for m in cat.maps_with_duals(2, 3) {
+        let surface = Surface::regular(m).unwrap();
+        let (p, q) = m.pq();
+        let index = TargetIndex::of_genus(cat, m.genus() as i64);
+        let found = matches(&surface, &index);
+        let mut limits = DriverLimits::default();
+        limits.search.deadline = Some(std::time::Instant::now());
+        let side = MapSide::flags(&surface, p, q);
+        let attempts = align_on_matches(cat, &side, &index, &found, None, &limits);
+        assert!(attempts.found.is_none(), "{}", m.name());
+        for f in &attempts.failures {
+            assert_eq!(f.reason, FailureReason::OutOfTime, "{}", f.target);
+            assert_eq!((f.searches, f.braid_states), (0, 0), "{}", f.target);
+        }
+        tried += attempts.failures.len();
+    }
+    assert!(tried > 20, "{tried} targets");
+}
+
 /// Aligns a map on its matches (one target when given) and checks the proof and the tiling.
 fn drive(map: &str, only: Option<&str>) -> crate::align::driver::TargetAlignment {
     let cat = Catalogue::shipped();
