@@ -637,44 +637,22 @@ pub fn surface_targets(
             dual: false,
             mirror: false,
         });
-    let jobs = doubled_jobs(bases, limits);
     let wheels: Vec<(u32, u32)> = (1..=MAX_WHEEL_RINGS)
         .flat_map(|rings| (2..=most_spokes(rings)).map(move |spokes| (spokes, rings)))
         .filter(|&(n, r)| (limits.min_genus..=limits.max_genus).contains(&((n * r) as i64)))
         .collect();
-    let doubled = jobs.par_iter().map(|&(map, chops)| {
-        TargetSurface::build(map, chops).expect("finite base groups enumerate")
-    });
-    let wheeled = wheels.par_iter().map(|&(spokes, rings)| {
-        TargetSurface::wheel(spokes, rings).expect("dihedral groups enumerate")
-    });
-    doubled
-        .chain(wheeled)
-        .map(|ts| {
-            let found = targets_on(&ts, limits);
-            (ts, found)
-        })
-        .collect()
-}
-
-/// Every chop set of every base (at most `limits.max_base_flags` flags) whose double has a genus
-/// within the limits.
-fn doubled_jobs<'c>(
-    bases: impl Iterator<Item = MapRef<'c>>,
-    limits: &TargetLimits,
-) -> Vec<(MapRef<'c>, Chops)> {
-    bases
-        .filter(|m| 2 * m.entry.rotation_order as usize <= limits.max_base_flags)
-        .flat_map(|map| Chops::all().map(move |chops| (map, chops)))
-        .filter(|&(map, chops)| {
-            let (_, genus) = chopped_genus(map, chops);
-            (limits.min_genus..=limits.max_genus).contains(&genus)
-        })
-        .collect()
+    let mut all = doubled_surface_targets(bases, limits);
+    all.par_extend(wheels.par_iter().map(|&(spokes, rings)| {
+        let ts = TargetSurface::wheel(spokes, rings).expect("dihedral groups enumerate");
+        let found = targets_on(&ts, limits);
+        (ts, found)
+    }));
+    all
 }
 
 /// The target surfaces doubled from the given bases, with their targets: every chop set of each
-/// reflexible base (chiral ones skipped) whose genus 2g + k − 1 is within the limits. A base of
+/// reflexible base (chiral ones skipped) of at most `limits.max_base_flags` flags whose genus
+/// 2g + k − 1 is within the limits. A base of
 /// genus ≥ 2, a map whose own space model would carry the target, gives the recursive targets
 /// of #27 §2: their faces are read like every other target's, but their 3D mesh is not built
 /// yet ([`TargetError::RecursiveMesh`]).
@@ -682,9 +660,17 @@ pub fn doubled_surface_targets<'c>(
     bases: impl IntoIterator<Item = MapRef<'c>>,
     limits: &TargetLimits,
 ) -> Vec<(TargetSurface, SurfaceTargets)> {
-    let bases = bases.into_iter().filter(|m| !m.is_chiral());
-    doubled_jobs(bases, limits)
-        .par_iter()
+    let jobs: Vec<(MapRef<'c>, Chops)> = bases
+        .into_iter()
+        .filter(|m| !m.is_chiral())
+        .filter(|m| 2 * m.entry.rotation_order as usize <= limits.max_base_flags)
+        .flat_map(|map| Chops::all().map(move |chops| (map, chops)))
+        .filter(|&(map, chops)| {
+            let (_, genus) = chopped_genus(map, chops);
+            (limits.min_genus..=limits.max_genus).contains(&genus)
+        })
+        .collect();
+    jobs.par_iter()
         .map(|&(map, chops)| {
             let ts = TargetSurface::build(map, chops).expect("finite base groups enumerate");
             let found = targets_on(&ts, limits);
