@@ -6,12 +6,14 @@
 //! surfaces' targets. Prints one line per matched map (name, genus, the run's failure, the
 //! targets matched) and a summary by failure on standard error. With SAMPLE, a seeded sample of
 //! that many matched maps of genus ≤ 40 is aligned by the driver (proofs, then the search, each
-//! map stopped after SECONDS), printing each outcome.
+//! map stopped after SECONDS), and each aligned map's space model is built on the target it
+//! aligned on (meshed on the base's own model), printing each outcome.
 
 use rayon::prelude::*;
 use regmap::align::driver::{DriverLimits, MapSide, align_on_matches};
 use regmap::align::matching::{TargetIndex, matches};
 use regmap::catalog::{Catalogue, MapRef};
+use regmap::mapping::model::{ModelOptions, build_on_target};
 use regmap::surface::Surface;
 use regmap::target::{TargetLimits, doubled_surface_targets};
 use std::collections::BTreeMap;
@@ -125,7 +127,7 @@ fn align_sample(
             .wrapping_add(1442695040888963407);
         sample.push(pool.swap_remove((seed >> 33) as usize % pool.len()));
     }
-    let aligned: usize = sample
+    let aligned: (usize, usize) = sample
         .par_iter()
         .map(|m| {
             let clock = Instant::now();
@@ -137,19 +139,48 @@ fn align_sample(
             limits.search.deadline = Some(Instant::now() + Duration::from_secs_f64(seconds));
             let side = MapSide::flags(&surface, p, q);
             let attempts = align_on_matches(cat, &side, index, &found, None, &limits);
-            let outcome = match &attempts.found {
-                Some(a) => format!("aligned on {}", a.target),
-                None => format!("not aligned ({} targets failed)", attempts.failures.len()),
-            };
             let s = clock.elapsed().as_secs_f64();
+            let (outcome, modelled) = match &attempts.found {
+                Some(a) => {
+                    let (model, ok) = model_on(m.map, &a.target);
+                    (format!("aligned on {}; {model}", a.target), ok)
+                }
+                None => (
+                    format!("not aligned ({} targets failed)", attempts.failures.len()),
+                    false,
+                ),
+            };
             println!(
                 "{}\t{}\t{}\t{s:.1}\t{outcome}",
                 m.map.name(),
                 m.genus,
                 m.failure
             );
-            usize::from(attempts.found.is_some())
+            (usize::from(attempts.found.is_some()), usize::from(modelled))
         })
-        .sum();
-    eprintln!("aligned {aligned} of {} sampled", sample.len());
+        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+    eprintln!(
+        "aligned {} of {} sampled; {} of them with a verified space model",
+        aligned.0,
+        sample.len(),
+        aligned.1
+    );
+}
+
+/// The space model of `map` on the recursive target `target`: what happened, and whether a
+/// verified model was built.
+fn model_on(map: MapRef, target: &str) -> (String, bool) {
+    let clock = Instant::now();
+    let built = build_on_target(map, target, ModelOptions::default());
+    let s = clock.elapsed().as_secs_f64();
+    match built {
+        Ok(b) => (
+            format!(
+                "model verified, {} triangles, {s:.1} s",
+                b.model.cells.triangles.len()
+            ),
+            true,
+        ),
+        Err(e) => (format!("no model ({e}), {s:.1} s"), false),
+    }
 }

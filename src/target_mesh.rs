@@ -8,16 +8,121 @@
 //! that the tiles sharing it compute alike, so the assembled mesh is watertight by construction and
 //! the same graph can later be laid out in the hyperbolic plane.
 
+pub mod charts;
 pub mod wheel;
 
 use crate::embed::Embedding;
 use crate::group::Group;
 use crate::target::{Chops, Shape, TargetError, TargetSurface};
+use charts::FlagCharts;
 use glam::DVec3;
 use std::collections::HashMap;
 
 /// Corner kinds of the base triangle: M (face centre), N (vertex), O (edge midpoint).
 pub const CORNER_GENERATORS: [[u8; 2]; 3] = [[0, 1], [1, 2], [2, 0]];
+
+/// The base surface a doubled mesh is built on: each flag's triangle M, N, O in coordinates
+/// where the flag's tile is meshed, and how such points go to space. An embedded sphere or
+/// torus has one set of coordinates for all flags; a space model (a recursive target) has a
+/// chart per flag ([`charts`]).
+pub trait BaseGeometry {
+    /// The number of flags.
+    fn flags(&self) -> usize;
+    /// Corners [M, N, O] of flag g, in g's coordinates.
+    fn corners(&self, g: u32) -> [DVec3; 3];
+    /// Corners of g's neighbour across side s, in g's coordinates.
+    fn neighbour_corners(&self, group: &Group, g: u32, s: u8) -> [DVec3; 3];
+    /// The point with these weights of points of one flag's coordinates.
+    fn blend(&self, points: &[DVec3], weights: &[f64]) -> DVec3;
+    /// Distance between two points of one flag's coordinates.
+    fn distance(&self, x: DVec3, y: DVec3) -> f64;
+    /// The point at `radius` from `centre` toward `toward` turned by `fraction` of the angle to
+    /// `then` (see [`crate::embed::BaseSurface::around`]).
+    fn around(
+        &self,
+        centre: DVec3,
+        toward: DVec3,
+        then: DVec3,
+        fraction: f64,
+        radius: f64,
+    ) -> DVec3;
+    /// Space position and outward unit normal of point x of flag g's coordinates.
+    fn to_space(&self, x: DVec3, g: u32) -> (DVec3, DVec3);
+}
+
+impl BaseGeometry for Embedding {
+    fn flags(&self) -> usize {
+        self.corners.len()
+    }
+    fn corners(&self, g: u32) -> [DVec3; 3] {
+        self.corners[g as usize]
+    }
+    fn neighbour_corners(&self, group: &Group, g: u32, s: u8) -> [DVec3; 3] {
+        self.corners[group.right(g, s) as usize]
+    }
+    fn blend(&self, points: &[DVec3], weights: &[f64]) -> DVec3 {
+        self.surface.blend(points, weights)
+    }
+    fn distance(&self, x: DVec3, y: DVec3) -> f64 {
+        self.surface.distance(x, y)
+    }
+    fn around(
+        &self,
+        centre: DVec3,
+        toward: DVec3,
+        then: DVec3,
+        fraction: f64,
+        radius: f64,
+    ) -> DVec3 {
+        self.surface.around(centre, toward, then, fraction, radius)
+    }
+    fn to_space(&self, x: DVec3, _: u32) -> (DVec3, DVec3) {
+        self.surface.to_space(x)
+    }
+}
+
+impl BaseGeometry for FlagCharts {
+    fn flags(&self) -> usize {
+        self.flag_count()
+    }
+    fn corners(&self, g: u32) -> [DVec3; 3] {
+        FlagCharts::corners(self, g)
+    }
+    /// The neighbour's chart triangle is g's reflected in side s: both are triangles of one
+    /// regular polygon (sides a, b), or of two laid side by side (side c).
+    fn neighbour_corners(&self, _: &Group, g: u32, s: u8) -> [DVec3; 3] {
+        let mut t = FlagCharts::corners(self, g);
+        let (from, to) = side_ends(s);
+        let (p, q) = (t[from as usize], t[to as usize]);
+        let opposite = &mut t[(s as usize + 1) % 3];
+        let along = (q - p).normalize();
+        let foot = p + along * (*opposite - p).dot(along);
+        *opposite = foot * 2.0 - *opposite;
+        t
+    }
+    fn blend(&self, points: &[DVec3], weights: &[f64]) -> DVec3 {
+        points.iter().zip(weights).map(|(p, &w)| *p * w).sum()
+    }
+    fn distance(&self, x: DVec3, y: DVec3) -> f64 {
+        x.distance(y)
+    }
+    fn around(
+        &self,
+        centre: DVec3,
+        toward: DVec3,
+        then: DVec3,
+        fraction: f64,
+        radius: f64,
+    ) -> DVec3 {
+        let (t0, t1) = ((toward - centre).normalize(), (then - centre).normalize());
+        let angle = t0.cross(t1).z.atan2(t0.dot(t1)) * fraction;
+        let (sin, cos) = angle.sin_cos();
+        centre + DVec3::new(t0.x * cos - t0.y * sin, t0.x * sin + t0.y * cos, 0.0) * radius
+    }
+    fn to_space(&self, x: DVec3, g: u32) -> (DVec3, DVec3) {
+        FlagCharts::to_space(self, x, g)
+    }
+}
 
 /// User-settable shape of a target mesh.
 #[derive(Clone, Copy, Debug)]
@@ -51,18 +156,17 @@ const MAX_STEP: f64 = 0.44;
 
 /// The least resolution whose steps along every base side stay within [`MAX_STEP`]: 2 on the
 /// sphere, up to 7 on the smallest tori, where one flag spans a large part of the surface.
-pub fn least_resolution(e: &Embedding) -> usize {
+pub fn least_resolution(e: &dyn BaseGeometry) -> usize {
     const SAMPLES: usize = 16;
-    let longest = e
-        .corners
-        .iter()
-        .flat_map(|t| (0..3).map(move |s| (t[s], t[(s + 1) % 3])))
-        .map(|(a, b)| {
+    let longest = (0..e.flags() as u32)
+        .flat_map(|g| {
+            let t = e.corners(g);
+            (0..3).map(move |s| (g, t[s], t[(s + 1) % 3]))
+        })
+        .map(|(g, a, b)| {
             let at = |i: usize| {
                 let w = i as f64 / SAMPLES as f64;
-                e.surface
-                    .to_space(e.surface.blend(&[a, b], &[1.0 - w, w]))
-                    .0
+                e.to_space(e.blend(&[a, b], &[1.0 - w, w]), g).0
             };
             (0..SAMPLES).map(|i| at(i).distance(at(i + 1))).sum::<f64>()
         })
@@ -163,8 +267,8 @@ fn tile_polygon(chopped: [bool; 3]) -> (Vec<PolyCorner>, Vec<PolySide>) {
 
 /// Chop radius of each corner kind: a fraction of the distance to the opposite side, and of half
 /// the distance to an adjacent chopped corner.
-fn chop_radii(e: &Embedding, chopped: [bool; 3], fraction: f64) -> [f64; 3] {
-    let t = e.corners[0];
+fn chop_radii(e: &dyn BaseGeometry, chopped: [bool; 3], fraction: f64) -> [f64; 3] {
+    let t = e.corners(0);
     let mut radii = [0.0; 3];
     for x in 0..3 {
         if !chopped[x] {
@@ -174,14 +278,13 @@ fn chop_radii(e: &Embedding, chopped: [bool; 3], fraction: f64) -> [f64; 3] {
         let opposite = (0..=64)
             .map(|i| {
                 let w = i as f64 / 64.0;
-                e.surface
-                    .distance(t[x], e.surface.blend(&[t[y], t[z]], &[1.0 - w, w]))
+                e.distance(t[x], e.blend(&[t[y], t[z]], &[1.0 - w, w]))
             })
             .fold(f64::INFINITY, f64::min);
         let mut limit = opposite;
         for other in [y, z] {
             if chopped[other] {
-                limit = limit.min(e.surface.distance(t[x], t[other]) / 2.0);
+                limit = limit.min(e.distance(t[x], t[other]) / 2.0);
             }
         }
         radii[x] = fraction * limit;
@@ -191,7 +294,7 @@ fn chop_radii(e: &Embedding, chopped: [bool; 3], fraction: f64) -> [f64; 3] {
 
 struct Builder<'a> {
     group: &'a Group,
-    e: &'a Embedding,
+    e: &'a dyn BaseGeometry,
     chopped: [bool; 3],
     radii: [f64; 3],
     n: usize,
@@ -213,7 +316,7 @@ impl Builder<'_> {
     }
 
     fn corner_point(&self, g: u32, c: PolyCorner) -> DVec3 {
-        let t = &self.e.corners[g as usize];
+        let t = self.e.corners(g);
         match c {
             PolyCorner::Base(x) => t[x as usize],
             PolyCorner::Rim { kind, side } => {
@@ -221,7 +324,6 @@ impl Builder<'_> {
                 let other = if from == kind { to } else { from };
                 let (centre, toward) = (t[kind as usize], t[other as usize]);
                 self.e
-                    .surface
                     .around(centre, toward, toward, 0.0, self.radii[kind as usize])
             }
         }
@@ -246,12 +348,10 @@ impl Builder<'_> {
     fn side_point(&self, g: u32, side: PolySide, start: DVec3, end: DVec3, j: usize) -> DVec3 {
         let t = j as f64 / (2 * self.n) as f64;
         match side {
-            PolySide::Base(_) => self.e.surface.blend(&[start, end], &[1.0 - t, t]),
+            PolySide::Base(_) => self.e.blend(&[start, end], &[1.0 - t, t]),
             PolySide::Arc(x) => {
-                let centre = self.e.corners[g as usize][x as usize];
-                self.e
-                    .surface
-                    .around(centre, start, end, t, self.radii[x as usize])
+                let centre = self.e.corners(g)[x as usize];
+                self.e.around(centre, start, end, t, self.radii[x as usize])
             }
         }
     }
@@ -289,12 +389,10 @@ impl Builder<'_> {
             })
             .collect();
         let weights = vec![1.0 / k as f64; k];
-        let centre = self.e.surface.blend(&corner_pts, &weights);
+        let centre = self.e.blend(&corner_pts, &weights);
         let spoke = |i: usize, t: usize| -> DVec3 {
             let w = t as f64 / n as f64;
-            self.e
-                .surface
-                .blend(&[side_pts[i][n], centre], &[1.0 - w, w])
+            self.e.blend(&[side_pts[i][n], centre], &[1.0 - w, w])
         };
         let frame = TileGrid {
             spokes: (0..k)
@@ -323,11 +421,7 @@ impl Builder<'_> {
                                 index: index as u32,
                             };
                             // Inside a quad the patch is put back on the base surface.
-                            let p = if patch {
-                                self.e.surface.blend(&[p], &[1.0])
-                            } else {
-                                p
-                            };
+                            let p = if patch { self.e.blend(&[p], &[1.0]) } else { p };
                             self.vertex(key, || p, g)
                         }
                     };
@@ -439,61 +533,183 @@ fn grid_triangles(grid: &[u32], k: usize, n: usize, reversed: bool, triangles: &
 /// Builds the 3D mesh of the doubled base map with the given corner kinds chopped.
 pub fn target_mesh(
     group: &Group,
-    e: &Embedding,
+    e: &dyn BaseGeometry,
     chopped: [bool; 3],
     params: &MeshParams,
 ) -> TargetMesh {
-    let radii = chop_radii(e, chopped, params.chop_fraction);
-    let cosets = CORNER_GENERATORS.map(|gens| group.generator_cosets(&gens).class_of);
-    let mut b = Builder {
+    let grid = DoubledGrid::new(group, e, chopped, params);
+    let offset = grid.offset(params.wall_offset);
+    grid.mesh(
         group,
         e,
-        chopped,
-        radii,
-        n: params.resolution.max(least_resolution(e)).max(1),
-        cosets,
-        ids: HashMap::new(),
-        base: Vec::new(),
-    };
-    let mut triangles = Vec::new();
-    let mut tile_of_triangle = Vec::new();
-    let mut tile_grids = Vec::new();
-    for g in 0..group.order() as u32 {
-        for wall in 0..2u8 {
-            let before = triangles.len();
-            tile_grids.push(b.tile(g, wall, &mut triangles));
-            tile_of_triangle.extend(std::iter::repeat_n(
-                2 * g + wall as u32,
-                triangles.len() - before,
-            ));
+        Walls {
+            offset,
+            bend: 1.5 * offset,
+        },
+        params,
+    )
+}
+
+/// How far the walls stand from the base, and over what distance past a rim they rise to it.
+#[derive(Clone, Copy, Debug)]
+struct Walls {
+    offset: f64,
+    bend: f64,
+}
+
+/// A doubled mesh before its walls are offset: every vertex as a base point of a flag, and the
+/// tiles' triangles and grids.
+struct DoubledGrid {
+    chopped: [bool; 3],
+    radii: [f64; 3],
+    base: Vec<(DVec3, u32)>,
+    triangles: Vec<[u32; 3]>,
+    tile_of_triangle: Vec<u32>,
+    tile_grids: Vec<Vec<u32>>,
+    resolution: usize,
+}
+
+impl DoubledGrid {
+    fn new(group: &Group, e: &dyn BaseGeometry, chopped: [bool; 3], params: &MeshParams) -> Self {
+        let radii = chop_radii(e, chopped, params.chop_fraction);
+        let cosets = CORNER_GENERATORS.map(|gens| group.generator_cosets(&gens).class_of);
+        let mut b = Builder {
+            group,
+            e,
+            chopped,
+            radii,
+            n: params.resolution.max(least_resolution(e)).max(1),
+            cosets,
+            ids: HashMap::new(),
+            base: Vec::new(),
+        };
+        let mut triangles = Vec::new();
+        let mut tile_of_triangle = Vec::new();
+        let mut tile_grids = Vec::new();
+        for g in 0..group.order() as u32 {
+            for wall in 0..2u8 {
+                let before = triangles.len();
+                tile_grids.push(b.tile(g, wall, &mut triangles));
+                tile_of_triangle.extend(std::iter::repeat_n(
+                    2 * g + wall as u32,
+                    triangles.len() - before,
+                ));
+            }
+        }
+        DoubledGrid {
+            chopped,
+            radii,
+            resolution: b.n,
+            base: b.base,
+            triangles,
+            tile_of_triangle,
+            tile_grids,
         }
     }
-    let smallest = radii
-        .iter()
-        .copied()
-        .filter(|&r| r > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    let offset = params.wall_offset.min(0.6 * smallest);
-    let wall_of_vertex = wall_sides(b.base.len(), &triangles, &tile_of_triangle);
-    let positions = b
-        .base
-        .iter()
-        .zip(&wall_of_vertex)
-        .map(|(&(x, flag), &sign)| {
-            let rim = nearest_rim(group, e, chopped, &radii, flag, x);
-            let (p, normal) = e.surface.to_space(x);
-            p + normal * (sign * offset * rim_profile(rim, 1.5 * offset))
-        })
-        .collect();
-    let mut mesh = TargetMesh {
-        positions,
-        triangles,
-        resolution: b.n,
-        tile_of_triangle,
-        tile_grids,
+
+    /// The walls' distance from the base: `asked`, capped at 0.6 × the smallest chop radius so
+    /// tunnels stay round.
+    fn offset(&self, asked: f64) -> f64 {
+        asked.min(0.6 * self.smallest_radius())
+    }
+
+    /// The smallest radius of a chopped corner's disk.
+    fn smallest_radius(&self) -> f64 {
+        self.radii
+            .iter()
+            .copied()
+            .filter(|&r| r > 0.0)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The mesh with its walls `offset` from the base, lowered to the base along a round lip
+    /// at the rims, then smoothed.
+    fn mesh(
+        &self,
+        group: &Group,
+        e: &dyn BaseGeometry,
+        walls: Walls,
+        params: &MeshParams,
+    ) -> TargetMesh {
+        let wall_of_vertex = wall_sides(self.base.len(), &self.triangles, &self.tile_of_triangle);
+        let positions = self
+            .base
+            .iter()
+            .zip(&wall_of_vertex)
+            .map(|(&(x, flag), &sign)| {
+                let rim = nearest_rim(group, e, self.chopped, &self.radii, flag, x);
+                let (p, normal) = e.to_space(x, flag);
+                p + normal * (sign * walls.offset * rim_profile(rim, walls.bend))
+            })
+            .collect();
+        let mut mesh = TargetMesh {
+            positions,
+            triangles: self.triangles.clone(),
+            resolution: self.resolution,
+            tile_of_triangle: self.tile_of_triangle.clone(),
+            tile_grids: self.tile_grids.clone(),
+        };
+        smooth(&mut mesh, params.smoothing);
+        mesh
+    }
+}
+
+/// Halvings of the wall offset a recursive mesh takes at one resolution before it refines its
+/// grid: a space model's tight places (two sheets a few flags apart) are a fraction of a flag
+/// across, and past 1/8 of the asked offset the walls cross where the grid's chords cut
+/// through the model's bends, which only finer cells mend.
+const MOST_HALVINGS: usize = 3;
+
+/// Finer grids a recursive mesh tries, each two cells per half side finer than the last.
+const MOST_REFINEMENTS: usize = 3;
+
+/// The doubled mesh on a space model's flag charts. Its walls are offset along the model's
+/// normals, which cross where the model passes close to itself or bends within a grid cell:
+/// the offset is halved, then the grid refined, until no two triangles cross. The fewest
+/// crossings found are reported when none passes.
+fn recursive_mesh(
+    group: &Group,
+    charts: &FlagCharts,
+    chopped: [bool; 3],
+    params: &MeshParams,
+) -> Result<TargetMesh, usize> {
+    let mut resolution = params.resolution;
+    let mut fewest = usize::MAX;
+    for _ in 0..=MOST_REFINEMENTS {
+        let asked = MeshParams {
+            resolution,
+            ..*params
+        };
+        let grid = DoubledGrid::new(group, charts, chopped, &asked);
+        // The lip rises over half the smallest chop radius at least: a thin wall's 1.5
+        // offsets are less than a grid cell, and a lip that steep folded the cells beside it.
+        let least_bend = 0.5 * grid.smallest_radius();
+        let mut offset = grid.offset(params.wall_offset);
+        for _ in 0..=MOST_HALVINGS {
+            let walls = Walls {
+                offset,
+                bend: (1.5 * offset).max(least_bend),
+            };
+            let tried = grid.mesh(group, charts, walls, params);
+            let crossing = crossings(&tried);
+            if crossing == 0 {
+                return Ok(tried);
+            }
+            fewest = fewest.min(crossing);
+            offset /= 2.0;
+        }
+        resolution = grid.resolution + 2;
+    }
+    Err(fewest)
+}
+
+/// Triangle pairs of the mesh that cross.
+fn crossings(mesh: &TargetMesh) -> usize {
+    let solid = crate::mesh::TriMesh {
+        positions: mesh.positions.clone(),
+        triangles: mesh.triangles.clone(),
     };
-    smooth(&mut mesh, params.smoothing);
-    mesh
+    crate::mesh::inspect::self_intersections(&solid)
 }
 
 /// +1 for vertices of outer tiles, −1 for inner ones (rim vertices, on both, get offset 0 anyway).
@@ -512,22 +728,23 @@ fn wall_sides(count: usize, triangles: &[[u32; 3]], tile_of_triangle: &[u32]) ->
 /// Distance past the nearest rim among the chopped corners of the flag and its neighbours.
 fn nearest_rim(
     group: &Group,
-    e: &Embedding,
+    e: &dyn BaseGeometry,
     chopped: [bool; 3],
     radii: &[f64; 3],
     flag: u32,
     x: DVec3,
 ) -> f64 {
     let mut best = f64::INFINITY;
-    for h in [
-        flag,
-        group.right(flag, 0),
-        group.right(flag, 1),
-        group.right(flag, 2),
-    ] {
+    let seen = [
+        e.corners(flag),
+        e.neighbour_corners(group, flag, 0),
+        e.neighbour_corners(group, flag, 1),
+        e.neighbour_corners(group, flag, 2),
+    ];
+    for corners in seen {
         for kind in 0..3 {
             if chopped[kind] {
-                let d = e.surface.distance(x, e.corners[h as usize][kind]) - radii[kind];
+                let d = e.distance(x, corners[kind]) - radii[kind];
                 best = best.min(d);
             }
         }
@@ -631,6 +848,7 @@ pub struct TargetMesher<'a> {
 enum Prepared {
     // Boxed: one mesher per model build, and the wheel's variant is two numbers.
     Doubled(Box<(Group, Embedding, [bool; 3])>),
+    Recursive(Box<(Group, FlagCharts, [bool; 3])>),
     Wheel { spokes: u32, rings: u32 },
 }
 
@@ -655,18 +873,47 @@ impl<'a> TargetMesher<'a> {
         Ok(TargetMesher { surface, shape })
     }
 
-    /// The 3D mesh at these parameters: a doubled map from its base's embedding, a wheel from its
-    /// own shape.
-    pub fn mesh(&self, params: &MeshParams) -> TargetMesh {
-        match &self.shape {
+    /// Prepares the meshing of a recursive target (a doubled base of genus ≥ 2) on the base's
+    /// verified space model `positions`, `cells`.
+    pub fn on_base_model(
+        surface: &'a TargetSurface,
+        positions: &[[f64; 3]],
+        cells: &crate::verify::SurfaceCells,
+    ) -> Result<TargetMesher<'a>, TargetError> {
+        let Shape::Doubled(chops) = surface.shape else {
+            return Err(TargetError::NotABase(surface.base.clone()));
+        };
+        let base = crate::catalog::Catalogue::shipped().find(&surface.base)?;
+        let base_map = crate::regular::RegularMap::build(base)?;
+        let charts = FlagCharts::new(&base_map.group, positions, cells)
+            .map_err(|e| TargetError::BaseModel(surface.base.clone(), e))?;
+        let chopped = [Chops::M, Chops::N, Chops::O].map(|c| chops.contains(c));
+        let shape = Prepared::Recursive(Box::new((base_map.group, charts, chopped)));
+        Ok(TargetMesher { surface, shape })
+    }
+
+    /// The 3D mesh at these parameters: a doubled map from its base's embedding or space model,
+    /// a wheel from its own shape. A recursive target whose walls cannot be kept apart is
+    /// refused ([`TargetError::WallsCross`]).
+    pub fn mesh(&self, params: &MeshParams) -> Result<TargetMesh, TargetError> {
+        Ok(match &self.shape {
             Prepared::Doubled(base) => {
                 let (group, embedding, chopped) = base.as_ref();
                 target_mesh(group, embedding, *chopped, params)
             }
+            Prepared::Recursive(base) => {
+                let (group, charts, chopped) = base.as_ref();
+                recursive_mesh(group, charts, *chopped, params).map_err(|crossings| {
+                    TargetError::WallsCross {
+                        surface: format!("{}+d/{}", self.surface.base, self.surface.chops_text()),
+                        crossings,
+                    }
+                })?
+            }
             Prepared::Wheel { spokes, rings } => {
                 wheel::wheel_mesh(self.surface, *spokes, *rings, params)
             }
-        }
+        })
     }
 }
 
@@ -675,7 +922,7 @@ pub fn target_mesh_of(
     surface: &TargetSurface,
     params: &MeshParams,
 ) -> Result<TargetMesh, TargetError> {
-    Ok(TargetMesher::new(surface)?.mesh(params))
+    TargetMesher::new(surface)?.mesh(params)
 }
 
 /// Builds the mesh of a target surface and labels it with the target's faces.
@@ -719,6 +966,7 @@ mod tests {
     use crate::catalog::Catalogue;
     use crate::embed::embed;
     use crate::regular::RegularMap;
+    use crate::target::Chops;
     use crate::verify::topology::Fans;
 
     fn check(name: &str, chopped: [bool; 3], params: &MeshParams) {
@@ -805,6 +1053,69 @@ mod tests {
                 assert_eq!(mesh.tile_grids.len(), 4 * n as usize, "{label}");
             }
         }
+    }
+
+    /// A recursive target's mesh on its base's space model is closed, outward, of genus
+    /// 2g + k − 1, with a tile per base flag and wall, and has no crossing triangles, or the
+    /// mesher refuses it by name: for every chop set on the first two genus-2 reflexible maps
+    /// with a model (R2.1 and its dual; all of genus 2 take minutes, see docs/notes.md).
+    #[test]
+    fn recursive_meshes_on_genus_2_models_are_closed_surfaces_of_their_genus() {
+        let params = MeshParams {
+            resolution: 3,
+            smoothing: 2,
+            ..Default::default()
+        };
+        let catalogue = Catalogue::shipped();
+        let bases: Vec<_> = catalogue
+            .maps_with_duals(2, 2)
+            .into_iter()
+            .filter(|m| !m.is_chiral())
+            .collect();
+        let (mut meshed, mut refused) = (0, 0);
+        let modelled = bases
+            .into_iter()
+            .filter_map(|b| Some((b, crate::mapping::model::base_model(b).ok()?)))
+            .take(2);
+        for (base, model) in modelled {
+            for chops in Chops::all() {
+                let ts = TargetSurface::build(base, chops).unwrap();
+                let mesher =
+                    TargetMesher::on_base_model(&ts, &model.positions, &model.cells).unwrap();
+                let label = format!("{}+d/{}", base.name(), ts.chops_text());
+                let mesh = match mesher.mesh(&params) {
+                    Ok(mesh) => mesh,
+                    Err(TargetError::WallsCross { surface, crossings }) => {
+                        assert_eq!(surface, label);
+                        eprintln!("{label}: refused, {crossings} crossings at the fewest");
+                        refused += 1;
+                        continue;
+                    }
+                    Err(e) => panic!("{label}: {e}"),
+                };
+                Fans::new(mesh.positions.len(), &mesh.triangles, &[])
+                    .unwrap_or_else(|err| panic!("{label}: {err}"));
+                assert_eq!(
+                    mesh.euler_characteristic(),
+                    2 - 2 * ts.expected_genus(),
+                    "{label}"
+                );
+                assert!(mesh.signed_volume() > 0.0, "{label}: faces point inward");
+                assert_eq!(mesh.tile_grids.len(), ts.surface.group.order(), "{label}");
+                let solid = crate::mesh::TriMesh {
+                    positions: mesh.positions.clone(),
+                    triangles: mesh.triangles.clone(),
+                };
+                assert_eq!(
+                    crate::mesh::inspect::self_intersections(&solid),
+                    0,
+                    "{label}"
+                );
+                meshed += 1;
+            }
+        }
+        eprintln!("{meshed} recursive surfaces meshed, {refused} refused");
+        assert!(meshed >= 7, "only {meshed} recursive surfaces meshed");
     }
 
     #[test]

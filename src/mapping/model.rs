@@ -22,6 +22,7 @@ use crate::tolerance::{LENGTH_KEY, RADIUS_SLACK, SAME_SCORE};
 use crate::verify::{ExpectedMap, verify};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::Instant;
 use thiserror::Error;
@@ -471,14 +472,14 @@ fn build_at_radius(prepared: &Prepared, options: ModelOptions) -> Result<BuiltMo
     // moves the mesh off it. Retried only when the resolution was not asked for.
     let attempts = if options.resolution.is_some() { 1 } else { 3 };
     let mut asked = mesh_resolution(prepared, options, &found[0]);
-    let mesher = TargetMesher::new(prepared.surface)?;
+    let mesher = target_mesher(prepared.surface)?;
     let mut last_error = None;
     for _ in 0..attempts {
         let clock = Instant::now();
         let mesh = mesher.mesh(&MeshParams {
             resolution: asked,
             ..Default::default()
-        });
+        })?;
         asked = mesh.resolution + 1;
         times.target_mesh += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
@@ -915,6 +916,53 @@ impl NoModel {
     pub fn out_of_time(&self) -> bool {
         self.attempts.iter().any(|a| a.error.out_of_time())
     }
+}
+
+/// The mesher of a target: a recursive target's is built on its base's space model
+/// ([`base_model`]), every other's from the target alone.
+fn target_mesher(surface: &TargetSurface) -> Result<TargetMesher<'_>, ModelError> {
+    if surface.base_genus < 2 {
+        return Ok(TargetMesher::new(surface)?);
+    }
+    let base = Catalogue::shipped().find(&surface.base)?;
+    let model = base_model(base)?;
+    Ok(TargetMesher::on_base_model(
+        surface,
+        &model.positions,
+        &model.cells,
+    )?)
+}
+
+/// The space model a recursive target on `base` is meshed on: the first verified model of the
+/// base over the library's targets of its genus, with the default options, built once per
+/// process (the maps of a genus share their bases, and a base takes seconds to build).
+pub fn base_model(base: MapRef) -> Result<Arc<SpaceModel>, ModelError> {
+    type Cache = std::sync::Mutex<HashMap<String, Arc<SpaceModel>>>;
+    static BUILT: std::sync::OnceLock<Cache> = std::sync::OnceLock::new();
+    let cache = BUILT.get_or_init(Default::default);
+    if let Some(model) = cache.lock().unwrap().get(&base.name()) {
+        return Ok(Arc::clone(model));
+    }
+    let options = ModelOptions {
+        targets: 1,
+        ..Default::default()
+    };
+    let targets = targets_of_genus(base.genus() as i64);
+    let found = build_candidates(base, options, &targets, &|_| {}).map_err(|no| no.error)?;
+    let model = Arc::new(
+        found
+            .models
+            .into_iter()
+            .next()
+            .expect("never empty")
+            .built
+            .model,
+    );
+    cache
+        .lock()
+        .unwrap()
+        .insert(base.name(), Arc::clone(&model));
+    Ok(model)
 }
 
 /// A target with its surface, which the surface's other targets share.

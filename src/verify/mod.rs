@@ -292,7 +292,7 @@ fn failed(cells: &SurfaceCells, problem: String) -> Verification {
 }
 
 /// The permutations a, b, c of the flags.
-fn involutions(cells: &SurfaceCells, fans: &Fans) -> Result<[Vec<usize>; 3], String> {
+pub(crate) fn involutions(cells: &SurfaceCells, fans: &Fans) -> Result<[Vec<usize>; 3], String> {
     let n = 4 * cells.edges.len();
     let mut a = vec![0; n];
     let mut b = vec![0; n];

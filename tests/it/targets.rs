@@ -46,7 +46,8 @@ fn the_table_lists_the_seed_target_of_r5_6() {
 
 /// Recursive targets (#27 §2) from the command line: every target `regmap match --base`
 /// offers a map is one `regmap targets --base` lists on that base in the map's genus, and
-/// `regmap align --base` proves one; `regmap model` on it says its mesh is not built yet.
+/// `regmap align --base` proves one, and `regmap model` builds a space model on it (meshed on
+/// the base's own space model) that `regmap verify` proves from its file.
 #[test]
 fn recursive_targets_are_listed_matched_and_aligned() {
     use crate::common::{json, outcome};
@@ -74,7 +75,16 @@ fn recursive_targets_are_listed_matched_and_aligned() {
     let _ = std::fs::remove_file(svg);
     let target = aligned["target"].as_str().expect("an aligned target");
     assert!(matched.iter().any(|m| m == target), "{target}");
-    let (code, _, err) = outcome(&["model", map, "--target", target, "--out", "/nonexistent"]);
-    assert_eq!(code, 1, "{err}");
-    assert!(err.contains("not built yet"), "{err}");
+    let out = std::env::temp_dir().join(format!("regmap-recursive-{}", std::process::id()));
+    let out_text = out.to_str().expect("a UTF-8 path");
+    let (code, _, err) = outcome(&["model", map, "--target", target, "--out", out_text]);
+    assert_eq!(code, 0, "{err}");
+    let obj = out.join(map).join("surface.obj");
+    let (code, stdout, err) = outcome(&["verify", obj.to_str().unwrap(), "--map", map]);
+    let _ = std::fs::remove_dir_all(&out);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains(&format!("carries {map}: proved")),
+        "{stdout}"
+    );
 }
