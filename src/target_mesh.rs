@@ -927,12 +927,12 @@ pub fn target_mesh_of(
 
 /// Builds the mesh of a target surface and labels it with the target's faces.
 pub fn target_model(
-    surface: &TargetSurface,
+    mesher: &TargetMesher,
     target: &crate::target::Target,
     params: &MeshParams,
 ) -> Result<TargetModel, TargetError> {
-    let mesh = target_mesh_of(surface, params)?;
-    let face_of_triangle = target_faces(surface, target, &mesh);
+    let mesh = mesher.mesh(params)?;
+    let face_of_triangle = target_faces(mesher.surface, target, &mesh);
     Ok(TargetModel {
         mesh,
         face_of_triangle,

@@ -7,6 +7,7 @@ use regmap::fabricate::export::{ColouredMesh, Material, glb, mtl_text};
 use regmap::mesh::TriMesh;
 use regmap::plane::svg::shades;
 use regmap::target::{TargetLimits, target_by_id};
+use regmap::mapping::model::target_mesher;
 use regmap::target_mesh::{MeshParams, TargetModel, target_model};
 use regmap::verify::{SurfaceCells, obj};
 use std::path::{Path, PathBuf};
@@ -47,8 +48,10 @@ pub fn run(args: TargetArgs) -> Result<(), CliError> {
         chop_fraction: args.chop,
         smoothing: args.smoothing,
     };
-    let model =
-        target_model(&surface, &target, &params).map_err(|e| CliError::failure(e.to_string()))?;
+    let failure = |e: &dyn std::fmt::Display| CliError::failure(e.to_string());
+    // A recursive target is meshed on its base's space model, which this builds first.
+    let mesher = target_mesher(&surface).map_err(|e| failure(&e))?;
+    let model = target_model(&mesher, &target, &params).map_err(|e| failure(&e))?;
     say!(
         "{}: genus {}, {} faces of {} tiles, {} triangles",
         target.id,

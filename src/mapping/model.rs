@@ -920,7 +920,7 @@ impl NoModel {
 
 /// The mesher of a target: a recursive target's is built on its base's space model
 /// ([`base_model`]), every other's from the target alone.
-fn target_mesher(surface: &TargetSurface) -> Result<TargetMesher<'_>, ModelError> {
+pub fn target_mesher(surface: &TargetSurface) -> Result<TargetMesher<'_>, ModelError> {
     if surface.base_genus < 2 {
         return Ok(TargetMesher::new(surface)?);
     }
