@@ -13,7 +13,7 @@
 use super::chain::{Chain, Regions, chain, star_vector};
 use super::cut::{CutLimits, cut_chains};
 use super::search::{AlignFailure, Alignment, ConeVector, FailureReason, SearchLimits, align_on};
-use super::transport::own_vectors;
+use super::transport::{OwnVector, StarCheck, own_vectors};
 use crate::allowance::{past, spend};
 use crate::factor::{RegionLimits, regions_where};
 use crate::geometry::Triangle;
@@ -976,14 +976,27 @@ pub struct MapProofs<'a> {
 }
 
 /// A vector of H_S a proof compares with: its rotations and their orders.
-struct ProofVector {
-    rotations: Vec<Element>,
-    orders: Vec<u32>,
+pub(super) struct ProofVector {
+    pub(super) rotations: Vec<Element>,
+    pub(super) orders: Vec<u32>,
+}
+
+/// The placed own vectors that may stand in a proof: the certain ones alone (chains, and stars
+/// that passed the margin check), whatever policy read them. A star read unchecked may be no
+/// standard vector of H_S, and an orbit that misses it proves nothing.
+pub(super) fn proof_vectors_of(own: Vec<OwnVector>) -> Vec<ProofVector> {
+    own.into_iter()
+        .filter(OwnVector::certain)
+        .map(|v| ProofVector {
+            rotations: v.rotations,
+            orders: v.orders,
+        })
+        .collect()
 }
 
 /// Cut chains of a class read for its placed own vectors in a proof: one standard vector per
 /// orientation of the action suffices, the rest only shorten the walks.
-const PROOF_CHAINS: usize = 1;
+pub(super) const PROOF_CHAINS: usize = 1;
 
 impl<'a> MapProofs<'a> {
     /// An empty cache of the map's vectors for `surface`, the map's flag surface of a {p, q}
@@ -996,7 +1009,12 @@ impl<'a> MapProofs<'a> {
         }
     }
 
-    fn vectors(&mut self, h_s: &Subgroup, limits: &DriverLimits) -> &[(ProofVector, ClassProfile)] {
+    /// The vectors a proof compares a class with, each with its class profile: read once.
+    pub(super) fn vectors(
+        &mut self,
+        h_s: &Subgroup,
+        limits: &DriverLimits,
+    ) -> &[(ProofVector, ClassProfile)] {
         let mut key = h_s.elements.clone();
         key.sort_unstable();
         let (surface, triangle) = (self.surface, &self.triangle);
@@ -1007,13 +1025,8 @@ impl<'a> MapProofs<'a> {
                 max_steps: limits.region_steps,
                 deadline: limits.search.deadline,
             };
-            let placed: Vec<ProofVector> = own_vectors(surface, &tiles, triangle, h_s, cut)
-                .into_iter()
-                .map(|v| ProofVector {
-                    rotations: v.rotations,
-                    orders: v.orders,
-                })
-                .collect();
+            let own = own_vectors(surface, &tiles, triangle, h_s, (cut, StarCheck::Proof));
+            let placed = proof_vectors_of(own);
             let vectors = if placed.is_empty() {
                 proof_vectors(surface, h_s, None, limits)
                     .into_iter()

@@ -196,11 +196,21 @@ fn r5_6_aligns_on_the_doubled_4_hosohedron_target() {
     );
 }
 
+use crate::align::cut::CutLimits;
 use crate::align::driver::{
     DriverLimits, MapSide, WalkLimits, align_on_matches, align_on_target, braid_to, chain_vectors,
     star_vectors,
 };
 use crate::align::matching::{TargetIndex, genus_zero_classes, matches};
+use crate::align::transport::StarCheck;
+
+/// Cut chains at most `max_regions`, the walk otherwise as by default.
+fn chains(max_regions: usize) -> CutLimits {
+    CutLimits {
+        max_regions,
+        ..Default::default()
+    }
+}
 use crate::catalog::MapRef;
 use crate::group::Subgroup;
 use crate::surface::Surface;
@@ -680,12 +690,13 @@ fn braid_walks_up_to_conjugacy_reach_the_same_vectors_in_fewer_states() {
 }
 
 /// The own vectors of every genus-0 subgroup H of the maps up to genus `max_genus` (and their
-/// duals): per map, its surface, and per class its subgroup and placed vectors.
+/// duals), read from the cut chains `limits` allow and the stars as `check` says: per map, its surface,
+/// and per class its subgroup and placed vectors.
 fn own_vectors_up_to(
     max_genus: u32,
+    (limits, check): (CutLimits, StarCheck),
     mut each: impl FnMut(MapRef, &Surface, &Subgroup, &[super::transport::OwnVector]),
 ) {
-    use super::cut::CutLimits;
     use super::transport::own_vectors;
     use crate::geometry::Triangle;
     use crate::tiles::MapTiles;
@@ -696,12 +707,9 @@ fn own_vectors_up_to(
         let tiles = MapTiles::flags(&surface.group);
         let whole = surface.tiles() / 2;
         for (class, _) in genus_zero_classes(&surface, whole) {
-            let limits = CutLimits {
-                max_regions: 1,
-                ..Default::default()
-            };
-            let own = own_vectors(&surface, &tiles, &triangle, &class.subgroup, limits);
-            each(map, &surface, &class.subgroup, &own);
+            let h = &class.subgroup;
+            let own = own_vectors(&surface, &tiles, &triangle, h, (limits, check));
+            each(map, &surface, h, &own);
         }
     }
 }
@@ -709,7 +717,7 @@ fn own_vectors_up_to(
 #[test]
 fn every_own_vector_is_a_standard_vector_of_its_subgroup_or_of_its_mirror_image() {
     let mut vectors = 0;
-    own_vectors_up_to(3, |map, surface, h, own| {
+    own_vectors_up_to(3, (chains(1), StarCheck::Proof), |map, surface, h, own| {
         let g = &surface.group;
         assert!(
             !own.is_empty(),
@@ -749,35 +757,113 @@ fn own_vectors_braided_at_random_are_transported_back_into_alignments() {
     use crate::tiles::MapTiles;
     let (mut tried, mut aligned) = (0, 0);
     let mut seed = 2026u64;
-    own_vectors_up_to(3, |map, surface, h, own| {
-        let (p, q) = map.pq();
-        let triangle = Triangle::new(p, q);
-        let tiles = MapTiles::flags(&surface.group);
-        let v = &own[(seed % own.len() as u64) as usize];
-        let (mut w, mut orders) = (v.rotations.clone(), v.orders.clone());
-        for _ in 0..(seed >> 40) % 6 {
-            random_braid_move(&surface.group, &mut w, &mut orders, &mut seed);
-        }
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-        let cone = ConeVector {
-            group: &surface.group,
-            rotations: w,
-            orders,
-        };
-        let walk = WalkLimits::states(20_000);
-        tried += 1;
-        match transported(&tiles, &triangle, (surface, own), &cone, walk) {
-            Ok(a) => {
-                let images: Vec<_> = a.cones.iter().map(|c| c.element).collect();
-                let phi = extend(&surface.group, &cone.rotations, &surface.group, &images).unwrap();
-                assert_eq!(phi.order(), h.order());
-                assert_eq!(a.overlapping_samples(20).0, 0, "{}", map.name());
-                aligned += 1;
+    // Read as the model builder reads them for transport: unchecked stars too.
+    own_vectors_up_to(
+        3,
+        (chains(1), StarCheck::Transport),
+        |map, surface, h, own| {
+            let (p, q) = map.pq();
+            let triangle = Triangle::new(p, q);
+            let tiles = MapTiles::flags(&surface.group);
+            let v = &own[(seed % own.len() as u64) as usize];
+            let (mut w, mut orders) = (v.rotations.clone(), v.orders.clone());
+            for _ in 0..(seed >> 40) % 6 {
+                random_braid_move(&surface.group, &mut w, &mut orders, &mut seed);
             }
-            Err(TransportFailure::NotConvex) => {}
-            Err(e) => panic!("{}: |H| = {}: {e}", map.name(), h.order()),
-        }
-    });
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            let cone = ConeVector {
+                group: &surface.group,
+                rotations: w,
+                orders,
+            };
+            let walk = WalkLimits::states(20_000);
+            tried += 1;
+            match transported(&tiles, &triangle, (surface, own), &cone, walk) {
+                Ok(a) => {
+                    let images: Vec<_> = a.cones.iter().map(|c| c.element).collect();
+                    let phi =
+                        extend(&surface.group, &cone.rotations, &surface.group, &images).unwrap();
+                    assert_eq!(phi.order(), h.order());
+                    assert_eq!(a.overlapping_samples(20).0, 0, "{}", map.name());
+                    aligned += 1;
+                }
+                Err(TransportFailure::NotConvex) => {}
+                Err(e) => panic!("{}: |H| = {}: {e}", map.name(), h.order()),
+            }
+        },
+    );
     assert!(tried > 100, "only {tried} tried");
     assert!(aligned * 10 >= tried * 9, "{aligned} of {tried} aligned");
+}
+
+/// The stars a transport reads unchecked are there wherever the checked ones of a proof are: a
+/// class with a checked star has an unchecked one (a star that does not generate H_S looks
+/// farther, as one not read does). Stars alone, no chains, so that the chains do not hide a
+/// class without stars. (Up to genus 4 no class has unchecked stars alone; R8.8's class on
+/// `wheel-4x2/8a` does, see `mapping::model`'s tests.)
+#[test]
+fn unchecked_stars_are_read_wherever_checked_ones_are() {
+    let mut checked = Vec::new();
+    own_vectors_up_to(4, (chains(0), StarCheck::Proof), |map, _, h, own| {
+        checked.push((map.name(), h.order(), !own.is_empty()));
+    });
+    let mut classes = 0;
+    own_vectors_up_to(4, (chains(0), StarCheck::Transport), |map, _, h, own| {
+        let (name, order, proof) = &checked[classes];
+        assert_eq!(
+            (name, *order),
+            (&map.name(), h.order()),
+            "the same classes in turn"
+        );
+        assert!(
+            !proof || !own.is_empty(),
+            "{name}: |H| = {order}: checked stars only"
+        );
+        classes += 1;
+    });
+    assert_eq!(classes, checked.len());
+    assert!(classes > 500, "only {classes} classes");
+}
+
+/// No vector read off an unchecked star stands in a proof that actions differ: the checked
+/// policy reads only certain vectors, the proofs' filter drops every uncertain one read
+/// unchecked, and the screen's vectors of each class are those of the checked policy.
+#[test]
+fn an_unchecked_star_never_stands_in_a_proof_that_actions_differ() {
+    use super::driver::{MapProofs, PROOF_CHAINS, proof_vectors_of};
+    let mut uncertain = 0;
+    own_vectors_up_to(4, (chains(0), StarCheck::Transport), |map, _, h, own| {
+        let certain: Vec<&[Element]> = own
+            .iter()
+            .filter(|v| v.certain())
+            .map(|v| &v.rotations[..])
+            .collect();
+        uncertain += own.len() - certain.len();
+        let proof = proof_vectors_of(own.to_vec());
+        let kept: Vec<&[Element]> = proof.iter().map(|v| &v.rotations[..]).collect();
+        assert_eq!(kept, certain, "{}: |H| = {}", map.name(), h.order());
+    });
+    assert!(uncertain > 0, "the sample has no unchecked star to refuse");
+    let limits = DriverLimits::default();
+    // Read as the screen reads them: its chains, its walk's steps.
+    let read = CutLimits {
+        max_regions: PROOF_CHAINS,
+        max_steps: limits.region_steps,
+        deadline: None,
+    };
+    own_vectors_up_to(4, (read, StarCheck::Proof), |map, surface, h, own| {
+        assert!(own.iter().all(|v| v.certain()), "{}", map.name());
+        if own.is_empty() {
+            return;
+        }
+        let (p, q) = map.pq();
+        let mut proofs = MapProofs::new(surface, p, q);
+        let screened: Vec<&[Element]> = proofs
+            .vectors(h, &limits)
+            .iter()
+            .map(|(v, _)| &v.rotations[..])
+            .collect();
+        let own: Vec<&[Element]> = own.iter().map(|v| &v.rotations[..]).collect();
+        assert_eq!(screened, own, "{}: |H| = {}", map.name(), h.order());
+    });
 }

@@ -38,6 +38,27 @@ pub struct OwnVector {
     pub rotations: Vec<Element>,
     /// The cone orders of the rotations.
     pub orders: Vec<u32>,
+    /// Read off a chain region, or off a Dirichlet star whose copies are certainly the nearest
+    /// (the margin check of [`StarCheck::Proof`]): a standard vector of H_S, fit for a proof.
+    certain: bool,
+}
+
+/// How sure a Dirichlet star's copies must be to be read (docs/design.md §8): a proof needs the
+/// star to be a standard vector of H_S, a transport needs only a start that its proof then
+/// checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StarCheck {
+    /// For the braid proofs that actions differ: a star only where each nearest copy found is
+    /// certainly the nearest of all (nearer P than any corner beyond the radius can be) and no
+    /// two lie in one direction from P. A star read wrong may be no standard vector of H_S, and
+    /// a walk that misses it would prove nothing.
+    Proof,
+    /// For transport: the nearest copy found within the radius, certain or not. A transported
+    /// alignment is proved afterwards as a searched one is (it closes, its polygon is convex,
+    /// h_k ↦ π(y_k) extends to an isomorphism, and its model is verified), so a star read wrong
+    /// costs a walk, never a wrong model; checked, the stars lost 26 maps of the catalogue run
+    /// (issue #27), R8.8 on `wheel-4x2/8a` among them.
+    Transport,
 }
 
 impl OwnVector {
@@ -62,62 +83,50 @@ impl OwnVector {
             points: placed_copies(surface, triangle, region, &copies, &chain.orders),
             rotations: chain.rotations.clone(),
             orders: chain.orders.clone(),
+            certain: true,
         }
+    }
+
+    /// Whether the vector is certainly a standard vector of H_S (or of its mirror image): read
+    /// off a chain region, or off a star that passed the margin check. Only such a vector may
+    /// stand in a proof that actions differ.
+    pub fn certain(&self) -> bool {
+        self.certain
     }
 
     /// The vector of a star from a point P inside a Dirichlet region of H_S: the nearest copy
     /// of each cone point to P lies on the region's boundary (it is as near P as the images of
     /// P it is equidistant from), and the region is convex, so the straight arcs from P to the
     /// copies are disjoint and, taken by angle, form a standard generating system. `corners`
-    /// are those within `radius` of the origin; None unless each nearest copy found is
-    /// certainly the nearest of all (nearer P than any corner beyond the radius can be), and no
-    /// two lie in one direction from P.
+    /// are those within `radius` of the origin. The star is certain where each nearest copy
+    /// found is certainly the nearest of all (nearer P than any corner beyond the radius can
+    /// be) and no two lie in one direction from P; `check` says whether an uncertain one is
+    /// read. None where the rotations do not close.
     fn star_from(
         tiles: &MapTiles,
         triangle: &Triangle,
         reader: &Regions,
         (corners, radius): (&[CornerPoint], f64),
         from: Complex,
-        cone_points: usize,
+        (cone_points, check): (usize, StarCheck),
     ) -> Option<OwnVector> {
         let geometry = triangle.geometry;
-        let reach = radius - geometry.distance(Complex::ZERO, from);
-        let mut nearest: HashMap<(usize, u32), (f64, &CornerPoint, u32)> = HashMap::new();
-        for c in corners {
-            let corner = c.kind.index();
-            let order = reader.cone_order(c.flag, corner);
-            if order < 2 {
-                continue;
-            }
-            let orbit = (
-                corner,
-                reader.point_orbits()[corner].class_of[c.flag as usize],
-            );
-            let d = geometry.distance(from, c.point);
-            let slot = nearest.entry(orbit).or_insert((f64::INFINITY, c, order));
-            if d < slot.0 {
-                *slot = (d, c, order);
-            }
-        }
-        if nearest.len() != cone_points || nearest.values().any(|n| n.0 >= reach) {
+        let nearest = nearest_copies(reader, geometry, corners, from);
+        if nearest.len() != cone_points {
             return None;
         }
+        // A corner beyond the radius is at least this far from P.
+        let reach = radius - geometry.distance(Complex::ZERO, from);
+        let nearest_of_all = nearest.iter().all(|n| n.0 < reach);
         let to = geometry.to_origin(from);
         let mut points: Vec<(f64, Cone)> = nearest
-            .into_values()
-            .map(|(_, c, order)| {
-                let angle = to.apply(c.point).arg();
-                (
-                    angle,
-                    Cone {
-                        corner: c.clone(),
-                        order,
-                    },
-                )
-            })
+            .into_iter()
+            .map(|(_, c)| (to.apply(c.corner.point).arg(), c))
             .collect();
         points.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if points.windows(2).any(|w| w[1].0 - w[0].0 < SAME_DIRECTION) {
+        let apart = points.windows(2).all(|w| w[1].0 - w[0].0 >= SAME_DIRECTION);
+        let certain = nearest_of_all && apart;
+        if check == StarCheck::Proof && !certain {
             return None;
         }
         let points: Vec<Cone> = points.into_iter().map(|(_, c)| c).collect();
@@ -135,6 +144,7 @@ impl OwnVector {
             rotations: turned.iter().map(|r| r.1).collect(),
             orders: points.iter().map(|c| c.order).collect(),
             points,
+            certain,
         })
     }
 
@@ -156,10 +166,12 @@ impl OwnVector {
             .iter()
             .map(|c| corner_rotation(tiles, triangle.geometry, &c.corner, c.order).1)
             .collect();
+        // The mirror image of a chain region or of a Dirichlet star is one.
         Some(OwnVector {
             rotations,
             orders: points.iter().map(|c| c.order).collect(),
             points,
+            certain: self.certain,
         })
     }
 
@@ -171,6 +183,43 @@ impl OwnVector {
         out.orders.rotate_left(by);
         out
     }
+}
+
+/// The nearest copy to `from` among `corners` of each cone point of S/H_S (an orbit of a corner
+/// type with a non-trivial rotation in H_S), with its distance.
+fn nearest_copies(
+    reader: &Regions,
+    geometry: crate::geometry::Geometry,
+    corners: &[CornerPoint],
+    from: Complex,
+) -> Vec<(f64, Cone)> {
+    let mut nearest: HashMap<(usize, u32), (f64, &CornerPoint, u32)> = HashMap::new();
+    for c in corners {
+        let corner = c.kind.index();
+        let order = reader.cone_order(c.flag, corner);
+        if order < 2 {
+            continue;
+        }
+        let orbit = (
+            corner,
+            reader.point_orbits()[corner].class_of[c.flag as usize],
+        );
+        let d = geometry.distance(from, c.point);
+        let slot = nearest.entry(orbit).or_insert((f64::INFINITY, c, order));
+        if d < slot.0 {
+            *slot = (d, c, order);
+        }
+    }
+    nearest
+        .into_values()
+        .map(|(d, c, order)| {
+            let cone = Cone {
+                corner: c.clone(),
+                order,
+            };
+            (d, cone)
+        })
+        .collect()
 }
 
 /// Directions from P (radians) closer than this are one: two copies there would make arcs that
@@ -188,17 +237,20 @@ const STAR_RADIUS: f64 = 8.0;
 /// The map's own placed vectors of H_S, each with all its cyclic shifts: chain regions cut
 /// along paths through S/H_S (at most `limits.max_regions`), then stars from inside Dirichlet
 /// regions, which exist where no path through the cone points does (a small S/H_S with many
-/// cone points).
+/// cone points), read as `check` says: from the nearest radius where any star is read.
 pub fn own_vectors(
     surface: &Surface,
     tiles: &MapTiles,
     triangle: &Triangle,
     h: &Subgroup,
-    limits: CutLimits,
+    (limits, check): (CutLimits, StarCheck),
 ) -> Vec<OwnVector> {
+    // A placed vector that closes but does not generate H_S is no standard vector of it.
+    let generates = |v: &OwnVector| surface.group.subgroup(&v.rotations).order() == h.order();
     let mut found: Vec<OwnVector> = cut_chains(surface, h, limits)
         .into_iter()
         .map(|(region, chain)| OwnVector::of_chain(surface, triangle, &region, &chain))
+        .filter(generates)
         .collect();
     let reader = Regions::new(surface, h);
     let cone_points = found
@@ -212,6 +264,8 @@ pub fn own_vectors(
             .iter()
             .filter(|c| c.kind == Corner::O)
             .take(STAR_CENTRES);
+        // A star that does not generate looks farther, as one not read does: so the stars of
+        // `StarCheck::Transport` are there wherever those of `StarCheck::Proof` are.
         let stars: Vec<OwnVector> = centres
             .filter_map(|c| {
                 // Off every mirror and corner: a point of the triangle next to the edge midpoint.
@@ -219,8 +273,9 @@ pub fn own_vectors(
                     .geometry
                     .midpoint(c.point, c.transform.apply(triangle.centre));
                 let within = (&corners[..], radius);
-                OwnVector::star_from(tiles, triangle, &reader, within, from, cone_points)
+                OwnVector::star_from(tiles, triangle, &reader, within, from, (cone_points, check))
             })
+            .filter(generates)
             .collect();
         if !stars.is_empty() {
             found.extend(stars);
@@ -228,8 +283,6 @@ pub fn own_vectors(
         }
         radius += 2.0;
     }
-    // A placed vector that closes but does not generate H_S is no standard vector of it.
-    found.retain(|v| surface.group.subgroup(&v.rotations).order() == h.order());
     let mirrors: Vec<OwnVector> = found
         .iter()
         .filter_map(|v| v.mirrored(tiles, triangle))
@@ -239,8 +292,10 @@ pub fn own_vectors(
     for v in found {
         for by in 0..v.orders.len() {
             let w = v.shifted(by);
-            if !out.iter().any(|u| u.rotations == w.rotations) {
-                out.push(w);
+            match out.iter_mut().find(|u| u.rotations == w.rotations) {
+                // The rotations are what a proof compares: certain if read certainly once.
+                Some(u) => u.certain |= w.certain,
+                None => out.push(w),
             }
         }
     }

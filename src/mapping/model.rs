@@ -8,7 +8,7 @@ use crate::align::driver::WalkLimits;
 use crate::align::driver::{DriverLimits, MapProofs, actions_differ, chain_vectors};
 use crate::align::matching::{TargetIndex, matches};
 use crate::align::search::{Corner, align_many};
-use crate::align::transport::{OwnVector, own_vectors, transported};
+use crate::align::transport::{OwnVector, StarCheck, own_vectors, transported};
 use crate::align::{Alignment, FailureReason, SearchLimits, Tiling};
 use crate::allowance::{past, spend};
 use crate::catalog::{Catalogue, MapRef};
@@ -316,7 +316,16 @@ impl OwnVectors {
         };
         let vectors = subgroups
             .iter()
-            .flat_map(|h_s| own_vectors(&surface, &tiles, &triangle, h_s, cut))
+            // Unchecked stars: whatever a transport makes of one is proved before it is used.
+            .flat_map(|h_s| {
+                own_vectors(
+                    &surface,
+                    &tiles,
+                    &triangle,
+                    h_s,
+                    (cut, StarCheck::Transport),
+                )
+            })
             .collect();
         Some(OwnVectors { surface, vectors })
     }
@@ -1417,6 +1426,25 @@ mod tests {
             crate::align::search::FoundBy::Transport
         );
         assert!(built.chain.orders.len() > 8, "{:?}", built.chain.orders);
+        proved_angles(map, &built);
+    }
+
+    /// R8.8 on the two-ring wheel `wheel-4x2/8a`: its class of H_S has no cut chain and no
+    /// Dirichlet star certain within radius 8, only unchecked ones; transported from one, its
+    /// alignment maps and is proved. With the margin check on the transport's stars too, no own
+    /// vector was found and the search gave up (issue #27).
+    #[test]
+    fn r8_8_is_transported_from_an_unchecked_star() {
+        let map = Catalogue::shipped().find("R8.8").unwrap();
+        let options = ModelOptions {
+            alignments: 1,
+            ..Default::default()
+        };
+        let built = build_on_target(map, "wheel-4x2/8a", options).unwrap();
+        assert_eq!(
+            built.alignment.found_by,
+            crate::align::search::FoundBy::Transport
+        );
         proved_angles(map, &built);
     }
 
