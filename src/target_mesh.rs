@@ -175,6 +175,31 @@ pub fn least_resolution(e: &dyn BaseGeometry) -> usize {
     (longest / (2.0 * MAX_STEP)).ceil() as usize
 }
 
+/// Why a target surface gets no 3D mesh.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// The target or its base could not be rebuilt.
+    #[error(transparent)]
+    Target(#[from] TargetError),
+    /// The base has genus ≥ 2 (a recursive target): its mesh is built on the base's own space
+    /// model ([`TargetMesher::on_base_model`]), which the target alone does not give.
+    #[error("{0} has genus ≥ 2: its mesh is built on its own space model, which was not given")]
+    RecursiveMesh(String),
+    /// A recursive target's base model gave no flag charts.
+    #[error("the space model of base {0} cannot carry the doubled mesh: {1}")]
+    BaseModel(String, charts::ChartError),
+    /// A recursive target's walls crossed at every offset and grid its mesher tried.
+    #[error(
+        "the walls of {surface} cross ({crossings} triangle pairs at the fewest) at every offset and grid tried"
+    )]
+    WallsCross {
+        /// The target surface, as base+d/chops.
+        surface: String,
+        /// The fewest crossing triangle pairs of any try.
+        crossings: usize,
+    },
+}
+
 /// The assembled surface.
 #[derive(Clone, Debug)]
 pub struct TargetMesh {
@@ -854,14 +879,17 @@ enum Prepared {
 
 impl<'a> TargetMesher<'a> {
     /// Prepares the meshing of `surface`: for a doubled map, its base's group, embedding and chops.
-    pub fn new(surface: &'a TargetSurface) -> Result<TargetMesher<'a>, TargetError> {
+    pub fn new(surface: &'a TargetSurface) -> Result<TargetMesher<'a>, MeshError> {
         let shape = match surface.shape {
             Shape::Doubled(chops) => {
                 if surface.base_genus > 1 {
-                    return Err(TargetError::RecursiveMesh(surface.base.clone()));
+                    return Err(MeshError::RecursiveMesh(surface.base.clone()));
                 }
-                let base = crate::catalog::Catalogue::shipped().find(&surface.base)?;
-                let base_map = crate::regular::RegularMap::build(base)?;
+                let base = crate::catalog::Catalogue::shipped()
+                    .find(&surface.base)
+                    .map_err(TargetError::from)?;
+                let base_map =
+                    crate::regular::RegularMap::build(base).map_err(TargetError::from)?;
                 let (p, q) = base.pq();
                 let embedding = crate::embed::embed(&base_map.group, p, q, &base.relators())
                     .map_err(TargetError::Embed)?;
@@ -879,14 +907,16 @@ impl<'a> TargetMesher<'a> {
         surface: &'a TargetSurface,
         positions: &[[f64; 3]],
         cells: &crate::verify::SurfaceCells,
-    ) -> Result<TargetMesher<'a>, TargetError> {
+    ) -> Result<TargetMesher<'a>, MeshError> {
         let Shape::Doubled(chops) = surface.shape else {
-            return Err(TargetError::NotABase(surface.base.clone()));
+            return Err(TargetError::NotABase(surface.base.clone()).into());
         };
-        let base = crate::catalog::Catalogue::shipped().find(&surface.base)?;
-        let base_map = crate::regular::RegularMap::build(base)?;
+        let base = crate::catalog::Catalogue::shipped()
+            .find(&surface.base)
+            .map_err(TargetError::from)?;
+        let base_map = crate::regular::RegularMap::build(base).map_err(TargetError::from)?;
         let charts = FlagCharts::new(&base_map.group, positions, cells)
-            .map_err(|e| TargetError::BaseModel(surface.base.clone(), e))?;
+            .map_err(|e| MeshError::BaseModel(surface.base.clone(), e))?;
         let chopped = [Chops::M, Chops::N, Chops::O].map(|c| chops.contains(c));
         let shape = Prepared::Recursive(Box::new((base_map.group, charts, chopped)));
         Ok(TargetMesher { surface, shape })
@@ -894,8 +924,8 @@ impl<'a> TargetMesher<'a> {
 
     /// The 3D mesh at these parameters: a doubled map from its base's embedding or space model,
     /// a wheel from its own shape. A recursive target whose walls cannot be kept apart is
-    /// refused ([`TargetError::WallsCross`]).
-    pub fn mesh(&self, params: &MeshParams) -> Result<TargetMesh, TargetError> {
+    /// refused ([`MeshError::WallsCross`]).
+    pub fn mesh(&self, params: &MeshParams) -> Result<TargetMesh, MeshError> {
         Ok(match &self.shape {
             Prepared::Doubled(base) => {
                 let (group, embedding, chopped) = base.as_ref();
@@ -904,7 +934,7 @@ impl<'a> TargetMesher<'a> {
             Prepared::Recursive(base) => {
                 let (group, charts, chopped) = base.as_ref();
                 recursive_mesh(group, charts, *chopped, params).map_err(|crossings| {
-                    TargetError::WallsCross {
+                    MeshError::WallsCross {
                         surface: format!("{}+d/{}", self.surface.base, self.surface.chops_text()),
                         crossings,
                     }
@@ -921,7 +951,7 @@ impl<'a> TargetMesher<'a> {
 pub fn target_mesh_of(
     surface: &TargetSurface,
     params: &MeshParams,
-) -> Result<TargetMesh, TargetError> {
+) -> Result<TargetMesh, MeshError> {
     TargetMesher::new(surface)?.mesh(params)
 }
 
@@ -930,7 +960,7 @@ pub fn target_model(
     mesher: &TargetMesher,
     target: &crate::target::Target,
     params: &MeshParams,
-) -> Result<TargetModel, TargetError> {
+) -> Result<TargetModel, MeshError> {
     let mesh = mesher.mesh(params)?;
     let face_of_triangle = target_faces(mesher.surface, target, &mesh);
     Ok(TargetModel {
@@ -1085,7 +1115,7 @@ mod tests {
                 let label = format!("{}+d/{}", base.name(), ts.chops_text());
                 let mesh = match mesher.mesh(&params) {
                     Ok(mesh) => mesh,
-                    Err(TargetError::WallsCross { surface, crossings }) => {
+                    Err(MeshError::WallsCross { surface, crossings }) => {
                         assert_eq!(surface, label);
                         eprintln!("{label}: refused, {crossings} crossings at the fewest");
                         refused += 1;

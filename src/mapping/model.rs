@@ -33,6 +33,9 @@ pub enum ModelError {
     /// The target could not be rebuilt from its id.
     #[error(transparent)]
     Target(#[from] crate::target::TargetError),
+    /// The target surface got no 3D mesh.
+    #[error(transparent)]
+    Mesh(#[from] crate::target_mesh::MeshError),
     /// A group (the map's or a target's) could not be enumerated.
     #[error(transparent)]
     Enumeration(#[from] crate::group::EnumerationError),

@@ -654,8 +654,8 @@ pub fn surface_targets(
 /// reflexible base (chiral ones skipped) of at most `limits.max_base_flags` flags whose genus
 /// 2g + k − 1 is within the limits. A base of
 /// genus ≥ 2, a map whose own space model would carry the target, gives the recursive targets
-/// of #27 §2: their faces are read like every other target's, but their 3D mesh is not built
-/// yet ([`TargetError::RecursiveMesh`]).
+/// of #27 §2: their faces are read like every other target's, and their 3D mesh is built on the
+/// base's own space model (`target_mesh::TargetMesher::on_base_model`).
 pub fn doubled_surface_targets<'c>(
     bases: impl IntoIterator<Item = MapRef<'c>>,
     limits: &TargetLimits,
@@ -759,23 +759,6 @@ pub enum TargetError {
     /// The base is a chiral map: it has no reflections to double with d.
     #[error("{0} is chiral: only a reflexible map is doubled into a target")]
     NotABase(String),
-    /// The base has genus ≥ 2 (a recursive target): its 3D mesh is built on the base's own
-    /// space model, which the target alone does not give (see `mapping::model::base_model`).
-    #[error("{0} has genus ≥ 2: its mesh is built on its own space model, which was not given")]
-    RecursiveMesh(String),
-    /// A recursive target's walls crossed at every offset and grid its mesher tried.
-    #[error(
-        "the walls of {surface} cross ({crossings} triangle pairs at the fewest) at every offset and grid tried"
-    )]
-    WallsCross {
-        /// The target surface, as base+d/chops.
-        surface: String,
-        /// The fewest crossing triangle pairs of any try.
-        crossings: usize,
-    },
-    /// A recursive target's base model gave no flag charts.
-    #[error("the space model of base {0} cannot carry the doubled mesh: {1}")]
-    BaseModel(String, crate::target_mesh::charts::ChartError),
     /// A genus-0 or genus-1 base did not embed as a sphere or torus.
     #[error(transparent)]
     Embed(crate::embed::EmbedError),

@@ -356,7 +356,7 @@ fn recursive_targets_on_genus_2_bases_are_face_transitive_maps_of_their_signatur
             assert_eq!(rebuilt.key, t.key, "{}", t.id);
             assert!(matches!(
                 crate::target_mesh::TargetMesher::new(&again),
-                Err(TargetError::RecursiveMesh(_))
+                Err(crate::target_mesh::MeshError::RecursiveMesh(_))
             ));
         }
     }
