@@ -200,6 +200,8 @@ struct CutIndex {
     copies_in_face: Vec<u32>,
     /// Undirected mesh edge → (map edge, segment index) of the cut along it.
     cuts: HashMap<(u32, u32), (usize, usize)>,
+    /// Whether each mesh vertex is a map vertex (an end of some edge's polyline).
+    map_vertex: Vec<bool>,
 }
 
 fn undirected(v: u32, w: u32) -> (u32, u32) {
@@ -250,12 +252,18 @@ impl CutIndex {
                 })
             })
             .collect();
+        let mut map_vertex = vec![false; surface.space.len()];
+        for p in edges {
+            map_vertex[p[0] as usize] = true;
+            map_vertex[p[p.len() - 1] as usize] = true;
+        }
         CutIndex {
             faces,
             face_of_triangle: face_of_triangle.to_vec(),
             copy,
             copies_in_face,
             cuts,
+            map_vertex,
         }
     }
 
@@ -289,7 +297,7 @@ impl CutIndex {
             }
             triangles.push(local);
         }
-        let is_end = |v: u32| edges.iter().any(|p| p[0] == v || p[p.len() - 1] == v);
+        let is_end = |v: u32| self.map_vertex[v as usize];
         let start = (0..count)
             .find(|&c| next[c].is_some() && is_end(vertex[c]))
             .ok_or(ChartError::FaceNotDisk(face))?;
@@ -309,7 +317,7 @@ impl CutIndex {
         if next.iter().filter(|n| n.is_some()).count() != on_cycle || next[at].is_none() {
             return Err(ChartError::FaceNotDisk(face));
         }
-        let sides = self.sides(&cycle, &vertex, edges, &is_end);
+        let sides = self.sides(&cycle, &vertex, edges);
         let radius = surface.edge_length / 2.0 / (std::f64::consts::PI / sides.len() as f64).sin();
         Ok(FaceOutline {
             vertex,
@@ -321,17 +329,11 @@ impl CutIndex {
 
     /// The boundary cycle cut at its map vertices: each side's copies from corner to corner,
     /// its map edge, and whether it runs along the edge's direction.
-    fn sides(
-        &self,
-        cycle: &[u32],
-        vertex: &[u32],
-        edges: &[Vec<u32>],
-        is_end: &dyn Fn(u32) -> bool,
-    ) -> Vec<Side> {
+    fn sides(&self, cycle: &[u32], vertex: &[u32], edges: &[Vec<u32>]) -> Vec<Side> {
         let mut sides: Vec<Side> = Vec::new();
         for (i, &c) in cycle.iter().enumerate() {
             let following = cycle[(i + 1) % cycle.len()];
-            if is_end(vertex[c as usize]) {
+            if self.map_vertex[vertex[c as usize] as usize] {
                 let (edge, segment) =
                     self.cuts[&undirected(vertex[c as usize], vertex[following as usize])];
                 let forward = segment == 0
