@@ -4,8 +4,10 @@
 //! The mapping stage gives a map one model per target that aligns ([`build_candidates`]); here
 //! they are ranked by how well they print (the clearance their edges leave, measured on the
 //! decorated surface at print scale), judged before any boolean (a layout whose edges crowd
-//! closer than the profile's tubes cannot pass), printed best first until one passes, and,
-//! when no layout leaves room for a tiled style's tubes, printed painted instead.
+//! closer than the profile's tubes cannot pass), printed best first until one passes. When no
+//! layout leaves room for the tubes at the profile's size, the map is printed larger, at the
+//! smallest size from which one does, if the print still fits the profile's bed; when none fits
+//! the bed, a tiled style is printed painted instead.
 //!
 //! A chiral map's models come from its matched targets, in both hands' tilings
 //! ([`crate::mapping::chiral::chiral_candidates`]), each turned into the hand its name says; from
@@ -17,7 +19,7 @@ use crate::clearance::{Clearance, FrameTouches};
 use crate::decorated::{DecoratedError, DecoratedSurface};
 use crate::fabricate::bodies::{FabricateError, Fabrication, fabricate, print_scale};
 use crate::fabricate::drain::Drainage;
-use crate::fabricate::package::{Timings, elapsed_ms, peak_memory_mib};
+use crate::fabricate::package::{Grown, SIZE_STEP, Timings, elapsed_ms, peak_memory_mib};
 use crate::fabricate::profile::{Profile, Style};
 use crate::fabricate::report::FabricationReport;
 use crate::mapping::chiral::{Hand, chiral_candidates, in_hand};
@@ -29,6 +31,7 @@ use crate::mapping::{MappingError, SpaceModel};
 use crate::regular::MapFacts;
 use crate::tolerance::DIVISOR_FLOOR;
 use crate::verify::ExpectedMap;
+use std::cmp::Ordering;
 use std::time::Instant;
 use thiserror::Error;
 
@@ -186,6 +189,8 @@ pub enum PrintEvent<'a> {
         /// Why the best layout cannot have tubes.
         best: &'a str,
     },
+    /// No layout leaves room for the tubes at the profile's size: the map is printed larger.
+    Grown(&'a Grown),
     /// The sealed cavities of a print and what became of them.
     Drainage(&'a Drainage),
     /// Layout `place` (from 1) was printed and checked.
@@ -214,6 +219,10 @@ pub struct ChosenPrint {
     pub facts: MapFacts,
     /// Which of a chiral map's mirror pair the print carries (None for a reflexible map).
     pub hand: Option<Hand>,
+    /// The profile as printed: the request's, with `print.size` the size printed at.
+    pub profile: Profile,
+    /// Why the print is larger than the request's profile says (None when it is not).
+    pub grown: Option<Grown>,
     /// The bodies.
     pub fabrication: Fabrication,
     /// Their checks.
@@ -280,8 +289,9 @@ impl SelectionError {
 
 /// Builds and checks the print of a map: for genus ≥ 2 its layouts best first until one passes
 /// (those that cannot pass skipped), after the best the first layout found (one alignment on
-/// the first target: often the plainest); painted when no layout has room for a tiled style's
-/// tubes.
+/// the first target: often the plainest); larger than the profile's size when no layout has
+/// room for the tubes there but one has within the bed; painted when none has, for a tiled
+/// style.
 pub fn print_map(
     request: &PrintRequest,
     tell: &dyn Fn(PrintEvent),
@@ -309,12 +319,15 @@ pub fn print_map(
     };
     let mut printer = Printer {
         request,
+        profile: request.profile.clone(),
         facts: &facts,
         style: request.style,
+        grown: None,
+        first_found_placed: false,
         timings,
         tell,
     };
-    let layouts = printer.judge(models);
+    let mut layouts = printer.judge(models);
     let first = match layouts.first() {
         Some(layout) => printer.surface_of(&layout.built),
         None => {
@@ -325,11 +338,17 @@ pub fn print_map(
     printer.timings.peak_memory_mib.surface = peak_memory_mib();
 
     let kept = printer.print(&first)?;
-    let kept = printer.try_others(kept, layouts, targets.as_deref())?;
-    let timings = printer.timings;
+    let mut kept = printer.try_others(kept, &mut layouts, targets.as_deref())?;
+    if !kept.checks.passed && printer.paint_after_growing(&mut layouts) {
+        kept = printer.print(&first)?;
+        kept = printer.try_others(kept, &mut layouts, targets.as_deref())?;
+    }
+    let (timings, profile, grown) = (printer.timings, printer.profile, printer.grown);
     Ok(ChosenPrint {
         facts,
         hand: Hand::of(request.map),
+        profile,
+        grown,
         fabrication: kept.fabrication,
         checks: kept.checks,
         timings,
@@ -364,6 +383,79 @@ fn targets_for(request: &PrintRequest) -> Result<Option<Vec<TargetOnSurface>>, S
     }
 }
 
+/// How many layouts a grown print tries before it turns painted (where the profile may): a
+/// print at twice the size takes about twice the time and memory, and in the maps of genus 4–17
+/// tried (R4.1, R6.6′, R9.3, R9.5′, R10.18, R17.3) a grown print that passed did so on its first
+/// or second layout.
+const GROWN_TRIES: usize = 2;
+
+/// How much larger than the smallest size its tubes fit from a map is grown: there the frame
+/// is still tight, and R9.5′, whose tubes first fit without touching at 135 mm, had 4 frame
+/// self-intersections and 40 triangles under the wall there, and passed at 150 mm.
+pub const GROWTH_MARGIN: f64 = 1.1;
+
+/// The size a print grows to when its tubes fit from `fits_from` mm: with [`GROWTH_MARGIN`],
+/// rounded up to [`SIZE_STEP`] mm.
+pub fn grown_size(fits_from: f64) -> f64 {
+    (fits_from * GROWTH_MARGIN / SIZE_STEP).ceil() * SIZE_STEP
+}
+
+/// The size, rounded up to [`SIZE_STEP`] mm, at which edges leaving `room` (tube radius per mm
+/// of size) have room for tubes of `r_tube`: the same bound a layout is judged by.
+fn size_for_room(room: f64, r_tube: f64) -> f64 {
+    (r_tube / room / SIZE_STEP).ceil() * SIZE_STEP
+}
+
+/// The largest size, in steps of [`SIZE_STEP`] mm, at which a surface's print fits the bed, its
+/// sides along the bed's in the order of their lengths (a slicer turns the model as the user
+/// likes); `margin` is what the balls add to each side. None when not even the smallest step
+/// fits.
+fn largest_in_bed(surface: &DecoratedSurface, bed: [f64; 3], margin: f64) -> Option<f64> {
+    let bounds = surface.mesh.bounding_box()?;
+    let longest = bounds.longest_side().max(DIVISOR_FLOOR);
+    let mut bed = bed;
+    bed.sort_by(f64::total_cmp);
+    let fits = |size: f64| {
+        // The fit puts the longest side, balls included, at `size`: the surface gets size less
+        // the balls' margin, and each other side that in proportion, plus the margin.
+        let mut sides = bounds
+            .size()
+            .map(|d| (d / longest * (size - margin) + margin).min(size));
+        sides.sort_by(f64::total_cmp);
+        sides.iter().zip(bed).all(|(side, room)| *side <= room)
+    };
+    let steps = (bed[2] / SIZE_STEP).floor() as u32;
+    (1..=steps)
+        .rev()
+        .map(|k| f64::from(k) * SIZE_STEP)
+        .find(|size| fits(*size))
+}
+
+/// The first multiple of [`SIZE_STEP`] mm above `size`.
+fn next_step(size: f64) -> f64 {
+    ((size / SIZE_STEP).floor() + 1.0) * SIZE_STEP
+}
+
+/// The smallest size in steps of [`SIZE_STEP`] mm from `least` to `most` at which `passes`,
+/// found by bisection: what touches at a size touches at every smaller one (the tubes keep
+/// their radius while the model grows). None when it does not pass even at `most`.
+fn smallest_passing(least: f64, most: f64, passes: impl Fn(f64) -> bool) -> Option<f64> {
+    if most < least || !passes(most) {
+        return None;
+    }
+    // `lo` is not known to pass, `hi` passes.
+    let (mut lo, mut hi) = (least - SIZE_STEP, most);
+    while hi - lo > SIZE_STEP * 1.5 {
+        let mid = lo + ((hi - lo) / SIZE_STEP / 2.0).floor() * SIZE_STEP;
+        if passes(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
+}
+
 /// A layout to print, with why it cannot pass when that is known before any boolean.
 struct Layout {
     built: BuiltModel,
@@ -376,11 +468,16 @@ struct Printed {
     checks: FabricationReport,
 }
 
-/// The state of one map's print: the style chosen so far and the time spent.
+/// The state of one map's print: the size and style chosen so far and the time spent.
 struct Printer<'a> {
     request: &'a PrintRequest<'a>,
+    /// The request's profile, with the size chosen.
+    profile: Profile,
     facts: &'a MapFacts,
     style: Option<Style>,
+    grown: Option<Grown>,
+    /// Whether the first layout found was put among the layouts.
+    first_found_placed: bool,
     timings: Timings,
     tell: &'a dyn Fn(PrintEvent),
 }
@@ -392,8 +489,16 @@ impl Printer<'_> {
             self.request.map.genus(),
             (self.facts.p, self.facts.q),
             &built.model,
-            self.request.profile.colours.limit as usize,
+            self.profile.colours.limit as usize,
         )
+    }
+
+    /// The widest tube radius a layout's edges leave room for, per mm of print size.
+    fn room(&self, built: &BuiltModel) -> f64 {
+        built
+            .score
+            .unwrap_or_else(|| clearance_score(&built.model, (self.facts.p, self.facts.q)))
+            .clearance
     }
 
     /// Why a layout cannot pass, seen before any boolean: scaled to the whole print size (more
@@ -401,36 +506,52 @@ impl Printer<'_> {
     /// prints at, its tubes and balls touch where the map's edges and vertices do not (a handle
     /// the frame must not have).
     fn hopeless(&self, built: &BuiltModel) -> Option<String> {
-        let profile = self.request.profile;
+        let profile = &self.profile;
         if self.style.unwrap_or(profile.print.style) == Style::Painted {
             return None;
         }
-        let (r_tube, r_ball) = (profile.wire.tube_radius, profile.wire.ball_radius);
-        let room = built
-            .score
-            .unwrap_or_else(|| clearance_score(&built.model, (self.facts.p, self.facts.q)))
-            .clearance;
-        if room * profile.print.size < r_tube {
+        let room = self.room(built) * profile.print.size;
+        if room < profile.wire.tube_radius {
             return Some(format!(
-                "its edges leave room for tubes of r = {:.2} mm at most",
-                room * profile.print.size
+                "its edges leave room for tubes of r = {room:.2} mm at most"
             ));
         }
-        let surface = self.surface_of(built);
-        let scale = print_scale(&surface, profile, self.style);
-        FrameTouches::of(&surface, scale, r_tube, r_ball).summary()
+        self.touches_at(&self.surface_of(built), profile.print.size)
     }
 
-    /// The layouts judged, those that can pass first (each kind in the ranking's order); when
-    /// none has room for a tiled style's tubes in a colour profile, the style turns painted.
+    /// Where a surface's tubes and balls would touch, printed at `size`, as the map's edges and
+    /// vertices do not (None: nowhere).
+    fn touches_at(&self, surface: &DecoratedSurface, size: f64) -> Option<String> {
+        let mut profile = self.profile.clone();
+        profile.print.size = size;
+        let scale = print_scale(surface, &profile, self.style);
+        let wire = &profile.wire;
+        FrameTouches::of(surface, scale, wire.tube_radius, wire.ball_radius).summary()
+    }
+
+    /// The layouts judged, those that can pass first (each kind in the ranking's order). When
+    /// none can pass at the profile's size, the print grows ([`Printer::grow`]); when it cannot,
+    /// a tiled style in a colour profile turns painted.
     fn judge(&mut self, models: Vec<BuiltModel>) -> Vec<Layout> {
-        let profile = self.request.profile;
+        let hopeless = |v: &[Option<String>]| !v.is_empty() && v.iter().all(Option::is_some);
         let mut verdicts: Vec<Option<String>> = models.iter().map(|b| self.hopeless(b)).collect();
-        let tiled =
-            self.style.is_none() && matches!(profile.print.style, Style::Shell | Style::Solid);
-        if tiled
-            && profile.colours.limit > 1
-            && verdicts.iter().all(Option::is_some)
+        if hopeless(&verdicts)
+            && let Some(why) = verdicts.first().and_then(Option::as_ref)
+            && let Some(grown) = self.grow(&models, why)
+        {
+            let at_size = self.profile.print.size;
+            self.profile.print.size = grown.to;
+            let grown_verdicts: Vec<_> = models.iter().map(|b| self.hopeless(b)).collect();
+            if hopeless(&grown_verdicts) {
+                self.profile.print.size = at_size;
+            } else {
+                (self.tell)(PrintEvent::Grown(&grown));
+                self.grown = Some(grown);
+                verdicts = grown_verdicts;
+            }
+        }
+        if self.may_paint_instead()
+            && hopeless(&verdicts)
             && let Some(why) = verdicts.first().and_then(Option::as_ref)
         {
             (self.tell)(PrintEvent::Painted { best: why });
@@ -446,9 +567,85 @@ impl Printer<'_> {
         layouts
     }
 
+    /// The size to grow to: for the layout that can pass at the smallest size (its edges leave
+    /// room for the tubes and its frame touches nowhere the map does not), that size with
+    /// [`GROWTH_MARGIN`], in steps of [`SIZE_STEP`] mm, where the print fits the profile's bed;
+    /// None without a bed, or when no layout's does. `why` is why the best layout cannot pass
+    /// at the profile's size.
+    fn grow(&self, models: &[BuiltModel], why: &str) -> Option<Grown> {
+        let bed = self.profile.print.bed?;
+        let from = self.profile.print.size;
+        let r_tube = self.profile.wire.tube_radius;
+        let mut order: Vec<(f64, &BuiltModel)> = models
+            .iter()
+            .map(|built| (self.room(built), built))
+            .filter(|(room, _)| *room > 0.0)
+            .map(|(room, built)| (size_for_room(room, r_tube).max(next_step(from)), built))
+            .collect();
+        order.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+        let mut best: Option<(f64, f64)> = None;
+        for (least, built) in order {
+            // A layout whose room asks for a size at least the one found cannot do better.
+            let below = best.map_or(f64::INFINITY, |(fits_from, _)| fits_from - SIZE_STEP);
+            if least > below {
+                break;
+            }
+            let surface = self.surface_of(built);
+            let Some(most) = largest_in_bed(&surface, bed, 2.0 * self.profile.wire.ball_radius)
+            else {
+                continue;
+            };
+            let passes = |size: f64| self.touches_at(&surface, size).is_none();
+            let Some(fits_from) = smallest_passing(least, most.min(below), passes) else {
+                continue;
+            };
+            let to = grown_size(fits_from);
+            if to <= most {
+                best = Some((fits_from, to));
+            }
+        }
+        let (fits_from, to) = best?;
+        Some(Grown {
+            from,
+            fits_from,
+            to,
+            why: why.to_string(),
+        })
+    }
+
+    /// Whether a print may turn painted when it cannot have tubes: no style was asked for, and
+    /// the profile's is of coloured tiles.
+    fn may_paint_instead(&self) -> bool {
+        let tiled = matches!(self.profile.print.style, Style::Shell | Style::Solid);
+        self.style.is_none() && tiled && self.profile.colours.limit > 1
+    }
+
+    /// After a grown print failed on every layout, the painted print at the profile's size, as
+    /// when it could not grow, where the profile may paint instead: every layout again, none
+    /// hopeless. Returns whether the print turned painted.
+    fn paint_after_growing(&mut self, layouts: &mut [Layout]) -> bool {
+        if !self.may_paint_instead() {
+            return false;
+        }
+        let Some(grown) = self.grown.take() else {
+            return false;
+        };
+        self.profile.print.size = grown.from;
+        let why = format!(
+            "grown to {} mm, the size its tubes fit from, no layout passes its checks",
+            grown.to
+        );
+        (self.tell)(PrintEvent::Painted { best: &why });
+        self.style = Some(Style::Painted);
+        for layout in layouts.iter_mut() {
+            layout.hopeless = None;
+        }
+        true
+    }
+
     /// Bodies and checks of one surface, timed.
     fn print(&mut self, surface: &DecoratedSurface) -> Result<Printed, SelectionError> {
-        let profile = self.request.profile;
+        let profile = &self.profile;
         let started = Instant::now();
         let fabrication = fabricate(surface, profile, self.style)?;
         self.timings.bodies_ms += elapsed_ms(started);
@@ -464,37 +661,38 @@ impl Printer<'_> {
         })
     }
 
-    /// After the first layout's print, the others in turn until one passes.
+    /// After the first layout's print, the others in turn until one passes (a grown print: at
+    /// most [`GROWN_TRIES`] in all).
     fn try_others(
         &mut self,
         mut kept: Printed,
-        layouts: Vec<Layout>,
+        layouts: &mut Vec<Layout>,
         targets: Option<&[TargetOnSurface]>,
     ) -> Result<Printed, SelectionError> {
-        let mut layouts = layouts.into_iter();
-        let Some(first) = layouts.next() else {
+        let Some(first) = layouts.first() else {
             return Ok(kept);
         };
         self.tried(1, &first.built, &kept.checks);
-        let mut rest: Vec<Layout> = layouts.collect();
         if let (false, Some(targets)) = (kept.checks.passed, targets) {
-            self.put_first_found_next(&first.built, &mut rest, targets);
+            self.put_first_found_next(layouts, targets);
         }
-        for (k, layout) in rest.iter().enumerate() {
-            if kept.checks.passed {
+        let mut printed = 1;
+        for (k, layout) in layouts.iter().enumerate().skip(1) {
+            if kept.checks.passed || (self.grown.is_some() && printed == GROWN_TRIES) {
                 break;
             }
             let target = layout.built.target.id.as_str();
             if let Some(why) = &layout.hopeless {
                 (self.tell)(PrintEvent::Skipped {
-                    place: k + 2,
+                    place: k + 1,
                     target,
                     why,
                 });
                 continue;
             }
             let other = self.print(&self.surface_of(&layout.built))?;
-            self.tried(k + 2, &layout.built, &other.checks);
+            printed += 1;
+            self.tried(k + 1, &layout.built, &other.checks);
             if other.checks.passed {
                 kept = other;
             }
@@ -511,14 +709,13 @@ impl Printer<'_> {
     }
 
     /// The first layout found (one alignment on the first target that gives a model), unless it
-    /// is the best one, goes before the other ranked layouts: the plainest often prints where
-    /// the best-scored does not.
-    fn put_first_found_next(
-        &mut self,
-        best: &BuiltModel,
-        rest: &mut Vec<Layout>,
-        targets: &[TargetOnSurface],
-    ) {
+    /// is the best one, goes second, before the other ranked layouts: the plainest often prints
+    /// where the best-scored does not. Once per print: a second round (painted after growing)
+    /// finds it in place.
+    fn put_first_found_next(&mut self, layouts: &mut Vec<Layout>, targets: &[TargetOnSurface]) {
+        if std::mem::replace(&mut self.first_found_placed, true) {
+            return;
+        }
         let started = Instant::now();
         let first_found = ModelOptions {
             alignments: 1,
@@ -529,8 +726,9 @@ impl Printer<'_> {
             a.target.id == b.target.id && a.alignment.polygon == b.alignment.polygon
         };
         if let Ok((found, _)) = build_on_some_target(self.request.map, first_found, targets) {
+            let mut rest = layouts.split_off(1);
             rest.retain(|l| !same(&l.built, &found));
-            if !same(best, &found) {
+            if !same(&layouts[0].built, &found) {
                 let hopeless = self.hopeless(&found);
                 rest.insert(
                     0,
@@ -540,6 +738,7 @@ impl Printer<'_> {
                     },
                 );
             }
+            layouts.append(&mut rest);
         }
         self.timings.surface_ms += elapsed_ms(started);
     }
@@ -561,6 +760,46 @@ mod tests {
             map.name()
         );
         clearance_score(&built.model, map.pq())
+    }
+
+    /// The bisection finds the first size that passes, for every threshold on the grid of
+    /// sizes, below, inside and beyond the range, and asks no size twice.
+    #[test]
+    fn smallest_passing_finds_the_threshold() {
+        for least in [15.0, 100.0, 105.0] {
+            for steps in 0..12 {
+                let most = least + f64::from(steps) * SIZE_STEP;
+                for k in -2..16 {
+                    let threshold = least + f64::from(k) * SIZE_STEP;
+                    let asked = std::cell::RefCell::new(Vec::new());
+                    let found = smallest_passing(least, most, |size| {
+                        asked.borrow_mut().push(size);
+                        size >= threshold
+                    });
+                    let expected = (threshold <= most).then(|| threshold.max(least));
+                    assert_eq!(found, expected, "least {least} most {most} at {threshold}");
+                    let mut asked = asked.into_inner();
+                    let n = asked.len();
+                    asked.sort_by(f64::total_cmp);
+                    asked.dedup();
+                    assert_eq!(asked.len(), n, "asked twice: {asked:?}");
+                }
+            }
+        }
+    }
+
+    /// Sizes grow to round steps: the smallest multiple of the step at which a room fits the
+    /// tubes, and the next step above a size.
+    #[test]
+    fn grown_sizes_are_the_first_steps_that_fit() {
+        for room in [0.003, 0.0101, 0.02, 0.05] {
+            let size = size_for_room(room, 1.6);
+            assert_eq!(size % SIZE_STEP, 0.0, "{size}");
+            assert!(room * size >= 1.6 - 1e-9, "{room}: {size}");
+            assert!(room * (size - SIZE_STEP) < 1.6, "{room}: {size}");
+        }
+        assert_eq!(next_step(100.0), 105.0);
+        assert_eq!(next_step(47.0), 50.0);
     }
 
     /// More alignments (on one target) and more targets never give a layout that prints worse

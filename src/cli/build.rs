@@ -16,10 +16,12 @@ use std::time::Instant;
 /// (one line per layout tried on standard error); the files are those of the first that passes,
 /// or of the best layout when none does, and the exit status says which.
 ///
-/// When no layout leaves room for the profile's tubes at its size and --style is not given, a
-/// profile of coloured tiles (shell or solid, more than one colour) prints the map painted
-/// instead, as standard error says: each face's colour on the filled handlebody, the edges where
-/// colours meet, the vertices as balls.
+/// When no layout leaves room for the profile's tubes at its size, the map is printed larger:
+/// at the smallest size (in steps of 5 mm) from which a layout's tubes fit, if the print still
+/// fits the profile's bed (`print.bed`), as standard error and report.md say. When none fits
+/// the bed and --style is not given, a profile of coloured tiles (shell or solid, more than one
+/// colour) prints the map painted instead: each face's colour on the filled handlebody, the
+/// edges where colours meet, the vertices as balls.
 #[derive(clap::Args)]
 pub struct BuildArgs {
     /// Map name: a catalogue map with a space model (R3.1, R5.6, …, chiral C7.1 and its mirror
@@ -222,7 +224,8 @@ pub(super) fn build_print(
     let mut report = BuildReport {
         map: chosen.facts,
         hand: chosen.hand,
-        profile,
+        profile: chosen.profile,
+        grown: chosen.grown,
         checks: chosen.checks,
         timings: chosen.timings,
         files: Vec::new(),
@@ -241,6 +244,11 @@ fn tell(name: &str, profile: &Profile, event: PrintEvent) {
             "no layout of {name} has room for the {} style's tubes at {} mm (the best: {best}); \
              printing it painted (--style painted) instead",
             profile.print.style, profile.print.size
+        ),
+        PrintEvent::Grown(g) => eprintln!(
+            "no layout of {name} can have the {} style's tubes at {} mm (the best: {}); one can \
+             from {} mm: printing it at {} mm, with a margin, within the bed",
+            profile.print.style, g.from, g.why, g.fits_from, g.to
         ),
         PrintEvent::Drainage(d) => tell_drainage(d, profile),
         PrintEvent::Tried {

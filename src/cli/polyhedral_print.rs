@@ -67,6 +67,7 @@ pub fn run(args: PolyhedralPrintArgs) -> Result<(), CliError> {
         // Polyhedral realizations are of reflexible maps only (`polyhedral::map_complex`).
         hand: None,
         profile,
+        grown: None,
         checks: print.checks,
         timings: print.timings,
         files: Vec::new(),

@@ -71,6 +71,26 @@ pub struct FileEntry {
     pub bytes: u64,
 }
 
+/// Why a print is larger than its profile's `print.size`: no layout left room for the tubes
+/// there, and one does at a size the profile's bed still takes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Grown {
+    /// The profile's size, mm.
+    pub from: f64,
+    /// The smallest size, mm, in steps of [`SIZE_STEP`], from which the chosen layout's edges
+    /// leave room for the tubes and its tubes and balls touch nowhere the map does not.
+    pub fits_from: f64,
+    /// The size printed at, mm: `fits_from` with a margin (`selection::GROWTH_MARGIN`),
+    /// rounded up to a step, within the bed.
+    pub to: f64,
+    /// Why the best layout cannot have tubes at the profile's size.
+    pub why: String,
+}
+
+/// Sizes grow in steps of this many mm: a round size a user can set with `print.size`, and
+/// judging a layout at a few sizes rather than at every one.
+pub const SIZE_STEP: f64 = 5.0;
+
 /// Everything `report.json` holds.
 #[derive(Clone, Debug, Serialize)]
 pub struct BuildReport {
@@ -79,8 +99,11 @@ pub struct BuildReport {
     /// Which of a chiral map's mirror pair the print carries (absent for a reflexible map).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hand: Option<Hand>,
-    /// The printer profile the print was built with.
+    /// The printer profile the print was built with (its `print.size` the size printed at).
     pub profile: Profile,
+    /// Why the print is larger than the profile's size (absent when it is not).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grown: Option<Grown>,
     /// The checks of every body and the union, flattened into the report's top level.
     #[serde(flatten)]
     pub checks: FabricationReport,
@@ -336,6 +359,15 @@ pub fn markdown(r: &BuildReport) -> String {
         r.profile.wire.tube_radius,
         r.profile.wire.ball_radius
     );
+    if let Some(g) = &r.grown {
+        let _ = writeln!(
+            s,
+            "Printed at {} mm, not the profile's {} mm: there no layout can have tubes of \
+             r = {} mm (the best: {}). From {} mm one can (the smallest size in steps of \
+             {SIZE_STEP} mm); {} mm leaves a margin, and the print fits the bed.\n",
+            g.to, g.from, r.profile.wire.tube_radius, g.why, g.fits_from, g.to
+        );
+    }
     let painted = r.checks.style == Style::Painted;
     let _ = writeln!(
         s,

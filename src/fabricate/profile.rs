@@ -110,12 +110,18 @@ pub struct Profile {
     pub cavities: Cavities,
 }
 
-/// The `[print]` table: the print's size and style.
+/// The `[print]` table: the print's size, the printer's bed and the style.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Print {
-    /// Longest side of the model's bounding box, mm.
+    /// Longest side of the model's bounding box, mm: the size printed at, unless the tubes need
+    /// more room (see `bed`).
     pub size: f64,
+    /// The printer's build volume along x, y and z, mm. When no layout leaves room for the
+    /// tubes at `size`, `build` prints larger, at the smallest size the tubes fit from, if the
+    /// print still fits this volume. None (a profile without the key): never larger than `size`.
+    #[serde(default)]
+    pub bed: Option<[f64; 3]>,
     /// The body style, unless `--style` overrides it.
     pub style: Style,
 }
@@ -272,6 +278,19 @@ impl Profile {
             range(key, value, lo, hi, format!("{lo} ..= {hi}"))
         };
         plain("print.size", self.print.size, 10.0, 1000.0)?;
+        if let Some(bed) = self.print.bed {
+            for (axis, side) in ["x", "y", "z"].into_iter().zip(bed) {
+                plain(&format!("print.bed.{axis}"), side, 10.0, 2000.0)?;
+            }
+            let widest = bed.into_iter().fold(0.0, f64::max);
+            range(
+                "print.size",
+                self.print.size,
+                10.0,
+                widest,
+                format!("10 ..= {widest} (the widest side of print.bed)"),
+            )?;
+        }
         plain("limits.min_wall", self.limits.min_wall, 0.1, 10.0)?;
         plain("limits.min_feature", self.limits.min_feature, 0.1, 10.0)?;
         let wall = self.limits.min_wall.max(0.2);
@@ -412,30 +431,53 @@ mod tests {
             "my.toml: shell.thickness = 0.5 is out of range; allowed: 0.8 ..= 20 (at least \
              limits.min_wall)"
         );
-        let e = with("size = 100.0", "size = 5.0").unwrap_err().to_string();
-        assert!(
-            e.starts_with("my.toml: print.size = 5 ") && e.ends_with("10 ..= 1000"),
-            "{e}"
-        );
-        let e = with("limit = 16", "limit = 40").unwrap_err().to_string();
-        assert!(
-            e.contains("colours.limit = 40") && e.contains("1 ..= 16"),
-            "{e}"
-        );
-        let e = with("tube_radius = 1.6", "tube_radius = 0.9")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("wire.tube_radius") && e.contains("shell.thickness / 2"),
-            "{e}"
-        );
-        let e = with("ball_radius = 2.4", "ball_radius = 1.0")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("wire.ball_radius = 1 ") && e.contains("1.6 ..= 30"),
-            "{e}"
-        );
+        // Each edit, and what its error must hold: the key = value and the allowed range.
+        let bed = "bed = [250.0, 210.0, 220.0]";
+        let cases = [
+            (
+                "size = 100.0",
+                "size = 5.0",
+                "print.size = 5 ",
+                "10 ..= 1000",
+            ),
+            (
+                bed,
+                "bed = [250.0, 5.0, 220.0]",
+                "print.bed.y = 5 ",
+                "10 ..= 2000",
+            ),
+            (
+                bed,
+                "bed = [50.0, 50.0, 50.0]",
+                "print.size = 100 ",
+                "10 ..= 50 (the widest side of print.bed)",
+            ),
+            (
+                "limit = 16",
+                "limit = 40",
+                "colours.limit = 40 ",
+                "1 ..= 16",
+            ),
+            (
+                "tube_radius = 1.6",
+                "tube_radius = 0.9",
+                "wire.tube_radius = 0.9 ",
+                "shell.thickness / 2",
+            ),
+            (
+                "ball_radius = 2.4",
+                "ball_radius = 1.0",
+                "wire.ball_radius = 1 ",
+                "1.6 ..= 30",
+            ),
+        ];
+        for (replace, by, key_value, allowed) in cases {
+            let e = with(replace, by).unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!("my.toml: {key_value}")) && e.contains(allowed),
+                "{by}: {e}"
+            );
+        }
     }
 
     #[test]

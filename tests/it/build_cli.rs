@@ -326,8 +326,8 @@ fn a_print_is_the_same_in_every_run() {
 }
 
 /// The genus-7 Hurwitz surface with the default profile, as the README's quick start builds it:
-/// no layout leaves room for the shell's tubes at 100 mm, so the build says so and prints it
-/// painted — every one of its 168 faces a tile of its colour over the core, its 72 vertices
+/// no layout leaves room for the shell's tubes at 100 mm, nor at any size the bed takes, so the
+/// build says so and prints it painted — every one of its 168 faces a tile of its colour over the core, its 72 vertices
 /// apart as balls — and that print passes every check.
 #[test]
 fn the_hurwitz_surface_prints_painted_where_tubes_do_not_fit() {

@@ -33,6 +33,7 @@ fn build(name: &str, style: Style, tag: &str) -> (Fabrication, PathBuf, BuildRep
         map: facts,
         hand: None,
         profile,
+        grown: None,
         checks,
         timings: Timings::default(),
         files: Vec::new(),
