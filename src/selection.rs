@@ -31,7 +31,6 @@ use crate::mapping::{MappingError, SpaceModel};
 use crate::regular::MapFacts;
 use crate::tolerance::DIVISOR_FLOOR;
 use crate::verify::ExpectedMap;
-use std::cmp::Ordering;
 use std::time::Instant;
 use thiserror::Error;
 
@@ -397,13 +396,18 @@ pub const GROWTH_MARGIN: f64 = 1.1;
 /// The size a print grows to when its tubes fit from `fits_from` mm: with [`GROWTH_MARGIN`],
 /// rounded up to [`SIZE_STEP`] mm.
 pub fn grown_size(fits_from: f64) -> f64 {
-    (fits_from * GROWTH_MARGIN / SIZE_STEP).ceil() * SIZE_STEP
+    step_up(fits_from * GROWTH_MARGIN)
+}
+
+/// `size` rounded up to a multiple of [`SIZE_STEP`] mm.
+fn step_up(size: f64) -> f64 {
+    (size / SIZE_STEP).ceil() * SIZE_STEP
 }
 
 /// The size, rounded up to [`SIZE_STEP`] mm, at which edges leaving `room` (tube radius per mm
 /// of size) have room for tubes of `r_tube`: the same bound a layout is judged by.
 fn size_for_room(room: f64, r_tube: f64) -> f64 {
-    (r_tube / room / SIZE_STEP).ceil() * SIZE_STEP
+    step_up(r_tube / room)
 }
 
 /// The largest size, in steps of [`SIZE_STEP`] mm, at which a surface's print fits the bed, its
@@ -493,6 +497,15 @@ impl Printer<'_> {
         )
     }
 
+    /// The layout with its score: measured here when the ranking had none to compare (one
+    /// model), once, since judging asks for its room at each size tried.
+    fn scored(&self, mut built: BuiltModel) -> BuiltModel {
+        if built.score.is_none() {
+            built.score = Some(clearance_score(&built.model, (self.facts.p, self.facts.q)));
+        }
+        built
+    }
+
     /// The widest tube radius a layout's edges leave room for, per mm of print size.
     fn room(&self, built: &BuiltModel) -> f64 {
         built
@@ -533,16 +546,17 @@ impl Printer<'_> {
     /// none can pass at the profile's size, the print grows ([`Printer::grow`]); when it cannot,
     /// a tiled style in a colour profile turns painted.
     fn judge(&mut self, models: Vec<BuiltModel>) -> Vec<Layout> {
-        let hopeless = |v: &[Option<String>]| !v.is_empty() && v.iter().all(Option::is_some);
+        let models: Vec<BuiltModel> = models.into_iter().map(|b| self.scored(b)).collect();
+        let none_can_pass = |v: &[Option<String>]| !v.is_empty() && v.iter().all(Option::is_some);
         let mut verdicts: Vec<Option<String>> = models.iter().map(|b| self.hopeless(b)).collect();
-        if hopeless(&verdicts)
+        if none_can_pass(&verdicts)
             && let Some(why) = verdicts.first().and_then(Option::as_ref)
             && let Some(grown) = self.grow(&models, why)
         {
             let at_size = self.profile.print.size;
             self.profile.print.size = grown.to;
             let grown_verdicts: Vec<_> = models.iter().map(|b| self.hopeless(b)).collect();
-            if hopeless(&grown_verdicts) {
+            if none_can_pass(&grown_verdicts) {
                 self.profile.print.size = at_size;
             } else {
                 (self.tell)(PrintEvent::Grown(&grown));
@@ -551,7 +565,7 @@ impl Printer<'_> {
             }
         }
         if self.may_paint_instead()
-            && hopeless(&verdicts)
+            && none_can_pass(&verdicts)
             && let Some(why) = verdicts.first().and_then(Option::as_ref)
         {
             (self.tell)(PrintEvent::Painted { best: why });
@@ -582,7 +596,7 @@ impl Printer<'_> {
             .filter(|(room, _)| *room > 0.0)
             .map(|(room, built)| (size_for_room(room, r_tube).max(next_step(from)), built))
             .collect();
-        order.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut best: Option<(f64, f64)> = None;
         for (least, built) in order {
             // A layout whose room asks for a size at least the one found cannot do better.
