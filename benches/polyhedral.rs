@@ -7,17 +7,20 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use regmap::catalog::Catalogue;
-use regmap::polyhedral::search::{SearchOptions, start_from_model, untangle};
+use regmap::polyhedral::search::{SearchOptions, TEMPERATURE, start_from_model, untangle};
+use regmap::polyhedral::symmetry::SymmetryChoice;
 use std::hint::black_box;
 use std::time::Duration;
 
 fn bench_klein(c: &mut Criterion) {
     let map = Catalogue::shipped().find("R3.1").expect("in the catalogue");
-    let start = start_from_model(map).expect("a space model");
+    let start = start_from_model(map, None).expect("a space model");
     let target = &start.target;
     let options = SearchOptions {
         seed: 1,
         budget: Duration::from_secs(60),
+        symmetry: SymmetryChoice::Off,
+        temperature: TEMPERATURE,
     };
     let mut group = c.benchmark_group("polyhedral");
     group.sample_size(10);

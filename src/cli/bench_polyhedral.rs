@@ -3,9 +3,9 @@
 
 use super::{CliError, print_json};
 use regmap::catalog::Catalogue;
-use regmap::polyhedral::search::{SearchOptions, start_from_model, untangle};
+use regmap::polyhedral::search::untangle;
 use serde::Serialize;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// What `regmap bench polyhedral` measures.
 #[derive(clap::Args)]
@@ -19,6 +19,8 @@ pub struct PolyhedralBenchArgs {
     /// Seconds each run may untangle.
     #[arg(long, default_value_t = 60.0)]
     budget: f64,
+    #[command(flatten)]
+    search: super::polyhedral::SearchArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -36,23 +38,20 @@ struct PolyhedralRun {
     moves_tried: u64,
     seconds: f64,
     certified: bool,
+    /// Order of the rotation the moves kept, if any.
+    rotation: Option<u32>,
 }
 
 /// Runs the search for every map and seed and prints one row per run.
 pub fn run(args: PolyhedralBenchArgs) -> Result<(), CliError> {
-    if !(args.budget.is_finite() && args.budget >= 0.0) {
-        let message = format!("--budget {} is not a number of seconds", args.budget);
-        return Err(CliError::input(message));
-    }
     let mut runs = Vec::new();
     for name in &args.names {
         let map = Catalogue::shipped().find(name)?;
         let clock = Instant::now();
-        let start = start_from_model(map).map_err(|e| CliError::failure(e.to_string()))?;
+        let start = args.search.start(map)?;
         let start_seconds = clock.elapsed().as_secs_f64();
         for &seed in &args.seeds {
-            let budget = Duration::from_secs_f64(args.budget);
-            let options = SearchOptions { seed, budget };
+            let options = args.search.options(seed, args.budget)?;
             let report = untangle(&map.name(), start.polyhedron.clone(), options).report;
             runs.push(PolyhedralRun {
                 map: map.name(),
@@ -63,6 +62,7 @@ pub fn run(args: PolyhedralBenchArgs) -> Result<(), CliError> {
                 moves_tried: report.moves_tried,
                 seconds: report.seconds,
                 certified: report.certified,
+                rotation: report.symmetry.map(|s| s.order),
             });
         }
     }
@@ -74,13 +74,14 @@ pub fn run(args: PolyhedralBenchArgs) -> Result<(), CliError> {
 
 fn print_runs(runs: &[PolyhedralRun], budget: f64) -> Result<(), CliError> {
     let mut text = format!(
-        "polyhedral search, budget {budget} s per run\nmap       seed  start s  improper  best  moves      s  certified\n"
+        "polyhedral search, budget {budget} s per run\nmap       seed  rot  start s  improper  best  moves      s  certified\n"
     );
     for r in runs {
         text.push_str(&format!(
-            "{:<9} {:>4} {:>8.1} {:>9} {:>5} {:>6} {:>6.1}  {}\n",
+            "{:<9} {:>4} {:>4} {:>8.1} {:>9} {:>5} {:>6} {:>6.1}  {}\n",
             r.map,
             r.seed,
+            r.rotation.map_or("-".to_string(), |k| format!("C{k}")),
             r.start_seconds,
             r.start_improper,
             r.best_improper,

@@ -4,7 +4,10 @@
 use super::{CliError, print_json, write_atomically};
 use regmap::catalog::{Catalogue, MapRef};
 use regmap::polyhedral::certificate::{self, Certificate, Summary};
-use regmap::polyhedral::search::{SearchOptions, SearchReport, start_from_model, untangle};
+use regmap::polyhedral::search::{
+    SearchOptions, SearchReport, Start, TEMPERATURE, start_from_model, untangle,
+};
+use regmap::polyhedral::symmetry::SymmetryChoice;
 use regmap::polyhedral::{Complex, PolyhedralError, map_complex};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -31,9 +34,55 @@ pub struct PolyhedralArgs {
     /// Seconds the untangling may take (the space model is built first, outside it).
     #[arg(long, default_value_t = 60.0)]
     budget: f64,
+    #[command(flatten)]
+    search: SearchArgs,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// How the search runs, for `regmap polyhedral` and `regmap bench polyhedral` alike.
+#[derive(clap::Args)]
+pub(super) struct SearchArgs {
+    /// The rotation the moves keep: `off`, `auto` (the highest order the space model carries,
+    /// if any), or an order such as 7.
+    #[arg(long, default_value_t = SymmetryChoice::Off)]
+    symmetry: SymmetryChoice,
+    /// Target id (see `regmap targets`) whose space model is the start; by default the best
+    /// model over the targets of the map's genus.
+    #[arg(long)]
+    target: Option<String>,
+    /// How far a move may raise the tangle (Metropolis, in pair weights per moved vertex);
+    /// 0 keeps only moves that do not raise it.
+    #[arg(long, default_value_t = TEMPERATURE)]
+    temperature: f64,
+}
+
+impl SearchArgs {
+    /// The search's options with this seed and budget, or an input error naming the value
+    /// that is not a number of seconds or not a temperature.
+    pub(super) fn options(&self, seed: u64, budget: f64) -> Result<SearchOptions, CliError> {
+        if !(budget.is_finite() && budget >= 0.0) {
+            let message = format!("--budget {budget} is not a number of seconds");
+            return Err(CliError::input(message));
+        }
+        let temperature = self.temperature;
+        if !(temperature.is_finite() && temperature >= 0.0) {
+            let message = format!("--temperature {temperature} is not a number 0 or more");
+            return Err(CliError::input(message));
+        }
+        Ok(SearchOptions {
+            seed,
+            budget: Duration::from_secs_f64(budget),
+            symmetry: self.symmetry,
+            temperature,
+        })
+    }
+
+    /// The straightened space model the search starts from.
+    pub(super) fn start(&self, map: MapRef) -> Result<Start, CliError> {
+        start_from_model(map, self.target.as_deref()).map_err(|e| CliError::failure(e.to_string()))
+    }
 }
 
 /// Check a polyhedral certificate alone against a map: the triangles are the map's faces up to
@@ -72,17 +121,8 @@ fn named_complex(map: MapRef) -> Result<Complex, CliError> {
 pub fn run(args: PolyhedralArgs) -> Result<(), CliError> {
     let map = Catalogue::shipped().find(&args.name)?;
     named_complex(map)?;
-    if !(args.budget.is_finite() && args.budget >= 0.0) {
-        return Err(CliError::input(format!(
-            "--budget {} is not a number of seconds",
-            args.budget
-        )));
-    }
-    let start = start_from_model(map).map_err(|e| CliError::failure(e.to_string()))?;
-    let options = SearchOptions {
-        seed: args.seed,
-        budget: Duration::from_secs_f64(args.budget),
-    };
+    let options = args.search.options(args.seed, args.budget)?;
+    let start = args.search.start(map)?;
     let name = map.name();
     let outcome = untangle(&name, start.polyhedron, options);
     let dir = args.out.join(&name);
@@ -141,6 +181,16 @@ fn print_search(output: &SearchOutput, json: bool) -> Result<(), CliError> {
         r.moves_tried,
         r.seconds
     )?;
+    if let Some(s) = &r.symmetry {
+        say!(
+            "{}: the moves kept a rotation of order {} ({} vertex orbits; the space model was \
+             {:.3} edge lengths from it)",
+            output.map,
+            s.order,
+            s.orbits,
+            s.misfit
+        )?;
+    }
     if let Some(s) = &output.summary {
         print_summary(&output.map, s)?;
     }

@@ -262,37 +262,46 @@ impl Complex {
     /// A relabelling of this complex's vertices that carries its triangles exactly onto
     /// `other`'s, if there is one. Both must be closed surfaces (each edge on two triangles).
     pub fn isomorphism_to(&self, other: &Complex) -> Option<Vec<u32>> {
-        if self.vertex_count != other.vertex_count
-            || self.triangles.len() != other.triangles.len()
-            || self.triangles.is_empty()
-        {
-            return None;
-        }
+        self.isomorphisms_to(other).next()
+    }
+
+    /// Every relabelling of the vertices that carries the triangles onto themselves, the
+    /// identity among them; for a closed connected surface. A regular map's complex has one for
+    /// each of its flags (one triangle's corners go to any triangle's, in any order).
+    pub fn automorphisms(&self) -> Vec<Vec<u32>> {
+        self.isomorphisms_to(self).collect()
+    }
+
+    /// Every isomorphism onto `other`, found one by one (none when the two differ in size or
+    /// either is no closed surface).
+    fn isomorphisms_to<'a>(&'a self, other: &'a Complex) -> impl Iterator<Item = Vec<u32>> + 'a {
         let (mine, theirs) = (self.edge_triangles(), other.edge_triangles());
-        if [&mine, &theirs]
-            .iter()
-            .any(|e| e.values().any(|ts| ts.len() != 2))
-        {
-            return None;
-        }
+        let closed = |e: &HashMap<[u32; 2], Vec<u32>>| e.values().all(|ts| ts.len() == 2);
+        let comparable = self.vertex_count == other.vertex_count
+            && self.triangles.len() == other.triangles.len()
+            && !self.triangles.is_empty()
+            && closed(&mine)
+            && closed(&theirs);
+        let candidates: &[[u32; 3]] = if comparable { &other.triangles } else { &[] };
         let target: HashSet<[u32; 3]> = other.triangles.iter().map(|&t| sorted(t)).collect();
-        let [a, b, c] = self.triangles[0];
+        let [a, b, c] = self.triangles.first().copied().unwrap_or_default();
         // A connected surface's isomorphism is fixed by where one triangle's corners go.
-        other.triangles.iter().find_map(|&[x, y, z]| {
-            [
-                [x, y, z],
-                [y, z, x],
-                [z, x, y],
-                [x, z, y],
-                [z, y, x],
-                [y, x, z],
-            ]
-            .into_iter()
-            .find_map(|image| {
+        candidates
+            .iter()
+            .flat_map(|&[x, y, z]| {
+                [
+                    [x, y, z],
+                    [y, z, x],
+                    [z, x, y],
+                    [x, z, y],
+                    [z, y, x],
+                    [y, x, z],
+                ]
+            })
+            .filter_map(move |image| {
                 let start = [(a, image[0]), (b, image[1]), (c, image[2])];
                 self.extend(other, &mine, &theirs, &target, start)
             })
-        })
     }
 
     /// Extends a map of one triangle's corners across edges to the whole complex, or fails.

@@ -12,6 +12,8 @@
 //!   files, and its check from the file alone against the map;
 //! - [`search`]: from a space model's map vertices, straightened, to a polyhedron without
 //!   crossings by seeded random moves;
+//! - [`symmetry`]: a map automorphism the space model carries as a rotation, a start made
+//!   exactly symmetric under it, and moves of whole orbits that keep it;
 //! - [`print`]: a certificate's polyhedron as a decorated surface (flat faces numbered by
 //!   face coset and coloured as other prints, straight edges) and its print through the fabrication.
 //!
@@ -24,6 +26,7 @@ pub mod exact;
 pub mod functional;
 pub mod print;
 pub mod search;
+pub mod symmetry;
 
 pub use check::{Contact, Improper, PairCheck, Polyhedron};
 pub use complex::{Complex, NotSimplicial, NotTriangular, TriangleMap};

@@ -1,17 +1,21 @@
 //! The search for a polyhedral realization of a triangle map: start from the map vertices of its
 //! verified space model, straighten every face into the triangle on its corners, then remove the
-//! improper pairs by seeded random moves of their vertices, each kept only when the exact count
-//! of improper pairs does not rise, with a repulsion step between non-adjacent vertices now and
-//! then to open up crowded places. A polyhedron with no improper pair is rounded to the grid and
-//! certified there (see [`super::certificate`]).
+//! improper pairs by seeded random moves of their vertices, kept by the tangle they leave (the
+//! improper pairs weighted by their crossings' lengths), with a repulsion step between
+//! non-adjacent vertices now and then to open up crowded places. Moves that raise the tangle
+//! are kept now and then too (simulated annealing in repeated coolings), so the search can leave
+//! a plateau; under a kept rotation a vertex moves with its orbit (see [`super::symmetry`]). A
+//! polyhedron with no improper pair is rounded to the grid and certified there (see
+//! [`super::certificate`]).
 
 use super::certificate::Certificate;
 use super::check::Polyhedron;
 use super::exact::{self, Point};
 use super::functional::intersection_length;
+use super::symmetry::{Rotation, SymmetryChoice, SymmetryReport, symmetric_start};
 use crate::catalog::MapRef;
 use crate::mapping::SpaceModel;
-use crate::mapping::model::{ModelError, ModelOptions, targets_of_genus};
+use crate::mapping::model::{ModelError, ModelOptions, build_on_target, targets_of_genus};
 use crate::selection::build_on_some_target;
 use glam::DVec3;
 use serde::Serialize;
@@ -54,7 +58,21 @@ pub struct SearchOptions {
     pub seed: u64,
     /// Wall-clock time the untangling may take.
     pub budget: Duration,
+    /// The rotation the moves keep, if the space model carries one.
+    pub symmetry: SymmetryChoice,
+    /// How far a move may raise the tangle, in pair weights per moved vertex, at the start of
+    /// each cooling (see [`COOLING_MOVES`]): a move that raises it by d is kept with
+    /// probability e^(−d / t) (Metropolis) at temperature t; 0 keeps only moves that do not
+    /// raise it.
+    pub temperature: f64,
 }
+
+/// The temperature a search runs at unless told: 0, only moves that do not raise the tangle.
+/// Warm moves (0.1 in coolings of [`COOLING_MOVES`]) were measured against it on R7.1 from its
+/// wheel model over seeds (300 s each, docs/results.md) and on R3.1 and R3.2 (30 s, seeds 1–6):
+/// the spread between seeds was larger than any difference between the two, so the default
+/// stays the plain descent.
+pub const TEMPERATURE: f64 = 0.0;
 
 /// What a search reached.
 #[derive(Clone, Debug, Serialize)]
@@ -71,6 +89,9 @@ pub struct SearchReport {
     pub seconds: f64,
     /// Whether a certificate was made (no improper pair, also after rounding to the grid).
     pub certified: bool,
+    /// The rotation the moves kept, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub symmetry: Option<SymmetryReport>,
 }
 
 /// Where a search starts: the straightened space model.
@@ -87,22 +108,29 @@ pub struct Start {
 pub struct Outcome {
     /// The certificate, when the search found a realization.
     pub certificate: Option<Certificate>,
-    /// The positions the search ended at (the realization, before rounding, when found).
+    /// The realization before rounding, when found; else the positions with the fewest
+    /// improper pairs.
     pub last: Polyhedron,
     /// What it reached.
     pub report: SearchReport,
 }
 
-/// The straightened polyhedron of a map's space model, and the target it lies on.
-pub fn start_from_model(map: MapRef) -> Result<Start, StartError> {
-    let candidates = targets_of_genus(map.genus() as i64);
-    let (built, _) =
-        build_on_some_target(map, ModelOptions::default(), &candidates).map_err(|e| {
-            StartError::NoModel {
-                map: map.name(),
-                error: e.error,
-            }
-        })?;
+/// The straightened polyhedron of a map's space model, and the target it lies on: the model on
+/// `target` when one is named, else the best of the targets of the map's genus.
+pub fn start_from_model(map: MapRef, target: Option<&str>) -> Result<Start, StartError> {
+    let no_model = |error| StartError::NoModel {
+        map: map.name(),
+        error,
+    };
+    let built = match target {
+        Some(id) => build_on_target(map, id, ModelOptions::default()).map_err(no_model)?,
+        None => {
+            let candidates = targets_of_genus(map.genus() as i64);
+            build_on_some_target(map, ModelOptions::default(), &candidates)
+                .map_err(|e| no_model(e.error))?
+                .0
+        }
+    };
     Ok(Start {
         polyhedron: straighten(&built.model)?,
         target: built.target.id.clone(),
@@ -212,16 +240,29 @@ const REPULSION_STEP: f64 = 0.1;
 /// edge lengths.
 const PAIR_WEIGHT: f64 = 1.0;
 
+/// Moves in one cooling of a warm search: the temperature falls from the search's to 0 over
+/// this many moves, then starts again; about 100 s of R7.1's moves, a warm phase long enough to
+/// leave a plateau and a cold one long enough to settle what it found. (Coolings of 100 000 and
+/// 1 000 000 moves ended no better on seed 1; see docs/results.md.)
+pub const COOLING_MOVES: u64 = 300_000;
+
+/// The temperature at the `tried`-th move of a search run at `temperature`.
+fn warmth(temperature: f64, tried: u64) -> f64 {
+    temperature * (1.0 - (tried % COOLING_MOVES) as f64 / COOLING_MOVES as f64)
+}
+
 /// The polyhedron with its improper pairs, kept up to date as vertices move.
 struct Tangle {
     poly: Polyhedron,
     star: Vec<Vec<u32>>,
     improper: HashSet<(u32, u32)>,
     edge_length: f64,
+    /// The rotation every move keeps, if any: a vertex then moves with its orbit.
+    rotation: Option<Rotation>,
 }
 
 impl Tangle {
-    fn new(poly: Polyhedron) -> Tangle {
+    fn new(poly: Polyhedron, rotation: Option<Rotation>) -> Tangle {
         let mut star = vec![Vec::new(); poly.points.len()];
         for (t, tri) in poly.triangles.iter().enumerate() {
             for &v in tri {
@@ -235,21 +276,33 @@ impl Tangle {
             star,
             improper,
             edge_length,
+            rotation,
         }
     }
 
-    /// The improper pairs that involve a triangle at vertex v, a degenerate triangle t counted
-    /// as the pair (t, t).
-    fn improper_at(&self, v: u32) -> HashSet<(u32, u32)> {
-        let star = &self.star[v as usize];
+    /// The improper pairs that involve a triangle at one of the vertices, a degenerate
+    /// triangle t counted as the pair (t, t). Under a kept rotation the vertices are an orbit:
+    /// the pairs at its first vertex are checked and their images stand for the rest.
+    fn improper_at(&self, vertices: &[u32]) -> HashSet<(u32, u32)> {
+        let mut star: Vec<u32> = vertices
+            .iter()
+            .flat_map(|&v| self.star[v as usize].iter().copied())
+            .collect();
+        star.sort_unstable();
+        star.dedup();
+        let star = &star;
         let degenerate: HashSet<(u32, u32)> = star
             .iter()
             .filter(|&&t| exact::is_degenerate(self.poly.corners(t)))
             .map(|&t| (t, t))
             .collect();
         let mut out = degenerate.clone();
+        let checked = match &self.rotation {
+            Some(_) => &self.star[vertices[0] as usize],
+            None => star,
+        };
         let n = self.poly.triangles.len() as u32;
-        for &t in star.iter().filter(|&&t| !degenerate.contains(&(t, t))) {
+        for &t in checked.iter().filter(|&&t| !degenerate.contains(&(t, t))) {
             let others = (0..n).filter(|&u| u != t && !self.is_degenerate(u, star, &degenerate));
             for u in others {
                 let (a, b) = (t.min(u), t.max(u));
@@ -258,7 +311,10 @@ impl Tangle {
                 }
             }
         }
-        out
+        match &self.rotation {
+            Some(rotation) => rotation.close(out),
+            None => out,
+        }
     }
 
     /// Whether triangle u is degenerate: as found now if it is at the moving vertex, as
@@ -271,21 +327,41 @@ impl Tangle {
         }
     }
 
-    /// Moves v to p if that does not raise the tangle (see [`Tangle::energy`]) of the pairs at
-    /// v; whether it moved.
-    fn try_move(&mut self, v: u32, p: Point) -> bool {
-        let old_point = self.poly.points[v as usize];
-        let before = self.improper_at(v);
+    /// Moves v to p (with its orbit, under a kept rotation) if that does not raise the tangle
+    /// (see [`Tangle::energy`]) of the pairs at the moved vertices; whether it moved.
+    fn try_move(&mut self, v: u32, p: Point, slack: f64) -> bool {
+        let moves = match &self.rotation {
+            Some(rotation) => rotation.orbit_moves(v, p),
+            None => vec![(v, p)],
+        };
+        let vertices: Vec<u32> = moves.iter().map(|&(w, _)| w).collect();
+        let old_points: Vec<Point> = vertices
+            .iter()
+            .map(|&w| self.poly.points[w as usize])
+            .collect();
+        let before = self.improper_at(&vertices);
         let energy_before = self.energy(&before);
-        self.poly.points[v as usize] = p;
-        let after = self.improper_at(v);
-        if self.energy(&after) <= energy_before {
+        for &(w, q) in &moves {
+            self.poly.points[w as usize] = q;
+        }
+        let after = self.improper_at(&vertices);
+        if self.energy(&after) <= energy_before + slack * vertices.len() as f64 {
             self.improper.retain(|pair| !before.contains(pair));
             self.improper.extend(after);
             true
         } else {
-            self.poly.points[v as usize] = old_point;
+            for (&w, q) in vertices.iter().zip(old_points) {
+                self.poly.points[w as usize] = q;
+            }
             false
+        }
+    }
+
+    /// The vertices a sweep moves: one per orbit under a kept rotation, else all.
+    fn movers(&self) -> Vec<u32> {
+        match &self.rotation {
+            Some(rotation) => rotation.representatives(),
+            None => (0..self.poly.points.len() as u32).collect(),
         }
     }
 
@@ -329,7 +405,7 @@ impl Tangle {
     fn repel(&mut self) {
         let reach = self.edge_length;
         let n = self.poly.points.len();
-        for v in 0..n as u32 {
+        for v in self.movers() {
             let neighbours: HashSet<u32> = self.star[v as usize]
                 .iter()
                 .flat_map(|&t| self.poly.triangles[t as usize])
@@ -344,7 +420,7 @@ impl Tangle {
                 }
             }
             if push != DVec3::ZERO {
-                self.try_move(v, (here + push).to_array());
+                self.try_move(v, (here + push).to_array(), 0.0);
             }
         }
     }
@@ -378,10 +454,17 @@ fn mean_edge_length(poly: &Polyhedron) -> f64 {
 pub fn untangle(map: &str, start: Polyhedron, options: SearchOptions) -> Outcome {
     let clock = Instant::now();
     let mut random = Random(options.seed);
-    let mut tangle = Tangle::new(start);
+    let edge_length = mean_edge_length(&start);
+    let (start, rotation, symmetry) = match symmetric_start(&start, options.symmetry, edge_length) {
+        Some((symmetric, rotation, report)) => (symmetric, Some(rotation), Some(report)),
+        None => (start, None, None),
+    };
+    let mut tangle = Tangle::new(start, rotation);
     let start_improper = tangle.improper.len();
     let (mut tried, mut kept, mut best) = (0u64, 0u64, start_improper);
     let mut certificate = None;
+    let temperature = options.temperature;
+    let mut best_points = tangle.poly.points.clone();
     while clock.elapsed() < options.budget {
         if tangle.improper.is_empty() {
             match Certificate::build(map, &tangle.poly) {
@@ -398,13 +481,21 @@ pub fn untangle(map: &str, start: Polyhedron, options: SearchOptions) -> Outcome
         let here = DVec3::from_array(tangle.poly.points[v as usize]);
         let to = (here + random.in_ball() * scale).to_array();
         tried += 1;
-        if tangle.try_move(v, to) {
+        let slack = -warmth(temperature, tried) * (1.0 - random.unit()).ln();
+        if tangle.try_move(v, to, slack) {
             kept += 1;
         }
         if tried % MOVES_PER_REPULSION == 0 {
             tangle.repel();
         }
-        best = best.min(tangle.improper.len());
+        if tangle.improper.len() < best {
+            best = tangle.improper.len();
+            best_points.clone_from(&tangle.poly.points);
+        }
+    }
+    if certificate.is_none() {
+        // A warm search may have climbed since its best: report the best.
+        tangle.poly.points = best_points;
     }
     let report = SearchReport {
         start_improper,
@@ -413,6 +504,7 @@ pub fn untangle(map: &str, start: Polyhedron, options: SearchOptions) -> Outcome
         moves_kept: kept,
         seconds: clock.elapsed().as_secs_f64(),
         certified: certificate.is_some(),
+        symmetry,
     };
     Outcome {
         certificate,

@@ -19,6 +19,7 @@ mod gallery;
 mod model;
 mod plane;
 mod polyhedral;
+mod polyhedral_symmetry;
 mod print_size;
 mod search;
 mod target_meshes;

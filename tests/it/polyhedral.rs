@@ -7,7 +7,8 @@ use regmap::polyhedral::certificate::{self, Certificate, CertificateError};
 use regmap::polyhedral::complex::{LinkDefect, sorted};
 use regmap::polyhedral::exact;
 use regmap::polyhedral::functional::intersection_length;
-use regmap::polyhedral::search::{SearchOptions, untangle};
+use regmap::polyhedral::search::{SearchOptions, TEMPERATURE, untangle};
+use regmap::polyhedral::symmetry::SymmetryChoice;
 use regmap::polyhedral::{Complex, Contact, Improper, NotSimplicial, Polyhedron, TriangleMap};
 use regmap::regular::RegularMap;
 use std::collections::{HashMap, HashSet};
@@ -565,6 +566,8 @@ fn a_search_reports_what_it_reached_and_certifies_only_what_verifies() {
         let options = SearchOptions {
             seed,
             budget: Duration::from_secs(20),
+            symmetry: SymmetryChoice::Off,
+            temperature: TEMPERATURE,
         };
         let outcome = untangle("octahedron", start.clone(), options);
         let report = &outcome.report;
@@ -597,6 +600,8 @@ fn a_search_that_ends_in_a_certificate_is_fixed_by_its_seed() {
         let options = SearchOptions {
             seed,
             budget: Duration::from_secs(20),
+            symmetry: SymmetryChoice::Off,
+            temperature: TEMPERATURE,
         };
         untangle("octahedron", start.clone(), options)
     };
