@@ -2,9 +2,9 @@
 //! verified space model, straighten every face into the triangle on its corners, then remove the
 //! improper pairs by seeded random moves of their vertices, kept by the tangle they leave (the
 //! improper pairs weighted by their crossings' lengths), with a repulsion step between
-//! non-adjacent vertices now and then to open up crowded places. Moves that raise the tangle
-//! are kept now and then too (simulated annealing in repeated coolings), so the search can leave
-//! a plateau; under a kept rotation a vertex moves with its orbit (see [`super::symmetry`]). A
+//! non-adjacent vertices now and then to open up crowded places. At a temperature above 0,
+//! moves that raise the tangle are kept now and then too (simulated annealing in repeated
+//! coolings); under a kept rotation a vertex moves with its orbit (see [`super::symmetry`]). A
 //! polyhedron with no improper pair is rounded to the grid and certified there (see
 //! [`super::certificate`]).
 
@@ -357,6 +357,17 @@ impl Tangle {
         }
     }
 
+    /// One seeded move: a troubled vertex by a random step of a random size, kept as
+    /// [`Tangle::try_move`] says with the slack a Metropolis draw at `temperature` allows.
+    fn random_move(&mut self, random: &mut Random, temperature: f64) -> bool {
+        let v = self.troubled_vertex(random);
+        let scale = STEP_SCALES[random.below(STEP_SCALES.len())] * self.edge_length;
+        let here = DVec3::from_array(self.poly.points[v as usize]);
+        let to = (here + random.in_ball() * scale).to_array();
+        let slack = -temperature * (1.0 - random.unit()).ln();
+        self.try_move(v, to, slack)
+    }
+
     /// The vertices a sweep moves: one per orbit under a kept rotation, else all.
     fn movers(&self) -> Vec<u32> {
         match &self.rotation {
@@ -476,13 +487,8 @@ pub fn untangle(map: &str, start: Polyhedron, options: SearchOptions) -> Outcome
                 Err(_) => tangle.repel(),
             }
         }
-        let v = tangle.troubled_vertex(&mut random);
-        let scale = STEP_SCALES[random.below(STEP_SCALES.len())] * tangle.edge_length;
-        let here = DVec3::from_array(tangle.poly.points[v as usize]);
-        let to = (here + random.in_ball() * scale).to_array();
         tried += 1;
-        let slack = -warmth(temperature, tried) * (1.0 - random.unit()).ln();
-        if tangle.try_move(v, to, slack) {
+        if tangle.random_move(&mut random, warmth(temperature, tried)) {
             kept += 1;
         }
         if tried % MOVES_PER_REPULSION == 0 {
