@@ -295,6 +295,7 @@ impl Placed {
         let tiles = TileCuts::new(&surface);
         let layers = match style {
             Style::Painted => Layers::paint(&surface, &tiles, &normals, reach.inward),
+            Style::Shell => Layers::shell(&surface.mesh, &normals, reach.inward),
             _ => Layers::offset(
                 &surface.mesh,
                 &normals,
@@ -956,6 +957,28 @@ impl Layers {
         }
     }
 
+    /// A shell's layers, `half` out and `half` in, as [`Layers::offset`] makes them, except where
+    /// that leaves a vertex less than half the shell's thickness: both sides turned triangles
+    /// over there, and the normals of those vertices are steadied ([`steadied_normals`]) before
+    /// the offset. Only there: a tilted normal tilts a tile's side wall with it, and where the
+    /// tube does not cover its acute edge, that edge is a wall thinner than any (R7.8, on the
+    /// wheel, had 14 of them with every turned triangle's normals steadied). Moving what one side
+    /// loses to the other side instead left such edges too (R4.7, R6.8, R9.4).
+    pub fn shell(mesh: &TriMesh, normals: &[DVec3], half: f64) -> Layers {
+        let n = mesh.positions.len();
+        let top = unturned_reach(mesh, normals, vec![half; n]);
+        let bottom = unturned_reach(mesh, normals, vec![-half; n]);
+        let thinned: Vec<bool> = top.iter().zip(&bottom).map(|(t, b)| t - b < half).collect();
+        if !thinned.contains(&true) {
+            return Layers {
+                top: moved(mesh, normals, &top),
+                bottom: moved(mesh, normals, &bottom),
+            };
+        }
+        let normals = &steadied_normals(mesh, normals, half, &thinned);
+        Layers::offset(mesh, normals, half, half)
+    }
+
     /// The layers with both moves halved at the corners of every tile triangle that crosses
     /// another of its tile, until no tile crosses itself ([`MOST_HALVINGS`] at most): where a
     /// map edge turns sharply, or the surface bends across it, the walls of a tile and its
@@ -1074,19 +1097,27 @@ fn paint_offset(mesh: &TriMesh, normals: &[DVec3], distance: f64) -> Vec<DVec3> 
 
 /// The mesh moved by `reach` along the normals, vertex by vertex, halving the move at the
 /// corners of every triangle it turns over until none is.
-fn unturned(mesh: &TriMesh, normals: &[DVec3], mut reach: Vec<f64>) -> Vec<DVec3> {
-    let moved = |reach: &[f64]| -> Vec<DVec3> {
-        mesh.positions
-            .iter()
-            .zip(normals)
-            .zip(reach)
-            .map(|((&p, &n), &d)| p + n * d)
-            .collect()
-    };
-    let mut layer = moved(&reach);
+fn unturned(mesh: &TriMesh, normals: &[DVec3], reach: Vec<f64>) -> Vec<DVec3> {
+    moved(mesh, normals, &unturned_reach(mesh, normals, reach))
+}
+
+/// Each vertex moved by its `reach` along its normal.
+fn moved(mesh: &TriMesh, normals: &[DVec3], reach: &[f64]) -> Vec<DVec3> {
+    mesh.positions
+        .iter()
+        .zip(normals)
+        .zip(reach)
+        .map(|((&p, &n), &d)| p + n * d)
+        .collect()
+}
+
+/// The moves [`unturned`] makes: `reach`, halved at the corners of every triangle the move
+/// turns over until none is ([`MOST_HALVINGS`] at most).
+fn unturned_reach(mesh: &TriMesh, normals: &[DVec3], mut reach: Vec<f64>) -> Vec<f64> {
     if reach.iter().all(|&d| d == 0.0) {
-        return layer;
+        return reach;
     }
+    let mut layer = moved(mesh, normals, &reach);
     for _ in 0..MOST_HALVINGS {
         let mut turned = vec![false; reach.len()];
         for &t in &mesh.triangles {
@@ -1104,9 +1135,54 @@ fn unturned(mesh: &TriMesh, normals: &[DVec3], mut reach: Vec<f64>) -> Vec<DVec3
                 *r /= 2.0;
             }
         }
-        layer = moved(&reach);
+        layer = moved(mesh, normals, &reach);
     }
-    layer
+    reach
+}
+
+/// The normals with those of `movable` vertices at the corners of every triangle that a move of
+/// `half` either way turns over drawn toward the triangle's mean, round by round
+/// ([`MOST_HALVINGS`] at most, the round that turns fewest over kept): corners that move alike
+/// turn nothing over. The cut surface has slivers (R3.2′'s, 5.9 mm long and 0.05 mm high,
+/// between corners whose normals differ by 26°) that a 1 mm move turns over one way and their
+/// neighbours the other, so halving alone thinned both sides of its tiles at once, below the
+/// 0.8 mm wall at 132 of its 2396 vertices (at 100 mm).
+fn steadied_normals(mesh: &TriMesh, normals: &[DVec3], half: f64, movable: &[bool]) -> Vec<DVec3> {
+    let n = mesh.positions.len();
+    let mut normals = normals.to_vec();
+    // Drawn together, neighbouring clusters can turn more over than before (on a torus moved
+    // its whole size): the round that turns fewest over is kept.
+    let mut best: Option<(usize, Vec<DVec3>)> = None;
+    for _ in 0..=MOST_HALVINGS {
+        let layers = [half, -half].map(|d| moved(mesh, &normals, &vec![d; n]));
+        let mut pull = vec![DVec3::ZERO; n];
+        let mut turned = 0;
+        for &t in &mesh.triangles {
+            if layers.iter().any(|layer| turned_over(mesh, layer, t)) {
+                turned += 1;
+                let mean: DVec3 = t.iter().map(|&v| normals[v as usize]).sum();
+                for v in t {
+                    pull[v as usize] += mean;
+                }
+            }
+        }
+        if best.as_ref().is_none_or(|(fewest, _)| turned < *fewest) {
+            best = Some((turned, normals.clone()));
+        }
+        if turned == 0 {
+            break;
+        }
+        let moving = normals.iter_mut().zip(pull).zip(movable);
+        for ((normal, pull), _) in moving.filter(|(_, movable)| **movable) {
+            // The normal keeps its length (normals are at the offset's scale) and is kept where
+            // the pull cancels it.
+            let steadied = (*normal + pull).normalize_or_zero();
+            if pull != DVec3::ZERO && steadied != DVec3::ZERO {
+                *normal = steadied * normal.length();
+            }
+        }
+    }
+    best.map_or(normals, |(_, normals)| normals)
 }
 
 /// The normals, each turned to its vertex's own triangles where it points through one of them
@@ -1505,6 +1581,92 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Steadied for a shell of half thickness up to the surface's size, on cubes and tori, the
+    /// normals stay unit, turn no more triangles over at the full move either way than before,
+    /// move only where they may, and are the normals themselves where nothing turned over.
+    #[test]
+    fn steadied_normals_turn_fewer_triangles_over() {
+        for surface in small_surfaces() {
+            let (mesh, size) = (&surface.mesh, longest_side(&surface.mesh));
+            let normals = mesh.vertex_normals();
+            let n = mesh.positions.len();
+            let movable: Vec<bool> = (0..n).map(|v| v % 3 != 0).collect();
+            for fraction in [0.01, 0.3, 1.0] {
+                let half = fraction * size;
+                let turned = |normals: &[DVec3]| {
+                    let layers = [half, -half].map(|d| moved(mesh, normals, &vec![d; n]));
+                    let over = |t: &&[u32; 3]| layers.iter().any(|l| turned_over(mesh, l, **t));
+                    mesh.triangles.iter().filter(over).count()
+                };
+                let steadied = steadied_normals(mesh, &normals, half, &movable);
+                let (before, after) = (turned(&normals), turned(&steadied));
+                assert!(
+                    after <= before,
+                    "{} at {fraction}: {before} → {after}",
+                    surface.name
+                );
+                if before == 0 {
+                    assert_eq!(steadied, normals, "{}", surface.name);
+                }
+                for v in 0..n {
+                    assert!(
+                        (steadied[v].length() - 1.0).abs() < 1e-12,
+                        "{}",
+                        surface.name
+                    );
+                    assert!(
+                        movable[v] || steadied[v] == normals[v],
+                        "{} {v}",
+                        surface.name
+                    );
+                }
+            }
+        }
+    }
+
+    /// A shell on cubes and tori, of half thickness up to the surface's size: its layers turn no
+    /// triangle over, it is the plain offset wherever that thins no vertex below half the
+    /// thickness, and it leaves no more such vertices than the plain offset does.
+    #[test]
+    fn shell_layers_thin_no_more_vertices_than_the_plain_offset() {
+        let mut thinned_somewhere = 0;
+        for surface in small_surfaces() {
+            let (mesh, size) = (&surface.mesh, longest_side(&surface.mesh));
+            let normals = mesh.vertex_normals();
+            for fraction in [0.01, 0.1, 0.3, 1.0] {
+                let half = fraction * size;
+                let (shell, plain) = (
+                    Layers::shell(mesh, &normals, half),
+                    Layers::offset(mesh, &normals, half, half),
+                );
+                let thin = |l: &Layers| {
+                    let thick = |v: usize| (l.top[v] - l.bottom[v]).length();
+                    (0..mesh.positions.len())
+                        .filter(|&v| thick(v) < half)
+                        .count()
+                };
+                for layer in [&shell.top, &shell.bottom] {
+                    let turned = mesh
+                        .triangles
+                        .iter()
+                        .filter(|&&t| turned_over(mesh, layer, t));
+                    assert_eq!(turned.count(), 0, "{} at {fraction}", surface.name);
+                }
+                let (was, is) = (thin(&plain), thin(&shell));
+                assert!(is <= was, "{} at {fraction}: {was} → {is}", surface.name);
+                if was == 0 {
+                    assert_eq!(shell.top, plain.top, "{} at {fraction}", surface.name);
+                    assert_eq!(shell.bottom, plain.bottom, "{} at {fraction}", surface.name);
+                }
+                thinned_somewhere += was;
+            }
+        }
+        assert!(
+            thinned_somewhere > 0,
+            "no plain offset thinned a vertex: nothing was tested"
+        );
     }
 
     /// A closed slab [0, 10]² × [0, g]: top and bottom an n × n grid of squares, the sides one
