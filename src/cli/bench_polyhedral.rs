@@ -3,7 +3,7 @@
 
 use super::{CliError, print_json};
 use regmap::catalog::Catalogue;
-use regmap::polyhedral::search::untangle;
+use regmap::polyhedral::search::{SearchOptions, untangle};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -44,6 +44,8 @@ struct PolyhedralRun {
 
 /// Runs the search for every map and seed and prints one row per run.
 pub fn run(args: PolyhedralBenchArgs) -> Result<(), CliError> {
+    // Checked once, before any space model is built: every run differs only in its seed.
+    let options = args.search.options(0, args.budget)?;
     let mut runs = Vec::new();
     for name in &args.names {
         let map = Catalogue::shipped().find(name)?;
@@ -51,7 +53,7 @@ pub fn run(args: PolyhedralBenchArgs) -> Result<(), CliError> {
         let start = args.search.start(map)?;
         let start_seconds = clock.elapsed().as_secs_f64();
         for &seed in &args.seeds {
-            let options = args.search.options(seed, args.budget)?;
+            let options = SearchOptions { seed, ..options };
             let report = untangle(&map.name(), start.polyhedron.clone(), options).report;
             runs.push(PolyhedralRun {
                 map: map.name(),
