@@ -146,8 +146,10 @@ pub struct PrintSurface {
     pub tube_radius: Option<f64>,
     /// Segments around each tube and ball.
     pub segments: u32,
-    /// The vertex balls' radius, mm.
+    /// The largest vertex ball's radius, mm.
     pub ball_radius: f64,
+    /// Each map vertex's ball radius, mm, in the order of the surface's vertices.
+    pub ball_radii: Vec<f64>,
 }
 
 /// Builds the print of a decorated surface with a profile; `style` overrides the profile's.
@@ -199,8 +201,14 @@ fn fabricate_sealed(
     let style = style.unwrap_or(profile.print.style);
     let placed = Placed::of(surface, profile, style)?;
     let segments = profile.tessellation.circle_segments;
-    let (tubes, r_ball) = (placed.reach.tubes, placed.reach.r_ball);
-    let frame = frame(&placed.surface, &placed.normals, tubes, r_ball, segments)?;
+    let tubes = placed.reach.tubes;
+    let frame = frame(
+        &placed.surface,
+        &placed.normals,
+        tubes,
+        &placed.balls,
+        segments,
+    )?;
     let frame_mesh = frame.to_mesh().mesh;
     let frame_volume = frame.volume();
     let inputs = BooleanInputs::make(&placed, &frame, &frame_mesh, style)?;
@@ -233,6 +241,7 @@ fn fabricate_sealed(
         reach,
         clearance,
         touches,
+        balls,
         ..
     } = placed;
     centre_on_bed(&mut bodies, &mut union, &mut surface);
@@ -242,7 +251,8 @@ fn fabricate_sealed(
         inward: reach.inward,
         tube_radius: tubes,
         segments,
-        ball_radius: r_ball,
+        ball_radius: balls.iter().copied().fold(0.0, f64::max),
+        ball_radii: balls,
     };
     Ok(Fabrication {
         style,
@@ -266,6 +276,8 @@ struct Placed {
     touches: FrameTouches,
     /// Vertex normals at the scale of the offset they carry.
     normals: Vec<DVec3>,
+    /// The ball radius of each map vertex, in the order of `surface.vertices`.
+    balls: Vec<f64>,
     layers: Layers,
     tiles: TileCuts,
 }
@@ -285,6 +297,7 @@ impl Placed {
         let (scale, shift) = print_fit(&surface, &surface.mesh.vertex_normals(), profile, &reach);
         surface.mesh.transform(scale, shift);
         let clearance = Clearance::of(&surface);
+        let balls = ball_radii(&surface, style, &reach, profile);
         // Without tubes nothing can touch but balls, which the genus of their body counts.
         let touches = match reach.tubes {
             Some(r_tube) => FrameTouches::of(&surface, 1.0, r_tube, reach.r_ball),
@@ -309,6 +322,7 @@ impl Placed {
             clearance,
             touches,
             normals,
+            balls,
             layers,
             tiles,
         })
@@ -663,6 +677,47 @@ impl Reach {
     }
 }
 
+/// A painted print's vertex ball is at most this share of the distance to the nearest other map
+/// vertex: each of two balls is then at most 0.45 of their distance, so they stay a tenth of it
+/// apart (R14.1 at 100 mm has 14 pairs of vertices 2.8 mm apart, under two tube radii, and 142
+/// bodies for its 156 balls).
+const BALL_SHARE: f64 = 0.45;
+
+/// The ball radius of each map vertex: the style's, except that a painted print's balls only
+/// mark the vertices, each shrunk to [`BALL_SHARE`] of the distance to the nearest other vertex,
+/// but not below twice the skin's depth and the smallest feature (so that it still cuts the
+/// skin through, the sphere's faces lying inside its radius, and prints). Measured on the surface
+/// at print scale.
+fn ball_radii(
+    surface: &DecoratedSurface,
+    style: Style,
+    reach: &Reach,
+    profile: &Profile,
+) -> Vec<f64> {
+    let centres: Vec<DVec3> = surface
+        .vertices
+        .iter()
+        .map(|&v| surface.mesh.positions[v as usize])
+        .collect();
+    if style != Style::Painted {
+        return vec![reach.r_ball; centres.len()];
+    }
+    let floor = (2.0 * reach.inward).max(profile.limits.min_feature);
+    centres
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| {
+            let nearest = centres
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(_, &d)| (d - c).length())
+                .fold(f64::INFINITY, f64::min);
+            (BALL_SHARE * nearest).max(floor).min(reach.r_ball)
+        })
+        .collect()
+}
+
 /// The scale and shift that give the finished print's bounding box the profile's size as its
 /// longest side (offsets, tubes and balls keep their sizes in mm, so the scale is found by
 /// bisection), centred on the origin in x and y and standing on z = 0.
@@ -749,14 +804,16 @@ fn inscribed_fraction(segments: u32) -> f64 {
 }
 
 /// The frame: a tube of radius `tubes` along every edge polyline (none when None) and a ball at
-/// every map vertex, unioned.
+/// every map vertex (of the radius `balls` gives it, in the order of the surface's vertices),
+/// unioned.
 fn frame(
     surface: &DecoratedSurface,
     normals: &[DVec3],
     tubes: Option<f64>,
-    r_ball: f64,
+    balls: &[f64],
     segments: u32,
 ) -> Result<Manifold, FabricateError> {
+    let r_ball = balls.iter().copied().fold(0.0, f64::max);
     // The pieces as plain data first: tube meshes and balls, each with a point to sort by.
     enum Piece {
         Tube(usize, TriMesh),
@@ -786,9 +843,9 @@ fn frame(
             }
         }
     }
-    for &v in &surface.vertices {
+    for (&v, &r) in surface.vertices.iter().zip(balls) {
         let centre = surface.mesh.positions[v as usize];
-        pieces.push((centre, Piece::Ball(centre, r_ball)));
+        pieces.push((centre, Piece::Ball(centre, r)));
     }
     // Two halves, split across the longest side of the box, unioned side by side (Manifold is
     // built here without its own threads), then joined. The solids are made here in one order
@@ -1546,6 +1603,48 @@ mod tests {
         let mut out: Vec<DecoratedSurface> = (1..=4).map(DecoratedSurface::cube).collect();
         out.extend((1..=6).map(|b| DecoratedSurface::for_map(&format!("T44-{b}-0"), 3).unwrap()));
         out
+    }
+
+    /// Over the small surfaces at sizes from 5 to 80 mm: a painted print's balls keep the
+    /// style's radius where their nearest vertex is far, shrink where it is near and then never
+    /// meet another ball unless held at the floor (twice the paint's depth, `min_feature`); a
+    /// framed print's balls all have the profile's radius. Some balls shrink, some keep it.
+    #[test]
+    fn painted_balls_shrink_to_stay_apart_and_framed_balls_keep_their_radius() {
+        let profile = Profile::load("fdm-0.4mm").unwrap();
+        let (mut shrunk, mut kept) = (0, 0);
+        for mut surface in small_surfaces() {
+            let size = longest_side(&surface.mesh);
+            for mm in [5.0, 20.0, 80.0] {
+                surface.mesh.transform(mm / size, DVec3::ZERO);
+                let at = |i: usize| surface.mesh.positions[surface.vertices[i] as usize];
+                for style in [Style::Shell, Style::Wire] {
+                    let reach = Reach::of(style, &profile);
+                    let radii = ball_radii(&surface, style, &reach, &profile);
+                    assert!(radii.iter().all(|&r| r == reach.r_ball));
+                }
+                let reach = Reach::of(Style::Painted, &profile);
+                let floor = (2.0 * reach.inward).max(profile.limits.min_feature);
+                let radii = ball_radii(&surface, Style::Painted, &reach, &profile);
+                for (i, &r) in radii.iter().enumerate() {
+                    assert!(r <= reach.r_ball && r >= floor.min(reach.r_ball), "{r}");
+                    if r == reach.r_ball {
+                        kept += 1;
+                    } else {
+                        shrunk += 1;
+                    }
+                    for (j, &q) in radii.iter().enumerate().skip(i + 1) {
+                        let apart = (at(i) - at(j)).length();
+                        assert!(
+                            r + q < apart || r == floor || q == floor,
+                            "{r} + {q} ≥ {apart}"
+                        );
+                    }
+                }
+                surface.mesh.transform(size / mm, DVec3::ZERO);
+            }
+        }
+        assert!(shrunk > 0 && kept > 0, "shrunk {shrunk}, kept {kept}");
     }
 
     fn longest_side(mesh: &TriMesh) -> f64 {

@@ -328,6 +328,18 @@ fn drainage(s: &mut String, r: &BuildReport) {
     }
 }
 
+/// "2.4 mm", or "1.25–1.6 mm (each under half the distance to the nearest other vertex)" where
+/// the balls differ.
+fn ball_radii_text([smallest, largest]: [f64; 2]) -> String {
+    if largest - smallest < 0.005 {
+        format!("{largest} mm")
+    } else {
+        format!(
+            "{smallest:.2}–{largest} mm (each under half the distance to the nearest other vertex)"
+        )
+    }
+}
+
 fn yes(b: bool) -> &'static str {
     if b { "yes" } else { "**no**" }
 }
@@ -350,14 +362,14 @@ pub fn markdown(r: &BuildReport) -> String {
     }
     let _ = writeln!(
         s,
-        "Profile `{}` ({}), style `{}`, size {} mm, shell {} mm, tubes r = {} mm, balls r = {} mm.\n",
+        "Profile `{}` ({}), style `{}`, size {} mm, shell {} mm, tubes r = {} mm, balls r = {}.\n",
         r.profile.name,
         r.profile.description,
         r.checks.style,
         r.profile.print.size,
         r.profile.shell.thickness,
         r.profile.wire.tube_radius,
-        r.profile.wire.ball_radius
+        ball_radii_text(r.checks.ball_radii)
     );
     if let Some(g) = &r.grown {
         let _ = writeln!(

@@ -344,6 +344,9 @@ pub struct FabricationReport {
     pub touches: FrameTouches,
     /// The sealed cavities and the escape holes drilled into them.
     pub drainage: Drainage,
+    /// The smallest and the largest vertex ball radius, mm (painted balls are sized from the
+    /// nearest other vertex).
+    pub ball_radii: [f64; 2],
     /// Every body passed, judged walls are thick enough and the bodies do not overlap.
     pub passed: bool,
 }
@@ -413,6 +416,14 @@ impl FabricationReport {
             clearance: f.clearance,
             touches: f.touches.clone(),
             drainage: f.drainage.clone(),
+            ball_radii: [
+                f.surface
+                    .ball_radii
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min),
+                f.surface.ball_radius,
+            ],
             passed,
         }
     }
