@@ -146,10 +146,17 @@ pub struct PrintSurface {
     pub tube_radius: Option<f64>,
     /// Segments around each tube and ball.
     pub segments: u32,
-    /// The largest vertex ball's radius, mm.
-    pub ball_radius: f64,
     /// Each map vertex's ball radius, mm, in the order of the surface's vertices.
     pub ball_radii: Vec<f64>,
+}
+
+impl PrintSurface {
+    /// The smallest and the largest vertex ball radius, mm (0 without vertices).
+    pub fn ball_range(&self) -> [f64; 2] {
+        let radii = self.ball_radii.iter().copied();
+        let largest = radii.clone().fold(0.0, f64::max);
+        [radii.fold(largest, f64::min), largest]
+    }
 }
 
 /// Builds the print of a decorated surface with a profile; `style` overrides the profile's.
@@ -251,7 +258,6 @@ fn fabricate_sealed(
         inward: reach.inward,
         tube_radius: tubes,
         segments,
-        ball_radius: balls.iter().copied().fold(0.0, f64::max),
         ball_radii: balls,
     };
     Ok(Fabrication {
@@ -694,14 +700,14 @@ fn ball_radii(
     reach: &Reach,
     profile: &Profile,
 ) -> Vec<f64> {
+    if style != Style::Painted {
+        return vec![reach.r_ball; surface.vertices.len()];
+    }
     let centres: Vec<DVec3> = surface
         .vertices
         .iter()
         .map(|&v| surface.mesh.positions[v as usize])
         .collect();
-    if style != Style::Painted {
-        return vec![reach.r_ball; centres.len()];
-    }
     let floor = (2.0 * reach.inward).max(profile.limits.min_feature);
     centres
         .iter()

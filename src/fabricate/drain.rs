@@ -354,7 +354,7 @@ impl Bore {
             tube_clear: ps
                 .tube_radius
                 .map(|r| r * frame_reach(ps.segments) + rim + margin),
-            ball_clear: ps.ball_radius + rim + margin,
+            ball_clear: ps.ball_range()[1] + rim + margin,
         }
     }
 }

@@ -416,14 +416,7 @@ impl FabricationReport {
             clearance: f.clearance,
             touches: f.touches.clone(),
             drainage: f.drainage.clone(),
-            ball_radii: [
-                f.surface
-                    .ball_radii
-                    .iter()
-                    .copied()
-                    .fold(f64::INFINITY, f64::min),
-                f.surface.ball_radius,
-            ],
+            ball_radii: f.surface.ball_range(),
             passed,
         }
     }

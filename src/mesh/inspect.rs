@@ -122,9 +122,9 @@ pub fn wall_thickness(mesh: &TriMesh, limit: f64) -> WallThickness {
     let reach = mesh.bounding_box().map_or(1.0, |b| b.longest_side()) * 2.0;
     let eps = RAY_START * reach;
     let thin = limit * (1.0 - THIN_WALL);
-    let triangles_at = triangles_at_vertices(mesh);
-    // Per triangle: its area and the wall its inward ray meets, rays cast side by side.
-    let walls: Vec<(f64, Option<f64>)> = (0..mesh.triangles.len())
+    // Per triangle: its area and the wall its inward ray meets (with the triangle hit), rays
+    // cast side by side.
+    let hits: Vec<(f64, Option<(f64, usize)>)> = (0..mesh.triangles.len())
         .into_par_iter()
         .map(|t| {
             let [a, b, c] = mesh.corners(t);
@@ -132,10 +132,23 @@ pub fn wall_thickness(mesh: &TriMesh, limit: f64) -> WallThickness {
             if tri_area <= eps * eps {
                 return (tri_area, None);
             }
-            let wall = inward_hit(&shape, mesh, t, eps, reach).filter(|&(wall, hit)| {
-                wall >= thin || !crease_not_wall(mesh, &triangles_at, [t, hit], limit)
-            });
-            (tri_area, wall.map(|(wall, _)| wall))
+            (tri_area, inward_hit(&shape, mesh, t, eps, reach))
+        })
+        .collect();
+    // Only a thin reading can be a crease: the adjacency is built when there is one.
+    let thin_hit = |hit: &Option<(f64, usize)>| hit.is_some_and(|(wall, _)| wall < thin);
+    let triangles_at = if hits.iter().any(|(_, hit)| thin_hit(hit)) {
+        triangles_at_vertices(mesh)
+    } else {
+        Vec::new()
+    };
+    let walls: Vec<(f64, Option<f64>)> = hits
+        .into_par_iter()
+        .enumerate()
+        .map(|(t, (tri_area, hit))| {
+            let crease = thin_hit(&hit)
+                && hit.is_some_and(|(_, u)| crease_not_wall(mesh, &triangles_at, [t, u], limit));
+            (tri_area, hit.filter(|_| !crease).map(|(wall, _)| wall))
         })
         .collect();
     let (mut thin_area, mut area) = (0.0, 0.0);
@@ -183,8 +196,8 @@ fn triangles_at_vertices(mesh: &TriMesh) -> Vec<Vec<u32>> {
 }
 
 /// Whether the surface joins a ray's start triangle to the triangle it hit through triangles
-/// that each come within `limit` of the ray's start, the start triangle's centre. Then the hit is the far face of a
-/// crease: near an edge where two faces meet at less than a right angle, a ray cast into one
+/// that each come within `limit` of the ray's start, the start triangle's centre. Then the hit
+/// is the far face of a crease: near an edge where two faces meet at less than a right angle, a ray cast into one
 /// leaves through the other at once, so a cube whose edge has a sliver triangle along it would
 /// measure as thin as the sliver is narrow. The two sides of a real wall are joined only around
 /// its rim, and a wall's triangles farther than the limit from its rim still count: a wall
