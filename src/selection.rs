@@ -7,7 +7,8 @@
 //! closer than the profile's tubes cannot pass), printed best first until one passes. When no
 //! layout leaves room for the tubes at the profile's size, the map is printed larger, at the
 //! smallest size from which one does, if the print still fits the profile's bed; when none fits
-//! the bed, a tiled style is printed painted instead.
+//! the bed, or every layout's print with tubes fails its checks, a tiled style is printed
+//! painted instead.
 //!
 //! A chiral map's models come from its matched targets, in both hands' tilings
 //! ([`crate::mapping::chiral::chiral_candidates`]), each turned into the hand its name says; from
@@ -289,8 +290,8 @@ impl SelectionError {
 /// Builds and checks the print of a map: for genus ≥ 2 its layouts best first until one passes
 /// (those that cannot pass skipped), after the best the first layout found (one alignment on
 /// the first target: often the plainest); larger than the profile's size when no layout has
-/// room for the tubes there but one has within the bed; painted when none has, for a tiled
-/// style.
+/// room for the tubes there but one has within the bed; painted, for a tiled style, when none
+/// has or when every layout with tubes fails.
 pub fn print_map(
     request: &PrintRequest,
     tell: &dyn Fn(PrintEvent),
@@ -338,7 +339,7 @@ pub fn print_map(
 
     let kept = printer.print(&first)?;
     let mut kept = printer.try_others(kept, &mut layouts, targets.as_deref())?;
-    if !kept.checks.passed && printer.paint_after_growing(&mut layouts) {
+    if !kept.checks.passed && printer.paint_after_failing(&mut layouts) {
         kept = printer.print(&first)?;
         kept = printer.try_others(kept, &mut layouts, targets.as_deref())?;
     }
@@ -634,21 +635,24 @@ impl Printer<'_> {
         self.style.is_none() && tiled && self.profile.colours.limit > 1
     }
 
-    /// After a grown print failed on every layout, the painted print at the profile's size, as
-    /// when it could not grow, where the profile may paint instead: every layout again, none
-    /// hopeless. Returns whether the print turned painted.
-    fn paint_after_growing(&mut self, layouts: &mut [Layout]) -> bool {
+    /// After a print with tubes failed on every layout (grown or not), the painted print at the
+    /// profile's size, where the profile may paint instead: every layout again, none hopeless.
+    /// Its tubes can have room and still fail: C11.2′'s frame on a dihedron of 40 faces crossed
+    /// itself 2460 times. Returns whether the print turned painted.
+    fn paint_after_failing(&mut self, layouts: &mut [Layout]) -> bool {
         if !self.may_paint_instead() {
             return false;
         }
-        let Some(grown) = self.grown.take() else {
-            return false;
+        let why = match self.grown.take() {
+            Some(grown) => {
+                self.profile.print.size = grown.from;
+                format!(
+                    "grown to {} mm, the size its tubes fit from, no layout passes its checks",
+                    grown.to
+                )
+            }
+            None => "no layout passes its checks with tubes".to_string(),
         };
-        self.profile.print.size = grown.from;
-        let why = format!(
-            "grown to {} mm, the size its tubes fit from, no layout passes its checks",
-            grown.to
-        );
         (self.tell)(PrintEvent::Painted { best: &why });
         self.style = Some(Style::Painted);
         for layout in layouts.iter_mut() {

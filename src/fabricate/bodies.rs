@@ -2,7 +2,7 @@
 //! surface offset both ways along its vertex normals, one closed shell per face) minus the
 //! frame, so that colour bodies never overlap; for the solid style a core; and their union.
 
-use crate::clearance::{Clearance, FrameTouches};
+use crate::clearance::{Clearance, FrameTouches, segment_distance};
 use crate::decorated::{Colour, DecoratedSurface, EDGE_COLOUR};
 use crate::fabricate::drain::{self, Cavity, DrainAction, Drainage};
 use crate::fabricate::manifold::{Manifold, ManifoldError};
@@ -363,7 +363,8 @@ impl Placed {
 struct ColourInput {
     colour: usize,
     faces: usize,
-    tiles: Vec<Manifold>,
+    /// Its tiles, one component each.
+    tiles: Manifold,
     frame: Manifold,
 }
 
@@ -481,13 +482,23 @@ impl ColourInput {
             .filter(|&k| surface.colour_of_triangle[k] == c as u32)
             .map(|k| surface.face_of_triangle[k])
             .collect();
-        let tiles: Vec<Manifold> = faces
-            .iter()
-            .map(|&f| {
-                let tile = placed.tiles.tile(&placed.layers, f);
-                Manifold::from_mesh(&tile).map_err(manifold_err(format!("the tile of face {f}")))
-            })
-            .collect::<Result<_, _>>()?;
+        // The tiles side by side in one solid, not unioned: tiles of one colour touch where
+        // they meet at a vertex, inside its ball, and their union left crossings at the ball's
+        // surface once the frame was cut away (R12.3, whose two vertices each have 48 faces).
+        let mut all = TriMesh::default();
+        for &f in &faces {
+            all.append(&placed.tiles.tile(&placed.layers, f));
+        }
+        let tiles = Manifold::from_mesh(&all).map_err(|error| {
+            let bad = faces
+                .iter()
+                .find(|&&f| Manifold::from_mesh(&placed.tiles.tile(&placed.layers, f)).is_err());
+            let what = match bad {
+                Some(f) => format!("the tile of face {f}"),
+                None => format!("the tiles of colour {c}"),
+            };
+            FabricateError::Manifold { what, error }
+        })?;
         let frame = Manifold::from_mesh(frame_mesh).map_err(manifold_err("the frame"))?;
         Ok(ColourInput {
             colour: c,
@@ -501,8 +512,9 @@ impl ColourInput {
     /// than a cube of the smallest feature, `min_piece`).
     fn cut(self, palette: &[Colour], min_piece: f64) -> Result<Body, FabricateError> {
         let colour = &palette[self.colour];
-        let (tiles, debris) = Manifold::union_all(&self.tiles)
-            .and_then(|u| u.difference(&self.frame))
+        let (tiles, debris) = self
+            .tiles
+            .difference(&self.frame)
             .and_then(|t| without_debris(t, min_piece))
             .map_err(manifold_err(format!("the {} tiles", colour.name)))?;
         Ok(Body {
@@ -686,14 +698,15 @@ impl Reach {
 /// A painted print's vertex ball is at most this share of the distance to the nearest other map
 /// vertex: each of two balls is then at most 0.45 of their distance, so they stay a tenth of it
 /// apart (R14.1 at 100 mm has 14 pairs of vertices 2.8 mm apart, under two tube radii, and 142
-/// bodies for its 156 balls).
+/// bodies for its 156 balls). The same share of the distance to the nearest edge keeps a ball
+/// off the far side of each face at the vertex.
 const BALL_SHARE: f64 = 0.45;
 
 /// The ball radius of each map vertex: the style's, except that a painted print's balls only
-/// mark the vertices, each shrunk to [`BALL_SHARE`] of the distance to the nearest other vertex,
-/// but not below twice the skin's depth and the smallest feature (so that it still cuts the
-/// skin through, the sphere's faces lying inside its radius, and prints). Measured on the surface
-/// at print scale.
+/// mark the vertices, each shrunk to [`BALL_SHARE`] of the distance to the nearest other vertex
+/// and to the nearest edge not at it ([`other_edge_distance`]), but not below
+/// twice the skin's depth and the smallest feature (so that it still cuts the skin through, the
+/// sphere's faces lying inside its radius, and prints). Measured on the surface at print scale.
 fn ball_radii(
     surface: &DecoratedSurface,
     style: Style,
@@ -709,19 +722,39 @@ fn ball_radii(
         .map(|&v| surface.mesh.positions[v as usize])
         .collect();
     let floor = (2.0 * reach.inward).max(profile.limits.min_feature);
-    centres
-        .iter()
+    surface
+        .vertices
+        .par_iter()
+        .zip(&centres)
         .enumerate()
-        .map(|(i, &c)| {
+        .map(|(i, (&v, &c))| {
             let nearest = centres
                 .iter()
                 .enumerate()
                 .filter(|&(j, _)| j != i)
                 .map(|(_, &d)| (d - c).length())
                 .fold(f64::INFINITY, f64::min);
-            (BALL_SHARE * nearest).max(floor).min(reach.r_ball)
+            (BALL_SHARE * nearest.min(other_edge_distance(surface, v)))
+                .max(floor)
+                .min(reach.r_ball)
         })
         .collect()
+}
+
+/// How close the map edges that do not end at map vertex `v` come to it. A ball reaching one
+/// cuts across the face between them: R19.20′ at 100 mm has faces with a neck under two
+/// tube radii wide between a vertex and an edge across it, and its balls of the tube's radius
+/// cut each of its 12 faces in two (of 1.05 mm, they did not).
+fn other_edge_distance(surface: &DecoratedSurface, v: u32) -> f64 {
+    let centre = surface.mesh.positions[v as usize];
+    let at = |w: &u32| surface.mesh.positions[*w as usize];
+    surface
+        .edges
+        .iter()
+        .filter(|edge| edge.first() != Some(&v) && edge.last() != Some(&v))
+        .flat_map(|edge| edge.windows(2))
+        .map(|pair| segment_distance(centre, centre, at(&pair[0]), at(&pair[1])).0)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The scale and shift that give the finished print's bounding box the profile's size as its
@@ -1611,10 +1644,11 @@ mod tests {
         out
     }
 
-    /// Over the small surfaces at sizes from 5 to 80 mm: a painted print's balls keep the
-    /// style's radius where their nearest vertex is far, shrink where it is near and then never
-    /// meet another ball unless held at the floor (twice the paint's depth, `min_feature`); a
-    /// framed print's balls all have the profile's radius. Some balls shrink, some keep it.
+    /// Over the small surfaces at sizes from 5 to 80 mm: a painted
+    /// print's balls keep the style's radius where their nearest vertex is far, shrink where it
+    /// is near and then never meet another ball or reach an edge not at their vertex unless held
+    /// at the floor (twice the paint's depth, `min_feature`); a framed print's balls all have
+    /// the profile's radius. Some balls shrink, some keep it.
     #[test]
     fn painted_balls_shrink_to_stay_apart_and_framed_balls_keep_their_radius() {
         let profile = Profile::load("fdm-0.4mm").unwrap();
@@ -1646,11 +1680,58 @@ mod tests {
                             "{r} + {q} ≥ {apart}"
                         );
                     }
+                    // Nor does it reach an edge that does not end at its vertex.
+                    let v = surface.vertices[i];
+                    let others = surface
+                        .edges
+                        .iter()
+                        .filter(|e| e[0] != v && e[e.len() - 1] != v);
+                    for &w in others.flatten() {
+                        let apart = (surface.mesh.positions[w as usize] - at(i)).length();
+                        assert!(r < apart || r == floor, "{r} reaches an edge {apart} away");
+                    }
                 }
                 surface.mesh.transform(size / mm, DVec3::ZERO);
             }
         }
         assert!(shrunk > 0 && kept > 0, "shrunk {shrunk}, kept {kept}");
+    }
+
+    /// A painted ball keeps off the edge across its face: a flat triangular face whose apex is
+    /// `h` mm from the opposite edge's middle and 5 mm or more from the other vertices, at
+    /// heights from 0.5 to 4 mm. Its ball is under h (or held at the floor), though its nearest
+    /// vertex alone would let it have the tube's radius.
+    #[test]
+    fn a_painted_ball_keeps_off_the_edge_across_its_face() {
+        let profile = Profile::load("fdm-0.4mm").unwrap();
+        let reach = Reach::of(Style::Painted, &profile);
+        let floor = (2.0 * reach.inward).max(profile.limits.min_feature);
+        for h in [0.5, 1.0, 2.0, 3.0, 4.0] {
+            let positions = [[0.0, 0.0], [10.0, 0.0], [5.0, h], [5.0, 0.0]]
+                .map(|[x, y]| DVec3::new(x, y, 0.0))
+                .to_vec();
+            let surface = DecoratedSurface {
+                name: "a thin face".into(),
+                genus: 0,
+                p: 3,
+                q: 2,
+                mesh: TriMesh::new(positions, vec![[0, 3, 2], [3, 1, 2]]),
+                face_of_triangle: vec![0, 0],
+                colour_of_triangle: vec![0, 0],
+                palette: Vec::new(),
+                edges: vec![vec![0, 3, 1], vec![1, 2], vec![2, 0]],
+                vertices: vec![0, 1, 2],
+            };
+            let apex = ball_radii(&surface, Style::Painted, &reach, &profile)[2];
+            assert!(
+                apex < h || apex == floor,
+                "a ball of {apex} mm, {h} mm from an edge"
+            );
+            assert!(
+                apex < reach.r_ball || h > reach.r_ball / BALL_SHARE,
+                "{apex} at {h}"
+            );
+        }
     }
 
     fn longest_side(mesh: &TriMesh) -> f64 {

@@ -491,7 +491,7 @@ fn assemble(
                         }
                     }
                     PiecePoint::Inside(z) => {
-                        let w = piece.weights[k];
+                        let w = piece.surface_weights[k];
                         let pos = corners3[0] * w[0] + corners3[1] * w[1] + corners3[2] * w[2];
                         let kx = ((z.re * PIECE_POINT_KEY).round() as i64) as u64;
                         (

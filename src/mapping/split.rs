@@ -96,8 +96,12 @@ pub struct Piece {
     pub flag: Element,
     /// The piece's corners, counter-clockwise, each named by how it was made.
     pub points: Vec<PiecePoint>,
-    /// Barycentric coordinates of each point in the mesh triangle.
+    /// Barycentric coordinates of each point in the mesh triangle, in a Klein frame: each
+    /// piece's share of the triangle.
     pub weights: Vec<[f64; 3]>,
+    /// Where each point goes on the triangle in space, as barycentric coordinates read from
+    /// hyperbolic lengths (`surface_weights`), as the points on its sides are.
+    pub surface_weights: Vec<[f64; 3]>,
     /// For the edge from point i to i+1: the flag whose c-side (map edge) it lies on.
     pub on_map_edge: Vec<Option<Element>>,
     /// Points that are map vertices.
@@ -528,6 +532,36 @@ fn barycentric(k: [Complex; 3], z: Complex) -> [f64; 3] {
     [w0, w1, 1.0 - w0 - w1]
 }
 
+/// Barycentric coordinates of z in the Klein triangle `k` that agree with the sides' parameters,
+/// fractions of hyperbolic length: z lies on the geodesic from corner 0 to a point q of the
+/// opposite side, a fraction s of that side's length from corner 1, and a fraction u of the
+/// geodesic's length from corner 0. Klein barycentrics do not agree with the sides: three edges
+/// of a map vertex of R14.1 crossed a stretched mesh edge within 2 µm of each other 28 µm from
+/// where the vertex was placed, and the pieces between those edges folded over their neighbours.
+fn surface_weights_of(k: [Complex; 3], z: Complex) -> [f64; 3] {
+    let g = Geometry::Hyperbolic;
+    let d = z - k[0];
+    let side = k[2] - k[1];
+    let across = side.re * d.im - side.im * d.re;
+    if d.abs() < EPS || across.abs() < EXACT_ZERO {
+        return barycentric(k, z);
+    }
+    let lambda = -cross(k[1], k[2], k[0]) / across;
+    let q = k[0] + d.scale(lambda);
+    let disk = |w: Complex| from_klein(w);
+    let ratio = |a: Complex, b: Complex, c: Complex| {
+        let whole = g.distance(disk(a), disk(c));
+        if whole < EXACT_ZERO {
+            0.0
+        } else {
+            (g.distance(disk(a), disk(b)) / whole).clamp(0.0, 1.0)
+        }
+    };
+    let s = ratio(k[1], q, k[2]);
+    let u = ratio(k[0], z, q);
+    [1.0 - u, u * (1.0 - s), u * s]
+}
+
 fn on_segment(z: Complex, a: Complex, b: Complex) -> bool {
     let ab = b - a;
     let len = ab.abs();
@@ -565,6 +599,7 @@ fn describe(
     let tri = frame.triangle;
     let mut points = Vec::with_capacity(poly.len());
     let mut weights = Vec::with_capacity(poly.len());
+    let mut surface_weights = Vec::with_capacity(poly.len());
     let mut map_vertex = Vec::with_capacity(poly.len());
     for (&Cut { z, sides }, &l) in cut.iter().zip(local) {
         let point = match sides.count_ones() {
@@ -599,6 +634,7 @@ fn describe(
             .any(|(&c, &v)| v && (c - z).abs() < ON_SEGMENT);
         points.push(point);
         weights.push(barycentric(klein, l));
+        surface_weights.push(surface_weights_of(tri, z));
         map_vertex.push(is_n);
     }
     let n = poly.len();
@@ -621,6 +657,7 @@ fn describe(
         flag,
         points,
         weights,
+        surface_weights,
         on_map_edge,
         map_vertex,
         reversed: false,
@@ -706,6 +743,48 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// A point's place on the triangle in space agrees with the sides' parameters and with
+        /// itself in every frame: on a side it is that side's fraction of hyperbolic length, and
+        /// a point just inside a side (a map vertex next to a mesh edge) is where the side puts
+        /// its foot, as the Klein barycentrics of a stretched triangle are not. (In frames near
+        /// the triangle, as `split` measures it: Klein coordinates lose digits far out.)
+        #[test]
+        fn surface_weights_agree_with_the_sides_in_every_frame(
+            far in 0.0f64..1.5,
+            angle in 0.0f64..std::f64::consts::TAU,
+            lengths in (0.01f64..4.0, 0.01f64..4.0),
+            opening in 0.001f64..3.0,
+            side in 0usize..3,
+            t in 0.0f64..1.0,
+            inward in 1e-10f64..1e-7,
+            mover in (0.0f64..0.6, 0.0f64..std::f64::consts::TAU),
+        ) {
+            let g = Geometry::Hyperbolic;
+            let a = Complex::from_polar((far / 2.0).tanh(), angle);
+            let corners = [a, step(a, lengths.0, 0.3), step(a, lengths.1, 0.3 + opening)];
+            let (i, j) = ((side + 1) % 3, (side + 2) % 3);
+            // The point a fraction t of the side from corner i to corner j.
+            let along = |from: Complex, to: Complex, t: f64| {
+                let towards = g.to_origin(from).apply(to);
+                step(from, t * g.distance(from, to), towards.arg())
+            };
+            let on_side = along(corners[i], corners[j], t);
+            let inside = along(on_side, corners[side], inward);
+            let weights = |z: Complex, frame: &Isometry| {
+                surface_weights_of(corners.map(|c| to_klein(frame.apply(c))), to_klein(frame.apply(z)))
+            };
+            let moved = g.to_origin(Complex::from_polar(mover.0, mover.1));
+            let here = weights(on_side, &Isometry::identity(g));
+            prop_assert!(here[side].abs() < 1e-9, "off the side by {}", here[side]);
+            prop_assert!((here[j] - t).abs() < 1e-7, "{} along the side, not {t}", here[j]);
+            for w in [weights(on_side, &moved), weights(inside, &Isometry::identity(g))] {
+                prop_assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+                for k in 0..3 {
+                    prop_assert!(w[k] >= 0.0 && (w[k] - here[k]).abs() < 1e-5, "{w:?} vs {here:?}");
+                }
+            }
+        }
 
         /// Long thin triangles reaching far out into the plane, as the layout makes next to a
         /// far corner of the aligned polygon (R8.1's reaches 11.4): each is covered exactly by

@@ -1,13 +1,14 @@
 //! The size a map is printed at: the profile's, or, when no layout leaves room for the tubes
 //! there, the smallest step from which one does within the profile's bed — and never larger
-//! without a bed.
+//! without a bed; and the painted fallback when the tubes cannot pass.
 
 use crate::common::sample;
 use regmap::catalog::{Catalogue, MapRef};
+use regmap::decorated::DecoratedSurface;
 use regmap::fabricate::package::SIZE_STEP;
 use regmap::fabricate::profile::{Profile, Style};
 use regmap::mapping::model::ModelOptions;
-use regmap::selection::{ChosenPrint, PrintRequest, grown_size, print_map};
+use regmap::selection::{ChosenPrint, PrintRequest, SelectionError, grown_size, print_map};
 
 /// The preview profile at `size`, with `bed`.
 fn preview(size: f64, bed: Option<[f64; 3]>) -> Profile {
@@ -19,14 +20,28 @@ fn preview(size: f64, bed: Option<[f64; 3]>) -> Profile {
 
 /// The map printed with `profile` and no style asked for (None: the map has no space model).
 fn print(map: MapRef, profile: &Profile) -> Option<ChosenPrint> {
+    print_in(map, profile, None)
+}
+
+/// The map printed with `profile` in `style` (None: the profile's, or the fallback).
+fn print_in(map: MapRef, profile: &Profile, style: Option<Style>) -> Option<ChosenPrint> {
+    print_or_why(map, profile, style).ok()
+}
+
+/// The map printed with `profile` in `style`, or why not.
+fn print_or_why(
+    map: MapRef,
+    profile: &Profile,
+    style: Option<Style>,
+) -> Result<ChosenPrint, SelectionError> {
     let request = PrintRequest {
         map,
         profile,
-        style: None,
+        style,
         options: ModelOptions::default(),
         target: None,
     };
-    print_map(&request, &|_| {}).ok()
+    print_map(&request, &|_| {})
 }
 
 /// Over a seeded sample of the maps of genus 2–3, printed with the preview profile at 20 mm
@@ -75,4 +90,31 @@ fn without_a_bed_a_print_keeps_its_size() {
     assert!(chosen.grown.is_none());
     assert_eq!(chosen.profile.print.size, 20.0);
     assert_eq!(chosen.checks.style, Style::Painted);
+}
+
+/// Where no print with tubes passes, a print with no style asked for turns painted at the
+/// profile's size; asked for the shell style, it stays a failed shell. Over a seeded sample of
+/// the genus-0 and genus-1 maps at the preview's size, with a minimum wall above the shell's
+/// thickness (1.6 mm), so that every print with tubes fails its walls.
+#[test]
+fn a_print_whose_tubes_fail_turns_painted() {
+    let mut profile = preview(50.0, None);
+    profile.limits.min_wall = 2.0;
+    let catalogue = Catalogue::shipped();
+    // Those with a surface in space (not the dihedra and hosohedra).
+    let small: Vec<String> = regmap::catalog::small::small_maps()
+        .into_iter()
+        .map(|entry| entry.name)
+        .filter(|name| DecoratedSurface::for_map(name, 1).is_ok())
+        .collect();
+    for k in sample(2, small.len(), 23) {
+        let name = &small[k];
+        let map = catalogue.find(name).unwrap();
+        let shell = print_or_why(map, &profile, Some(Style::Shell)).unwrap();
+        assert_eq!(shell.checks.style, Style::Shell, "{name}");
+        assert!(!shell.checks.passed, "{name}: a shell passed walls of 2 mm");
+        let chosen = print_or_why(map, &profile, None).unwrap();
+        assert_eq!(chosen.checks.style, Style::Painted, "{name}");
+        assert_eq!(chosen.profile.print.size, 50.0, "{name}");
+    }
 }
