@@ -42,7 +42,8 @@ pub struct SearchArgs {
     #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set,
           num_args = 0..=1, require_equals = true, default_missing_value = "true")]
     chiral: bool,
-    /// Only these maps (repeatable, e.g. `--map R18.13 --map "R7.1'"`), within the genus range.
+    /// Only these maps (repeatable, e.g. `--map R18.13 --map "R7.1'"`), within the genus range;
+    /// with `--merge`, of the joined results (a census of a few maps of a finished run).
     #[arg(long = "map", value_name = "NAME")]
     only: Vec<String>,
     /// Only the K-th of N parts, as K/N.
@@ -267,6 +268,13 @@ pub fn run(args: SearchArgs) -> Result<(), CliError> {
         (false, Some(shard)) if args.build => in_shard(merge(&args.merge)?, shard),
         (false, _) => merge(&args.merge)?,
     };
+    if !args.merge.is_empty() {
+        let wanted = wanted_names(&args)?;
+        let in_range = args.genus_min..=args.genus_max;
+        results.retain(|r| {
+            in_range.contains(&r.genus) && wanted.as_ref().is_none_or(|w| w.contains(&r.name))
+        });
+    }
     if args.build {
         let plan = super::census::CensusPlan {
             profile: &args.profile,
@@ -314,19 +322,27 @@ fn finished_maps(progress: &Path) -> Result<Vec<SearchResult>, CliError> {
     Ok(done)
 }
 
+/// The maps `--map` names, as the catalogue spells them (None: every map).
+fn wanted_names(args: &SearchArgs) -> Result<Option<Vec<String>>, CliError> {
+    if args.only.is_empty() {
+        return Ok(None);
+    }
+    let mut wanted = Vec::new();
+    for name in &args.only {
+        let map = Catalogue::shipped().find(name)?;
+        if map.is_chiral() && !args.chiral {
+            return Err(CliError::input(format!(
+                "--map {name}: a chiral map, and --chiral=false leaves chiral maps out"
+            )));
+        }
+        wanted.push(map.name());
+    }
+    Ok(Some(wanted))
+}
+
 fn search(args: &SearchArgs, progress: &Path) -> Result<Vec<SearchResult>, CliError> {
     let mut all = maps(args.genus_min, args.genus_max, args.chiral);
-    if !args.only.is_empty() {
-        let mut wanted = Vec::new();
-        for name in &args.only {
-            let map = Catalogue::shipped().find(name)?;
-            if map.is_chiral() && !args.chiral {
-                return Err(CliError::input(format!(
-                    "--map {name}: a chiral map, and --chiral=false leaves chiral maps out"
-                )));
-            }
-            wanted.push(map.name());
-        }
+    if let Some(wanted) = wanted_names(args)? {
         all.retain(|m| wanted.contains(&m.name()));
     }
     if let Some(shard) = args.shard {

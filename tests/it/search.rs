@@ -69,6 +69,13 @@ fn merged_shards_equal_a_single_run_and_every_realised_model_is_named() {
     let names = [&single[3], &single[0]].map(|r| r["name"].as_str().unwrap().to_string());
     run(&["--map", &names[0], "--map", &names[1]], &picked);
     assert_eq!(results(&picked), vec![single[0].clone(), single[3].clone()]);
+    // And picked from the joined shards, without searching again.
+    let joined = dir.join("joined-picked.json");
+    let mut args = vec!["search", "--results", joined.to_str().unwrap()];
+    args.extend(["--map", &names[0], "--map", &names[1], "--merge"]);
+    args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+    assert!(regmap(&args).status.success());
+    assert_eq!(results(&joined), results(&picked));
     let bad = regmap(&["search", "--shard", "4/3"]);
     assert_eq!(bad.status.code(), Some(2));
     let unknown = regmap(&["search", "--map", "R2.99"]);
