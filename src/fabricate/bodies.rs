@@ -734,19 +734,18 @@ fn ball_radii(
                 .filter(|&(j, _)| j != i)
                 .map(|(_, &d)| (d - c).length())
                 .fold(f64::INFINITY, f64::min);
-            (BALL_SHARE * nearest.min(other_edge_distance(surface, v)))
+            (BALL_SHARE * nearest.min(other_edge_distance(surface, v, c)))
                 .max(floor)
                 .min(reach.r_ball)
         })
         .collect()
 }
 
-/// How close the map edges that do not end at map vertex `v` come to it. A ball reaching one
+/// How close the map edges that do not end at map vertex `v` (at `centre`) come to it. A ball reaching one
 /// cuts across the face between them: R19.20′ at 100 mm has faces with a neck under two
 /// tube radii wide between a vertex and an edge across it, and its balls of the tube's radius
 /// cut each of its 12 faces in two (of 1.05 mm, they did not).
-fn other_edge_distance(surface: &DecoratedSurface, v: u32) -> f64 {
-    let centre = surface.mesh.positions[v as usize];
+fn other_edge_distance(surface: &DecoratedSurface, v: u32, centre: DVec3) -> f64 {
     let at = |w: &u32| surface.mesh.positions[*w as usize];
     surface
         .edges

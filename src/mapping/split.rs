@@ -100,7 +100,7 @@ pub struct Piece {
     /// piece's share of the triangle.
     pub weights: Vec<[f64; 3]>,
     /// Where each point goes on the triangle in space, as barycentric coordinates read from
-    /// hyperbolic lengths (`surface_weights`), as the points on its sides are.
+    /// hyperbolic lengths (`surface_weights_of`), as the points on its sides are.
     pub surface_weights: Vec<[f64; 3]>,
     /// For the edge from point i to i+1: the flag whose c-side (map edge) it lies on.
     pub on_map_edge: Vec<Option<Element>>,
@@ -548,13 +548,13 @@ fn surface_weights_of(k: [Complex; 3], z: Complex) -> [f64; 3] {
     }
     let lambda = -cross(k[1], k[2], k[0]) / across;
     let q = k[0] + d.scale(lambda);
-    let disk = |w: Complex| from_klein(w);
     let ratio = |a: Complex, b: Complex, c: Complex| {
-        let whole = g.distance(disk(a), disk(c));
+        let (a, b, c) = (from_klein(a), from_klein(b), from_klein(c));
+        let whole = g.distance(a, c);
         if whole < EXACT_ZERO {
             0.0
         } else {
-            (g.distance(disk(a), disk(b)) / whole).clamp(0.0, 1.0)
+            (g.distance(a, b) / whole).clamp(0.0, 1.0)
         }
     };
     let s = ratio(k[1], q, k[2]);

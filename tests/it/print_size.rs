@@ -20,15 +20,11 @@ fn preview(size: f64, bed: Option<[f64; 3]>) -> Profile {
 
 /// The map printed with `profile` and no style asked for (None: the map has no space model).
 fn print(map: MapRef, profile: &Profile) -> Option<ChosenPrint> {
-    print_in(map, profile, None)
+    print_or_why(map, profile, None).ok()
 }
 
-/// The map printed with `profile` in `style` (None: the profile's, or the fallback).
-fn print_in(map: MapRef, profile: &Profile, style: Option<Style>) -> Option<ChosenPrint> {
-    print_or_why(map, profile, style).ok()
-}
-
-/// The map printed with `profile` in `style`, or why not.
+/// The map printed with `profile` in `style` (None: the profile's, or the fallback), or why
+/// not.
 fn print_or_why(
     map: MapRef,
     profile: &Profile,
