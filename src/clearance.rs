@@ -304,16 +304,7 @@ fn refusions(frame: &ScaledFrame) -> Vec<Refusion> {
             .collect();
         let balls: Vec<DVec3> = common.iter().map(|&v| p(v)).collect();
         let line = &surface.edges[a];
-        let other: Vec<(DVec3, DVec3)> = surface.edges[b]
-            .windows(2)
-            .map(|w| (p(w[0]), p(w[1])))
-            .collect();
-        let distance = |x: DVec3| {
-            other
-                .iter()
-                .map(|&(c, d)| point_segment_distance(x, c, d))
-                .fold(f64::INFINITY, f64::min)
-        };
+        let other = BoxedPolyline::of(surface.edges[b].iter().map(|&v| p(v)).collect());
         let reach = r_ball + r_tube;
         // Points along the edge at most half a tube radius apart: a touch shorter than a long
         // segment of the polyline is not missed.
@@ -326,9 +317,14 @@ fn refusions(frame: &ScaledFrame) -> Vec<Refusion> {
         let samples: Vec<(DVec3, f64, bool)> = points
             .into_iter()
             .map(|x| {
-                let d = distance(x);
+                // A sample in no ball counts only within 2r of the other edge; one in a ball
+                // counts wherever it is, and its distance may be the run's closest.
                 let in_ball = balls.iter().any(|&c| (x - c).length() < reach);
-                (x, d, in_ball || d < 2.0 * r_tube)
+                let within = if in_ball { f64::INFINITY } else { 2.0 * r_tube };
+                match other.distance_below(x, within) {
+                    Some(d) => (x, d, true),
+                    None => (x, f64::INFINITY, in_ball),
+                }
             })
             .collect();
         let n = samples.len();
@@ -373,6 +369,59 @@ fn refusions(frame: &ScaledFrame) -> Vec<Refusion> {
             .then(x.edges.cmp(&y.edges))
     });
     out
+}
+
+/// Segments of a polyline in one box per [`BOX_SEGMENTS`]: a point's distance to the
+/// polyline skips every box farther than the nearest segment found, so the pairs of edges at a
+/// vertex of high valence (R17.15 has two of valence 68) are not each compared segment by
+/// segment along their whole length.
+struct BoxedPolyline {
+    points: Vec<DVec3>,
+    /// Each box's corners, padded by nothing: a point's distance to a box is at most its
+    /// distance to any segment in it.
+    boxes: Vec<(DVec3, DVec3)>,
+}
+
+/// Segments per box of a [`BoxedPolyline`]: small enough that a box hugs its piece of a
+/// curved edge, large enough that the boxes are few.
+const BOX_SEGMENTS: usize = 8;
+
+impl BoxedPolyline {
+    fn of(points: Vec<DVec3>) -> BoxedPolyline {
+        let last = points.len().saturating_sub(1);
+        let boxes = (0..last)
+            .step_by(BOX_SEGMENTS)
+            .map(|start| {
+                let piece = &points[start..=(start + BOX_SEGMENTS).min(last)];
+                piece.iter().fold(
+                    (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+                    |(lo, hi), &x| (lo.min(x), hi.max(x)),
+                )
+            })
+            .collect();
+        BoxedPolyline { points, boxes }
+    }
+
+    /// The distance from `x` to the polyline when it is less than `within` (None otherwise):
+    /// the same number as the minimum over every segment.
+    fn distance_below(&self, x: DVec3, within: f64) -> Option<f64> {
+        let last = self.points.len() - 1;
+        let mut best = within;
+        let mut found = None;
+        for (k, &(lo, hi)) in self.boxes.iter().enumerate() {
+            if (lo - x).max(x - hi).max(DVec3::ZERO).length() >= best {
+                continue;
+            }
+            let start = k * BOX_SEGMENTS;
+            for i in start..(start + BOX_SEGMENTS).min(last) {
+                let d = point_segment_distance(x, self.points[i], self.points[i + 1]);
+                if d < best {
+                    (best, found) = (d, Some(d));
+                }
+            }
+        }
+        found
+    }
 }
 
 /// Where an edge's tube touches the ball of a map vertex that is not one of its ends (closer
@@ -746,6 +795,25 @@ mod tests {
             let surface = wires(&pool, &edges);
             let grid = edge_gap(&surface).map(|g| (g.distance, g.edges, g.at));
             proptest::prop_assert_eq!(grid, all_pairs_gap(&surface));
+        }
+
+        /// The boxed distance to a polyline is the least over every segment, below a bound and
+        /// with none, for polylines of one segment to several boxes.
+        #[test]
+        fn the_boxed_distance_is_the_least_over_every_segment(
+            points in proptest::collection::vec(proptest::array::uniform3(-50.0..50.0f64), 2..40),
+            x in proptest::array::uniform3(-60.0..60.0f64),
+            within in 0.0..80.0f64,
+        ) {
+            let points: Vec<DVec3> = points.into_iter().map(DVec3::from_array).collect();
+            let x = DVec3::from_array(x);
+            let all = points
+                .windows(2)
+                .map(|w| point_segment_distance(x, w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            let boxed = BoxedPolyline::of(points);
+            proptest::prop_assert_eq!(boxed.distance_below(x, f64::INFINITY), Some(all));
+            proptest::prop_assert_eq!(boxed.distance_below(x, within), (all < within).then_some(all));
         }
     }
 

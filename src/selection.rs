@@ -20,7 +20,9 @@ use crate::clearance::{Clearance, FrameTouches};
 use crate::decorated::{DecoratedError, DecoratedSurface};
 use crate::fabricate::bodies::{FabricateError, Fabrication, fabricate, print_scale};
 use crate::fabricate::drain::Drainage;
-use crate::fabricate::package::{Grown, SIZE_STEP, Timings, elapsed_ms, peak_memory_mib};
+use crate::fabricate::package::{
+    Grown, LayoutChoice, SIZE_STEP, Timings, elapsed_ms, peak_memory_mib,
+};
 use crate::fabricate::profile::{Profile, Style};
 use crate::fabricate::report::FabricationReport;
 use crate::mapping::chiral::{Hand, chiral_candidates, in_hand};
@@ -223,6 +225,8 @@ pub struct ChosenPrint {
     pub profile: Profile,
     /// Why the print is larger than the request's profile says (None when it is not).
     pub grown: Option<Grown>,
+    /// The layout printed (None for a map of genus 0 or 1: its own tiling).
+    pub layout: Option<LayoutChoice>,
     /// The bodies.
     pub fabrication: Fabrication,
     /// Their checks.
@@ -324,6 +328,7 @@ pub fn print_map(
         style: request.style,
         grown: None,
         first_found_placed: false,
+        prints: 0,
         timings,
         tell,
     };
@@ -343,16 +348,30 @@ pub fn print_map(
         kept = printer.print(&first)?;
         kept = printer.try_others(kept, &mut layouts, targets.as_deref())?;
     }
+    let layout = kept.layout.map(|l| LayoutChoice {
+        prints: printer.prints,
+        ..l
+    });
     let (timings, profile, grown) = (printer.timings, printer.profile, printer.grown);
     Ok(ChosenPrint {
         facts,
         hand: Hand::of(request.map),
         profile,
         grown,
+        layout,
         fabrication: kept.fabrication,
         checks: kept.checks,
         timings,
     })
+}
+
+/// A layout at its place among those printed (the prints made are counted at the end).
+fn placed(place: usize, built: &BuiltModel) -> LayoutChoice {
+    LayoutChoice {
+        target: built.target.id.clone(),
+        place,
+        prints: 0,
+    }
 }
 
 /// The targets a print's models come from: None for a map of genus 0 or 1 (its own tiling);
@@ -467,10 +486,11 @@ struct Layout {
     hopeless: Option<String>,
 }
 
-/// A print and its checks.
+/// A print and its checks, and the layout it is of once that is known.
 struct Printed {
     fabrication: Fabrication,
     checks: FabricationReport,
+    layout: Option<LayoutChoice>,
 }
 
 /// The state of one map's print: the size and style chosen so far and the time spent.
@@ -483,6 +503,8 @@ struct Printer<'a> {
     grown: Option<Grown>,
     /// Whether the first layout found was put among the layouts.
     first_found_placed: bool,
+    /// The prints made so far.
+    prints: usize,
     timings: Timings,
     tell: &'a dyn Fn(PrintEvent),
 }
@@ -666,6 +688,7 @@ impl Printer<'_> {
         let profile = &self.profile;
         let started = Instant::now();
         let fabrication = fabricate(surface, profile, self.style)?;
+        self.prints += 1;
         self.timings.bodies_ms += elapsed_ms(started);
         self.timings.peak_memory_mib.bodies = peak_memory_mib();
         let started = Instant::now();
@@ -676,6 +699,7 @@ impl Printer<'_> {
         Ok(Printed {
             fabrication,
             checks,
+            layout: None,
         })
     }
 
@@ -691,6 +715,7 @@ impl Printer<'_> {
             return Ok(kept);
         };
         self.tried(1, &first.built, &kept.checks);
+        kept.layout = Some(placed(1, &first.built));
         if let (false, Some(targets)) = (kept.checks.passed, targets) {
             self.put_first_found_next(layouts, targets);
         }
@@ -712,7 +737,10 @@ impl Printer<'_> {
             printed += 1;
             self.tried(k + 1, &layout.built, &other.checks);
             if other.checks.passed {
-                kept = other;
+                kept = Printed {
+                    layout: Some(placed(k + 1, &layout.built)),
+                    ..other
+                };
             }
         }
         Ok(kept)

@@ -226,6 +226,7 @@ pub(super) fn build_print(
         hand: chosen.hand,
         profile: chosen.profile,
         grown: chosen.grown,
+        layout: chosen.layout,
         checks: chosen.checks,
         timings: chosen.timings,
         files: Vec::new(),

@@ -61,6 +61,13 @@ pub struct PrintResult {
     pub seconds: f64,
     /// The build's peak resident memory, MiB.
     pub peak_mib: Option<f64>,
+    /// The place of the layout printed among the map's layouts, from 1 (absent for a map of
+    /// genus 0 or 1, and in results written before it was recorded).
+    #[serde(default)]
+    pub layout_place: Option<usize>,
+    /// The prints made to find it, those that failed included.
+    #[serde(default)]
+    pub prints: Option<usize>,
     /// What `regmap build` said on standard error when it failed (its last line).
     pub message: Option<String>,
 }
@@ -75,6 +82,14 @@ struct Report {
     overlap_volume: f64,
     passed: bool,
     timings: ReportTimings,
+    #[serde(default)]
+    layout: Option<ReportLayout>,
+}
+
+#[derive(Deserialize)]
+struct ReportLayout {
+    place: usize,
+    prints: usize,
 }
 
 #[derive(Deserialize)]
@@ -260,6 +275,8 @@ fn print_one(exe: &PathBuf, name: &str, plan: &CensusPlan) -> PrintResult {
                 .values()
                 .copied()
                 .reduce(f64::max),
+            layout_place: report.layout.as_ref().map(|l| l.place),
+            prints: report.layout.as_ref().map(|l| l.prints),
             message,
         },
         Err(failed) => PrintResult {
@@ -269,6 +286,8 @@ fn print_one(exe: &PathBuf, name: &str, plan: &CensusPlan) -> PrintResult {
             failed: vec![failed],
             seconds,
             peak_mib: None,
+            layout_place: None,
+            prints: None,
             message,
         },
     }

@@ -68,6 +68,7 @@ pub fn run(args: PolyhedralPrintArgs) -> Result<(), CliError> {
         hand: None,
         profile,
         grown: None,
+        layout: None,
         checks: print.checks,
         timings: print.timings,
         files: Vec::new(),

@@ -87,6 +87,19 @@ pub struct Grown {
     pub why: String,
 }
 
+/// Which layout a print is of: the target its space model lies on, its place among the
+/// map's layouts in the order they were printed (ranked, the first found second), and how many
+/// prints were made to find it, those with tubes that failed included.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LayoutChoice {
+    /// The target's id, as `regmap targets` lists it.
+    pub target: String,
+    /// The layout's place, from 1.
+    pub place: usize,
+    /// The prints made, this one included.
+    pub prints: usize,
+}
+
 /// Sizes grow in steps of this many mm: a round size a user can set with `print.size`, and
 /// judging a layout at a few sizes rather than at every one.
 pub const SIZE_STEP: f64 = 5.0;
@@ -104,6 +117,10 @@ pub struct BuildReport {
     /// Why the print is larger than the profile's size (absent when it is not).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub grown: Option<Grown>,
+    /// The layout printed (absent for a map of genus 0 or 1, printed from its own tiling, and
+    /// for a polyhedron).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub layout: Option<LayoutChoice>,
     /// The checks of every body and the union, flattened into the report's top level.
     #[serde(flatten)]
     pub checks: FabricationReport,

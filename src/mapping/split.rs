@@ -746,9 +746,12 @@ mod tests {
 
         /// A point's place on the triangle in space agrees with the sides' parameters and with
         /// itself in every frame: on a side it is that side's fraction of hyperbolic length, and
-        /// a point just inside a side (a map vertex next to a mesh edge) is where the side puts
-        /// its foot, as the Klein barycentrics of a stretched triangle are not. (In frames near
-        /// the triangle, as `split` measures it: Klein coordinates lose digits far out.)
+        /// the weights of a point just inside a side (a map vertex next to a mesh edge) name it
+        /// by hyperbolic lengths, as the Klein barycentrics of a stretched triangle do not: u of
+        /// the way from corner 0 to the point s of the way along the opposite side. (Not close
+        /// to the side's weights: a long thin triangle turns 1e-7 inward into 1e-5 of weight, as
+        /// the geodesic from corner 0 swings along the opposite side. In frames near the
+        /// triangle, as `split` measures it: Klein coordinates lose digits far out.)
         #[test]
         fn surface_weights_agree_with_the_sides_in_every_frame(
             far in 0.0f64..1.5,
@@ -764,7 +767,7 @@ mod tests {
             let a = Complex::from_polar((far / 2.0).tanh(), angle);
             let corners = [a, step(a, lengths.0, 0.3), step(a, lengths.1, 0.3 + opening)];
             let (i, j) = ((side + 1) % 3, (side + 2) % 3);
-            // The point a fraction t of the side from corner i to corner j.
+            // The point a fraction t of the way from one point to another.
             let along = |from: Complex, to: Complex, t: f64| {
                 let towards = g.to_origin(from).apply(to);
                 step(from, t * g.distance(from, to), towards.arg())
@@ -778,12 +781,15 @@ mod tests {
             let here = weights(on_side, &Isometry::identity(g));
             prop_assert!(here[side].abs() < 1e-9, "off the side by {}", here[side]);
             prop_assert!((here[j] - t).abs() < 1e-7, "{} along the side, not {t}", here[j]);
-            for w in [weights(on_side, &moved), weights(inside, &Isometry::identity(g))] {
-                prop_assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
-                for k in 0..3 {
-                    prop_assert!(w[k] >= 0.0 && (w[k] - here[k]).abs() < 1e-5, "{w:?} vs {here:?}");
-                }
-            }
+            let w = weights(on_side, &moved);
+            prop_assert!((0..3).all(|k| (w[k] - here[k]).abs() < 1e-5), "{w:?} vs {here:?}");
+            let w = weights(inside, &Isometry::identity(g));
+            prop_assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            prop_assert!(w.iter().all(|&x| x >= 0.0), "{w:?}");
+            let u = 1.0 - w[0];
+            let s = if u > 0.0 { w[2] / u } else { 0.0 };
+            let named = along(corners[0], along(corners[1], corners[2], s), u);
+            prop_assert!(g.distance(named, inside) < 1e-8, "{w:?} name a point {:e} away", g.distance(named, inside));
         }
 
         /// Long thin triangles reaching far out into the plane, as the layout makes next to a

@@ -130,8 +130,35 @@ fn passed_with_the_preview(name: &str) -> (serde_json::Value, String) {
             .unwrap();
     assert_eq!(report["passed"], true);
     no_frame_touches(name, &report);
+    layout_as_told(name, &report, &stderr);
     std::fs::remove_dir_all(&out).unwrap();
     (report, stderr)
+}
+
+/// The report's layout is the one the build said passed, and its prints are the layouts it said
+/// it printed (a skipped layout is not printed).
+fn layout_as_told(name: &str, report: &serde_json::Value, stderr: &str) {
+    let printed: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("layout ") && !l.contains(": skipped: "))
+        .collect();
+    let layout = &report["layout"];
+    assert_eq!(
+        layout["prints"].as_u64(),
+        Some(printed.len() as u64),
+        "{name}: {stderr}"
+    );
+    let told = printed
+        .iter()
+        .rev()
+        .find(|l| l.ends_with(": passes"))
+        .unwrap();
+    let place = layout["place"].as_u64().unwrap();
+    let target = layout["target"].as_str().unwrap();
+    assert!(
+        told.starts_with(&format!("layout {place} on {target}: ")),
+        "{name}: {layout} vs {told}"
+    );
 }
 
 /// A print that passed has no touch of tubes and balls the map does not have: each would have

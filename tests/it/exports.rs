@@ -34,6 +34,7 @@ fn build(name: &str, style: Style, tag: &str) -> (Fabrication, PathBuf, BuildRep
         hand: None,
         profile,
         grown: None,
+        layout: None,
         checks,
         timings: Timings::default(),
         files: Vec::new(),
