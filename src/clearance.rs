@@ -391,13 +391,7 @@ impl BoxedPolyline {
         let last = points.len().saturating_sub(1);
         let boxes = (0..last)
             .step_by(BOX_SEGMENTS)
-            .map(|start| {
-                let piece = &points[start..=(start + BOX_SEGMENTS).min(last)];
-                piece.iter().fold(
-                    (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-                    |(lo, hi), &x| (lo.min(x), hi.max(x)),
-                )
-            })
+            .map(|start| bounds(&points[start..=(start + BOX_SEGMENTS).min(last)]))
             .collect();
         BoxedPolyline { points, boxes }
     }
@@ -407,21 +401,29 @@ impl BoxedPolyline {
     fn distance_below(&self, x: DVec3, within: f64) -> Option<f64> {
         let last = self.points.len() - 1;
         let mut best = within;
-        let mut found = None;
         for (k, &(lo, hi)) in self.boxes.iter().enumerate() {
             if (lo - x).max(x - hi).max(DVec3::ZERO).length() >= best {
                 continue;
             }
             let start = k * BOX_SEGMENTS;
             for i in start..(start + BOX_SEGMENTS).min(last) {
-                let d = point_segment_distance(x, self.points[i], self.points[i + 1]);
-                if d < best {
-                    (best, found) = (d, Some(d));
-                }
+                best = best.min(point_segment_distance(
+                    x,
+                    self.points[i],
+                    self.points[i + 1],
+                ));
             }
         }
-        found
+        (best < within).then_some(best)
     }
+}
+
+/// The corners of the box around some points.
+fn bounds(points: &[DVec3]) -> (DVec3, DVec3) {
+    points.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &x| (lo.min(x), hi.max(x)),
+    )
 }
 
 /// Where an edge's tube touches the ball of a map vertex that is not one of its ends (closer
@@ -434,10 +436,7 @@ fn ball_touches(frame: &ScaledFrame) -> Vec<BallTouch> {
     for (e, line) in surface.edges.iter().enumerate() {
         let ends = [line[0], line[line.len() - 1]];
         let points: Vec<DVec3> = line.iter().map(|&v| p(v)).collect();
-        let (lo, hi) = points.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), &x| (lo.min(x), hi.max(x)),
-        );
+        let (lo, hi) = bounds(&points);
         for &v in &surface.vertices {
             let x = p(v);
             if ends.contains(&v) || x.cmplt(lo - reach).any() || x.cmpgt(hi + reach).any() {
