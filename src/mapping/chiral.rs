@@ -11,11 +11,10 @@
 
 use super::SpaceModel;
 use super::model::{
-    Attempt, AttemptError, BuiltModel, ModelError, ModelOptions, NoModel, TargetOnSurface,
-    TargetProgress, build_with,
+    Attempt, BuiltModel, ModelError, ModelOptions, NoModel, TargetOnSurface, TargetProgress,
 };
+use super::sweep::{Try, sweep};
 use crate::align::matching::{TargetIndex, dart_matches};
-use crate::allowance::past;
 use crate::catalog::{Catalogue, MapRef};
 use crate::chiral::ChiralMap;
 use crate::target::{TargetLimits, target_by_id};
@@ -105,10 +104,11 @@ pub struct ChiralCandidates {
     pub attempts: Vec<Attempt>,
 }
 
-/// Up to `options.targets` models of a chiral map, unranked: on each matched target in turn, the
-/// map's own tiling, then its mirror image's, each a model when it aligns and maps (the two
-/// meet the target's region in different places, so both are layouts to choose from).
-/// `progress` hears of each target before it is tried.
+/// Up to `options.targets` models of a chiral map, unranked, by the sweeps of
+/// [`super::sweep`]: on each matched target in turn, the map's own tiling, then its mirror
+/// image's, each a model when it aligns and maps (the two meet the target's region in
+/// different places, so both are layouts to choose from). `progress` hears of each target
+/// before it is tried.
 pub fn chiral_candidates(
     map: MapRef,
     options: ModelOptions,
@@ -120,44 +120,39 @@ pub fn chiral_candidates(
         attempts: Vec::new(),
     })?;
     let targets = matched_targets(&chiral, candidates);
-    let (mut models, mut attempts) = (Vec::new(), Vec::new());
-    let of = targets.len();
-    'targets: for (i, (surface, target)) in targets.into_iter().enumerate() {
-        progress(TargetProgress {
-            target: &target.id,
-            place: i + 1,
-            of,
-        });
-        for hand in [map, map.mirror_image()] {
-            if past(options.search.deadline) {
-                attempts.push(Attempt {
-                    target: target.id.clone(),
-                    error: AttemptError::NotReached,
-                });
-                continue;
-            }
-            match build_with(hand, surface, target, options) {
-                Ok(built) => models.push(ChiralModel {
-                    built,
-                    aligned_as: hand.name(),
-                }),
-                Err(e) => attempts.push(Attempt {
-                    target: target.id.clone(),
-                    error: AttemptError::Model(e),
-                }),
-            }
-            if models.len() >= options.targets.max(1) {
-                break 'targets;
-            }
-        }
-    }
-    if models.is_empty() {
-        return Err(NoModel {
-            error: ModelError::NoTarget(map.name()),
-            attempts,
-        });
-    }
-    Ok(ChiralCandidates { models, attempts })
+    let tries: Vec<Try> = targets
+        .iter()
+        .enumerate()
+        .flat_map(|(place, (surface, target))| {
+            [map, map.mirror_image()].map(|hand| Try {
+                map: hand,
+                surface,
+                target,
+                place,
+            })
+        })
+        .collect();
+    // The matched targets are screened already, and a chiral map's alignments are searched,
+    // never transported (docs/design.md §15).
+    let found = sweep(
+        map,
+        &tries,
+        &mut |_| Ok(Vec::new()),
+        options,
+        targets.len(),
+        progress,
+    )?;
+    Ok(ChiralCandidates {
+        models: found
+            .models
+            .into_iter()
+            .map(|c| ChiralModel {
+                built: c.built,
+                aligned_as: c.aligned_as,
+            })
+            .collect(),
+        attempts: found.attempts,
+    })
 }
 
 /// The model reflected in space (x ↦ −x, every triangle turned so the winding stays outward):

@@ -8,6 +8,7 @@ pub mod layout;
 pub mod model;
 pub mod quality;
 pub mod split;
+pub mod sweep;
 
 use crate::align::Alignment;
 use crate::align::chain::Chain;

@@ -1,6 +1,7 @@
 //! The whole chain for one map on one target: groups, the target's chain region, alignment, the
 //! target mesh, mapping — as one pure function from names to a decorated surface.
 
+use super::sweep::{Try, sweep};
 use super::{MappingError, MappingInput, SpaceModel, map_onto_target};
 use crate::align::chain::{Chain, chain};
 use crate::align::cut::{CutLimits, cut_chains};
@@ -193,7 +194,7 @@ fn matching_subgroups(map: MapRef, target: &Target) -> Result<Vec<Subgroup>, Mod
 
 /// [`build_with`] where the matching classes of H_S are known: alignments are transported from
 /// the map's own chains of `subgroups` first (`align::transport`), then searched.
-fn build_matched(
+pub(super) fn build_matched(
     map: MapRef,
     surface: &TargetSurface,
     target: &Target,
@@ -233,7 +234,7 @@ fn build_matched(
 }
 
 /// Whether a wider search radius may turn this failure into a model.
-fn farther_may_help(e: &ModelError) -> bool {
+pub(super) fn farther_may_help(e: &ModelError) -> bool {
     match e {
         ModelError::NotAligned { reason, .. } => *reason == FailureReason::RelationsNeverClosed,
         ModelError::Mapping(_) => true,
@@ -255,7 +256,7 @@ pub const NEAR_RADIUS: f64 = 5.5;
 
 /// The first radius of `options`' sequence (its search radius, then each retry) beyond
 /// `near`, or None when `options.max_radius` stops before it.
-fn first_radius_beyond(options: &ModelOptions, near: f64) -> Option<f64> {
+pub(super) fn first_radius_beyond(options: &ModelOptions, near: f64) -> Option<f64> {
     let start = options.search.radius;
     let steps = ((near - start) / WIDER_RADIUS + RADIUS_SLACK)
         .floor()
@@ -1014,6 +1015,9 @@ pub struct Candidates {
 pub struct Candidate {
     /// The verified model, with its target and alignment.
     pub built: BuiltModel,
+    /// The name of the map it was aligned and mapped as: the map's, or a chiral map's mirror
+    /// image's (see [`super::chiral`]).
+    pub aligned_as: String,
     /// How many of the attempts failed before its target was tried.
     pub failed_before: usize,
 }
@@ -1048,7 +1052,7 @@ pub fn build_candidates(
     // Only targets with a matching H_S, and only where the braid orbits leave the actions of H
     // possibly equal: the others cannot align, whatever region is tried.
     let index = TargetIndex::new(fitting.iter().map(|(_, t)| t.clone()).collect());
-    let screen = Screen {
+    let mut screen = Screen {
         found: matches(&surface, &index),
         proofs: MapProofs::new(&surface, map.pq().0, map.pq().1),
         // The budget bounds the braid walks and region enumerations of the proofs too.
@@ -1060,29 +1064,24 @@ pub fn build_candidates(
             ..Default::default()
         },
     };
-    let sweep = Sweep {
+    let tries: Vec<Try> = fitting
+        .iter()
+        .enumerate()
+        .map(|(place, (surface, target))| Try {
+            map,
+            surface,
+            target,
+            place,
+        })
+        .collect();
+    sweep(
         map,
-        of: fitting.len(),
+        &tries,
+        &mut |t| screen.screen(t.place, t.surface, t.target),
+        options,
+        fitting.len(),
         progress,
-    };
-    let mut tally = Tally::default();
-    let retries = sweep.first(&fitting, screen, &SweepOptions::of(options), &mut tally);
-    if let (true, Some(farther)) = (tally.built.is_empty(), retries.farther) {
-        sweep.retry(retries.beyond, farther, &mut tally);
-    }
-    if tally.built.is_empty() {
-        sweep.retry(retries.out_of_nodes, options, &mut tally);
-    }
-    if tally.built.is_empty() {
-        return Err(NoModel {
-            error: ModelError::NoTarget(map.name()),
-            attempts: tally.failures,
-        });
-    }
-    Ok(Candidates {
-        models: tally.built,
-        attempts: tally.failures,
-    })
+    )
 }
 
 /// The targets of the map's genus whose |H| divides |G⁺|, largest H first (then by id).
@@ -1127,222 +1126,6 @@ impl Screen<'_> {
             None => Ok(subgroups),
         }
     }
-}
-
-/// The options of the first sweep and of the farther one.
-struct SweepOptions {
-    /// As asked.
-    full: ModelOptions,
-    /// The first sweep's: at most [`FIRST_SWEEP_NODES`] nodes, and no farther than
-    /// [`NEAR_RADIUS`] (or the search radius asked, if larger).
-    shorter: ModelOptions,
-    /// The farther sweep's, where the first stopped short of the radius asked for.
-    farther: Option<ModelOptions>,
-}
-
-impl SweepOptions {
-    /// A first sweep gives every target the shorter search: one that will not align can take
-    /// half a minute at the full node count (R3.10's eight dihedron-2 targets, before its
-    /// tetrahedron target aligns in a second). Only if no target gave a model do those that ran
-    /// out of nodes get the full search, in order, until one does.
-    fn of(options: ModelOptions) -> SweepOptions {
-        let shorter = ModelOptions {
-            search: SearchLimits {
-                max_nodes: options.search.max_nodes.min(FIRST_SWEEP_NODES),
-                ..options.search
-            },
-            max_radius: options
-                .max_radius
-                .min(NEAR_RADIUS.max(options.search.radius)),
-            ..options
-        };
-        // Where the first sweep stopped short of the radius asked for, a farther sweep retries
-        // the targets that might close or map farther out.
-        let farther =
-            first_radius_beyond(&options, shorter.max_radius).map(|radius| ModelOptions {
-                search: SearchLimits {
-                    radius,
-                    ..shorter.search
-                },
-                max_radius: options.max_radius,
-                ..shorter
-            });
-        SweepOptions {
-            full: options,
-            shorter,
-            farther,
-        }
-    }
-
-    fn more_nodes(&self) -> bool {
-        self.shorter.search.max_nodes < self.full.search.max_nodes
-    }
-}
-
-/// The models built so far, each with the number of failures met before it, and the failures.
-#[derive(Default)]
-struct Tally {
-    built: Vec<Candidate>,
-    failures: Vec<Attempt>,
-}
-
-impl Tally {
-    fn fail(&mut self, t: &Target, error: AttemptError) {
-        self.failures.push(Attempt {
-            target: t.id.clone(),
-            error,
-        });
-    }
-}
-
-/// The targets a first sweep leaves for later sweeps.
-struct Retries<'t> {
-    /// Those that might align farther out, with the farther sweep's options.
-    beyond: Vec<Retry<'t>>,
-    farther: Option<ModelOptions>,
-    /// Those that ran out of nodes.
-    out_of_nodes: Vec<Retry<'t>>,
-}
-
-/// A target [`build_candidates`] tries again after its first sweep.
-#[derive(Clone, Copy)]
-struct Retry<'t> {
-    surface: &'t TargetSurface,
-    target: &'t Target,
-    /// Where its failure is in the tally's failures.
-    failure_at: usize,
-    /// Its place among the fitting targets, from 0.
-    place: usize,
-}
-
-/// The sweeps of [`build_candidates`] over the fitting targets.
-struct Sweep<'a, 'p> {
-    map: MapRef<'a>,
-    /// The number of fitting targets, for the progress.
-    of: usize,
-    progress: &'p dyn Fn(TargetProgress),
-}
-
-impl Sweep<'_, '_> {
-    fn announce(&self, t: &Target, i: usize) {
-        (self.progress)(TargetProgress {
-            target: &t.id,
-            place: i + 1,
-            of: self.of,
-        });
-    }
-
-    /// Every fitting target with the shorter search, until `options.targets` gave a model;
-    /// returns those worth a later sweep.
-    fn first<'t>(
-        &self,
-        fitting: &[&'t TargetOnSurface],
-        mut screen: Screen,
-        sweeps: &SweepOptions,
-        tally: &mut Tally,
-    ) -> Retries<'t> {
-        let (options, shorter) = (sweeps.full, sweeps.shorter);
-        let more_nodes = sweeps.more_nodes();
-        let mut retries = Retries {
-            beyond: Vec::new(),
-            farther: sweeps.farther,
-            out_of_nodes: Vec::new(),
-        };
-        for (i, &(ts, t)) in fitting.iter().enumerate() {
-            if past(options.search.deadline) {
-                tally.fail(t, AttemptError::NotReached);
-                continue;
-            }
-            self.announce(t, i);
-            let subgroups = match screen.screen(i, ts, t) {
-                Ok(subgroups) => subgroups,
-                Err(why) => {
-                    tally.fail(t, why);
-                    continue;
-                }
-            };
-            match build_matched(self.map, ts, t, &subgroups, shorter) {
-                Ok(model) => {
-                    // The first target to give a model gets the full search where the shorter
-                    // one stopped at its limit: more alignments to choose its layout from.
-                    let model = if tally.built.is_empty() && more_nodes && model.node_limited {
-                        build_matched(self.map, ts, t, &subgroups, options).unwrap_or(model)
-                    } else {
-                        model
-                    };
-                    tally.built.push(Candidate {
-                        built: model,
-                        failed_before: tally.failures.len(),
-                    });
-                    if tally.built.len() >= options.targets.max(1) {
-                        break;
-                    }
-                }
-                Err(e) => {
-                    let retry = Retry {
-                        surface: ts,
-                        target: t,
-                        failure_at: tally.failures.len(),
-                        place: i,
-                    };
-                    if more_nodes && ran_out_of_nodes(&e) {
-                        retries.out_of_nodes.push(retry);
-                    }
-                    // build_with stopped at the sweep's farthest radius, or at the deadline,
-                    // which ends the farther sweep too.
-                    if farther_may_help(&e) {
-                        retries.beyond.push(retry);
-                    }
-                    tally.fail(t, AttemptError::Model(e));
-                }
-            }
-        }
-        retries
-    }
-
-    /// Tries each target again with `options`, in order, until one gives a model; the model
-    /// keeps the failures met before the target's own first one, and a target failing again
-    /// has its failure replaced.
-    fn retry(&self, retries: Vec<Retry>, options: ModelOptions, tally: &mut Tally) {
-        for Retry {
-            surface: ts,
-            target: t,
-            failure_at: at,
-            place: i,
-        } in retries
-        {
-            if past(options.search.deadline) {
-                break;
-            }
-            self.announce(t, i);
-            // No transport: the first sweep tried it, and neither nodes nor radius change it.
-            match build_matched(self.map, ts, t, &[], options) {
-                Ok(model) => {
-                    tally.failures.remove(at);
-                    tally.built.push(Candidate {
-                        built: model,
-                        failed_before: at,
-                    });
-                    return;
-                }
-                Err(e) => tally.failures[at].error = AttemptError::Model(e),
-            }
-        }
-    }
-}
-
-/// Search nodes for each target in the first sweep of [`build_candidates`].
-const FIRST_SWEEP_NODES: u64 = 200_000;
-
-/// Whether a target's alignment stopped at the node limit (more nodes might align it).
-fn ran_out_of_nodes(e: &ModelError) -> bool {
-    matches!(
-        e,
-        ModelError::NotAligned {
-            reason: FailureReason::NodeLimit,
-            ..
-        }
-    )
 }
 
 #[cfg(test)]
