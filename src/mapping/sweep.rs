@@ -275,3 +275,54 @@ fn ran_out_of_nodes(e: &ModelError) -> bool {
         }
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tolerance::RADIUS_SLACK;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The first sweep searches no more than asked, with at most [`FIRST_SWEEP_NODES`] nodes
+        /// and no farther than [`NEAR_RADIUS`] unless the search radius asked is farther; the
+        /// farther sweep exists exactly when a retry radius lies between the first sweep's last
+        /// and the farthest asked, and starts there with the first sweep's nodes.
+        #[test]
+        fn the_sweeps_keep_to_the_search_asked(
+            radius in 2.0f64..8.0,
+            beyond in 0.0f64..4.0,
+            max_nodes in 1_000u64..30_000_000,
+        ) {
+            let asked = ModelOptions {
+                search: SearchLimits { radius, max_nodes, ..Default::default() },
+                max_radius: radius + beyond,
+                ..Default::default()
+            };
+            let sweeps = SweepOptions::of(asked);
+            let first = sweeps.shorter;
+            prop_assert_eq!(first.search.max_nodes, max_nodes.min(FIRST_SWEEP_NODES));
+            prop_assert_eq!(sweeps.more_nodes(), max_nodes > FIRST_SWEEP_NODES);
+            prop_assert_eq!(first.search.radius, radius);
+            prop_assert!(first.max_radius <= asked.max_radius);
+            prop_assert!(first.max_radius <= NEAR_RADIUS.max(radius));
+            // The retry radii of the search asked: its radius, then 1 farther each time.
+            let retries: Vec<f64> = (0..)
+                .map(|k| radius + k as f64)
+                .take_while(|&r| r <= asked.max_radius + RADIUS_SLACK)
+                .collect();
+            let beyond_first: Vec<f64> = retries
+                .iter()
+                .copied()
+                .filter(|&r| r > first.max_radius + RADIUS_SLACK)
+                .collect();
+            match sweeps.farther {
+                None => prop_assert!(beyond_first.is_empty(), "{:?}", beyond_first),
+                Some(farther) => {
+                    prop_assert!((farther.search.radius - beyond_first[0]).abs() < RADIUS_SLACK);
+                    prop_assert_eq!(farther.max_radius, asked.max_radius);
+                    prop_assert_eq!(farther.search.max_nodes, first.search.max_nodes);
+                }
+            }
+        }
+    }
+}
