@@ -5,7 +5,7 @@
 //!
 //! A first sweep gives every try the shorter search: one that will not align can take half a
 //! minute at the full node count (R3.10's eight dihedron-2 targets, before its tetrahedron target
-//! aligns in a second; C11.1's thirty tries, each hand on fifteen tori). Only if no try gave a
+//! aligns in a second; C11.1's 104 tries, each hand on 52 matched targets). Only if no try gave a
 //! model does a farther sweep retry those that might close or map farther out, and then those
 //! that ran out of nodes get the full search, in order, until one gives a model.
 
